@@ -1,0 +1,107 @@
+//! The machine-spec language of the excavator controller compiler.
+//!
+//! A spec is YAML (optionally with the linkage in a URDF). [`load`] reads it, deserializes
+//! its structure with serde_yaml, and validates it into a [`MachineSpec`] with every number
+//! in SI. Every problem is reported, not just the first, as a [`Diagnostic`] that names the
+//! file, line and column, the YAML path and the rule:
+//!
+//! ```text
+//! machine-specs/x.yaml:42:12: cylinders.arm.stroke: expected a length, got "210 bar" (a pressure)
+//! ```
+//!
+//! This crate has no proc-macro dependencies: the CLI, the reference model, the code
+//! emitter and the proc-macro all build on it.
+
+#![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+
+pub mod can;
+pub mod diagnostics;
+pub mod ir;
+pub mod raw;
+pub mod source;
+pub mod summary;
+pub mod units;
+pub mod urdf;
+pub mod validate;
+pub mod yaml_index;
+
+use std::path::{Path, PathBuf};
+
+pub use diagnostics::{Diagnostic, Diagnostics, Location};
+pub use ir::MachineSpec;
+pub use source::SourceFile;
+use validate::context::Context;
+use yaml_index::SourceIndex;
+
+/// A spec that passed validation, with what is needed to report later findings (the
+/// reference model's kinematic checks) against the same file.
+#[derive(Clone, Debug)]
+pub struct LoadedSpec {
+    pub spec: MachineSpec,
+    pub source: SourceFile,
+    pub index: SourceIndex,
+    /// Every file read: the YAML and, when there is one, the URDF.
+    pub files: Vec<PathBuf>,
+}
+
+impl LoadedSpec {
+    /// A diagnostic at the YAML node `path` of this spec.
+    pub fn diagnostic(&self, path: &str, message: impl Into<String>) -> Diagnostic {
+        self.source.error(self.index.locate(path), path, message)
+    }
+}
+
+/// Reads and validates the spec at `path`; `display` is the name diagnostics use for it
+/// (usually the path as the user typed it).
+pub fn load(path: &Path, display: &str) -> Result<LoadedSpec, Diagnostics> {
+    let source = source::read_source(path, display)?;
+    load_source(source)
+}
+
+/// Validates a spec that is already in memory. Relative URDF paths resolve against the
+/// directory of `source.path`.
+pub fn load_source(source: SourceFile) -> Result<LoadedSpec, Diagnostics> {
+    if source.text.trim().is_empty() {
+        return Err(source.error(Location::START, "", "the file is empty (expected a machine spec)").into());
+    }
+    let raw: raw::RawSpec = serde_yaml::from_str(&source.text).map_err(|e| yaml_error(&source, &e))?;
+    // serde_yaml accepted the text, so the event parser sees the same document; if it
+    // disagrees on some corner of YAML, diagnostics fall back to 1:1 rather than fail.
+    let index = SourceIndex::build(&source.text).unwrap_or_default();
+    let mut files = vec![source.path.clone()];
+    let mut cx = Context::new(&source, &index);
+    let spec = validate::validate(&mut cx, &raw, &mut files);
+    let mut diagnostics = cx.diagnostics;
+    diagnostics.sort();
+    match spec {
+        Some(spec) if diagnostics.is_empty() => Ok(LoadedSpec { spec, source, index, files }),
+        _ => {
+            if diagnostics.is_empty() {
+                // Every `None` above comes with a diagnostic; this guards the invariant.
+                diagnostics.push(source.error(
+                    Location::START,
+                    "",
+                    "the spec is invalid (internal: no reason recorded)",
+                ));
+            }
+            Err(diagnostics)
+        }
+    }
+}
+
+/// A serde_yaml error (syntax, unknown field, wrong structure) as a diagnostic: its own
+/// location, its message without the trailing "at line L column C".
+fn yaml_error(source: &SourceFile, e: &serde_yaml::Error) -> Diagnostics {
+    let location = e.location().map_or(Location::START, |l| Location { line: l.line(), column: l.column() });
+    let mut message = e.to_string();
+    if let Some(cut) = message.rfind(" at line ") {
+        message.truncate(cut);
+    }
+    // serde_yaml prefixes the YAML path ("cylinders.boom: unknown field ..."); keep it as
+    // the diagnostic's path.
+    let (path, message) = match message.split_once(": ") {
+        Some((p, m)) if !p.contains(' ') && !p.is_empty() => (p.to_owned(), m.to_owned()),
+        _ => (String::new(), message),
+    };
+    source.error(location, path, message).into()
+}

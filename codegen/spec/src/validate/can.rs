@@ -1,0 +1,312 @@
+//! The CAN layout: unique IDs and names, signals inside their frames and not overlapping,
+//! scalings able to represent their ranges, every sensor and command the controller needs,
+//! and a bus load under the limit.
+
+use std::collections::BTreeMap;
+
+use serde_yaml::Value;
+
+use super::context::{Context, item, join, num, written};
+use crate::can::{MAX_BUS_LOAD, bus_load, representable_range, signal_bits};
+use crate::ir::{ByteOrder, CanLayout, CanMessage, Cylinder, Direction, Joint, Signal, SignalKind};
+use crate::raw::{RawCan, RawCanMessage, RawSignal};
+use crate::units::Dimension;
+
+/// Classic CAN tops out at 1 Mbit/s.
+const MAX_BITRATE: f64 = 1e6;
+
+pub fn can_layout(cx: &mut Context, raw: &RawCan, path: &str, cylinders: Option<&[Cylinder; 3]>) -> Option<CanLayout> {
+    let bitrate_path = join(path, "bitrate");
+    let bitrate = cx.positive(&bitrate_path, raw.bitrate.as_ref(), Dimension::BIT_RATE);
+    if let Some(b) = bitrate
+        && b > MAX_BITRATE
+    {
+        cx.error(&bitrate_path, format!("classic CAN runs at most 1 Mbit/s (got {} bit/s)", num(b)));
+    }
+    let mp = join(path, "messages");
+    let raw_messages = cx.required(&mp, raw.messages.as_ref(), "a list of messages")?;
+    let mut messages = Vec::new();
+    let mut ok = true;
+    for (i, m) in raw_messages.iter().enumerate() {
+        match message(cx, m, &item(&mp, i)) {
+            Some(m) => messages.push(m),
+            None => ok = false,
+        }
+    }
+    if !ok {
+        return None;
+    }
+    uniqueness(cx, &messages, &mp);
+    let layout = CanLayout { bitrate: bitrate.filter(|b| *b <= MAX_BITRATE)?, messages };
+    if let Some(c) = cylinders {
+        coverage(cx, &layout, path, c);
+    }
+    let load = bus_load(&layout);
+    if load > MAX_BUS_LOAD {
+        cx.error(
+            path,
+            format!(
+                "the bus load is {:.1} % at {} kbit/s (expected under {} %); lengthen cycle times or raise the bitrate",
+                100.0 * load,
+                num(layout.bitrate / 1e3),
+                100.0 * MAX_BUS_LOAD
+            ),
+        );
+    }
+    Some(layout)
+}
+
+fn identifier(cx: &mut Context, path: &str, leaf: Option<&Value>, what: &str) -> Option<String> {
+    let s = cx.string(path, leaf, what)?;
+    let mut chars = s.chars();
+    let ok = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if ok {
+        Some(s)
+    } else {
+        cx.error(path, format!("expected {what}: letters, digits and _, not starting with a digit (got {s:?})"));
+        None
+    }
+}
+
+fn message(cx: &mut Context, raw: &RawCanMessage, path: &str) -> Option<CanMessage> {
+    let name = identifier(cx, &join(path, "name"), raw.name.as_ref(), "a message name");
+    let ext_path = join(path, "extended");
+    let extended = match &raw.extended {
+        None => Some(false),
+        Some(e) => cx.boolean(&ext_path, Some(e)),
+    };
+    let id_max = if extended == Some(true) { 0x1FFF_FFFF } else { 0x7FF };
+    let id = cx.integer(
+        &join(path, "id"),
+        raw.id.as_ref(),
+        0,
+        id_max,
+        if extended == Some(true) { "a 29-bit identifier" } else { "an 11-bit identifier" },
+    );
+    let length = cx.integer(&join(path, "length"), raw.length.as_ref(), 0, 8, "the data length in bytes");
+    let cycle_time = cx.positive(&join(path, "cycle_time"), raw.cycle_time.as_ref(), Dimension::TIME);
+    let direction = cx.choice(
+        &join(path, "direction"),
+        raw.direction.as_ref(),
+        &[("sensor", Direction::Sensor), ("command", Direction::Command)],
+    );
+    let sp = join(path, "signals");
+    let raw_signals = cx.required(&sp, raw.signals.as_ref(), "a list of signals")?;
+    let length = u8::try_from(length?).ok()?;
+    let mut signals = Vec::new();
+    let mut ok = true;
+    for (i, s) in raw_signals.iter().enumerate() {
+        match signal(cx, s, &item(&sp, i), length, direction) {
+            Some(s) => signals.push(s),
+            None => ok = false,
+        }
+    }
+    if ok {
+        overlaps(cx, &signals, &sp, length);
+    }
+    Some(CanMessage {
+        name: name?,
+        id: u32::try_from(id?).ok()?,
+        extended: extended?,
+        length,
+        cycle_time: cycle_time?,
+        direction: direction?,
+        signals: ok.then_some(signals)?,
+    })
+}
+
+fn signal_kind(cx: &mut Context, path: &str, leaf: Option<&Value>) -> Option<SignalKind> {
+    type PerJoint = fn(Joint) -> SignalKind;
+    const PER_JOINT: &[(&str, PerJoint)] = &[
+        ("joint_angle", SignalKind::JointAngle),
+        ("ram_force", SignalKind::RamForce),
+        ("head_pressure", SignalKind::HeadPressure),
+        ("rod_pressure", SignalKind::RodPressure),
+        ("spool_position", SignalKind::SpoolPosition),
+        ("valve_voltage", SignalKind::ValveVoltage),
+    ];
+    let expected = "joint_angle, ram_force, head_pressure, rod_pressure, spool_position or valve_voltage followed by .boom, .arm or .bucket; supply_pressure; or emergency_stop";
+    let s = cx.string(path, leaf, expected)?;
+    let kind = match s.as_str() {
+        "supply_pressure" => Some(SignalKind::SupplyPressure),
+        "emergency_stop" => Some(SignalKind::EmergencyStop),
+        _ => s.split_once('.').and_then(|(q, j)| {
+            let joint = Joint::ALL.into_iter().find(|x| x.key() == j)?;
+            PER_JOINT.iter().find(|(n, _)| *n == q).map(|(_, f)| f(joint))
+        }),
+    };
+    if kind.is_none() {
+        cx.error(path, format!("expected {expected} (got {s:?})"));
+    }
+    kind
+}
+
+fn dimension_of(kind: SignalKind) -> Dimension {
+    match kind {
+        SignalKind::JointAngle(_) => Dimension::ANGLE,
+        SignalKind::RamForce(_) => Dimension::FORCE,
+        SignalKind::HeadPressure(_) | SignalKind::RodPressure(_) | SignalKind::SupplyPressure => Dimension::PRESSURE,
+        SignalKind::SpoolPosition(_) | SignalKind::EmergencyStop => Dimension::NONE,
+        SignalKind::ValveVoltage(_) => Dimension::VOLTAGE,
+    }
+}
+
+fn signal(
+    cx: &mut Context,
+    raw: &RawSignal,
+    path: &str,
+    frame_bytes: u8,
+    direction: Option<Direction>,
+) -> Option<Signal> {
+    let name = identifier(cx, &join(path, "name"), raw.name.as_ref(), "a signal name");
+    let carries_path = join(path, "carries");
+    let kind = signal_kind(cx, &carries_path, raw.carries.as_ref());
+    if let (Some(k), Some(d)) = (kind, direction)
+        && k.direction() != d
+    {
+        let (want, got) = match k.direction() {
+            Direction::Sensor => ("sensor", "command"),
+            Direction::Command => ("command", "sensor"),
+        };
+        cx.error(&carries_path, format!("{} belongs in a {want} message, not a {got} message", k.spec_name()));
+    }
+    let start = cx.integer(&join(path, "start_bit"), raw.start_bit.as_ref(), 0, 63, "the start bit");
+    let length = cx.integer(&join(path, "length"), raw.length.as_ref(), 1, 64, "the length in bits");
+    let order = cx.choice(
+        &join(path, "byte_order"),
+        raw.byte_order.as_ref(),
+        &[("little_endian", ByteOrder::LittleEndian), ("big_endian", ByteOrder::BigEndian)],
+    );
+    let signed = cx.boolean(&join(path, "signed"), raw.signed.as_ref());
+    let dim = kind.map(dimension_of).unwrap_or(Dimension::NONE);
+    let scale_path = join(path, "scale");
+    let scale = cx.quantity(&scale_path, raw.scale.as_ref(), dim);
+    if scale == Some(0.0) {
+        cx.error(&scale_path, "the scale must not be zero (every raw value would read as the offset)");
+    }
+    let offset = match &raw.offset {
+        None => Some(0.0),
+        Some(o) => cx.quantity_value(&join(path, "offset"), o, dim),
+    };
+    let range_path = join(path, "range");
+    let range = cx.quantities(&range_path, raw.range.as_ref(), [dim; 2], "the physical range [min, max]");
+    let (start, length, order) = (u16::try_from(start?).ok()?, u16::try_from(length?).ok()?, order?);
+    if signal_bits(start, length, order, frame_bytes).is_none() {
+        cx.error(
+            path,
+            format!(
+                "the signal (start bit {start}, {length} bits, {}) does not fit in the {frame_bytes}-byte frame",
+                match order {
+                    ByteOrder::LittleEndian => "little-endian",
+                    ByteOrder::BigEndian => "big-endian",
+                }
+            ),
+        );
+        return None;
+    }
+    let [min, max] = range?;
+    if min >= max {
+        cx.error(
+            &range_path,
+            format!("the range must have min < max (got {})", raw.range.as_ref().map(written).unwrap_or_default()),
+        );
+        return None;
+    }
+    let s = Signal {
+        name: name?,
+        kind: kind?,
+        start_bit: start,
+        length,
+        byte_order: order,
+        signed: signed?,
+        scale: scale.filter(|s| *s != 0.0)?,
+        offset: offset?,
+        min,
+        max,
+    };
+    let (lo, hi) = representable_range(&s);
+    let tol = 1e-9 * (lo.abs() + hi.abs());
+    if min < lo - tol || max > hi + tol {
+        cx.error(
+            &range_path,
+            format!(
+                "a {}-bit {} signal with scale {} and offset {} represents [{}, {}] {}, which does not cover the declared range [{}, {}]",
+                length,
+                if s.signed { "signed" } else { "unsigned" },
+                num(s.scale),
+                num(s.offset),
+                num(lo),
+                num(hi),
+                s.kind.unit(),
+                num(min),
+                num(max)
+            ),
+        );
+    }
+    Some(s)
+}
+
+fn overlaps(cx: &mut Context, signals: &[Signal], path: &str, frame_bytes: u8) {
+    let mut owner: BTreeMap<u16, usize> = BTreeMap::new();
+    for (i, s) in signals.iter().enumerate() {
+        let bits = signal_bits(s.start_bit, s.length, s.byte_order, frame_bytes).unwrap_or_default();
+        if let Some((b, j)) = bits.iter().find_map(|b| owner.get(b).map(|j| (*b, *j))) {
+            cx.error(&item(path, i), format!("signal {} overlaps signal {} at bit {b}", s.name, signals[j].name));
+            continue;
+        }
+        for b in bits {
+            owner.insert(b, i);
+        }
+    }
+}
+
+fn uniqueness(cx: &mut Context, messages: &[CanMessage], path: &str) {
+    let mut ids: BTreeMap<(u32, bool), usize> = BTreeMap::new();
+    let mut names: BTreeMap<&str, String> = BTreeMap::new();
+    let mut kinds: BTreeMap<SignalKind, String> = BTreeMap::new();
+    for (i, m) in messages.iter().enumerate() {
+        let mp = item(path, i);
+        if let Some(j) = ids.insert((m.id, m.extended), i) {
+            cx.error(&join(&mp, "id"), format!("ID 0x{:X} is already used by message {}", m.id, messages[j].name));
+        }
+        if let Some(first) = names.insert(&m.name, mp.clone()) {
+            cx.error(&join(&mp, "name"), format!("the message name {} is already used at {first}", m.name));
+        }
+        for (k, s) in m.signals.iter().enumerate() {
+            let sp = item(&join(&mp, "signals"), k);
+            if let Some(first) = names.insert(&s.name, sp.clone()) {
+                cx.error(&join(&sp, "name"), format!("the name {} is already used at {first}", s.name));
+            }
+            if let Some(first) = kinds.insert(s.kind, sp.clone()) {
+                cx.error(&join(&sp, "carries"), format!("{} is already carried by {first}", s.kind.spec_name()));
+            }
+        }
+    }
+}
+
+/// The controller needs every joint angle, each cylinder's force (a load pin, or both
+/// chamber pressures), and a valve command per cylinder.
+fn coverage(cx: &mut Context, layout: &CanLayout, path: &str, cylinders: &[Cylinder; 3]) {
+    let carried: Vec<SignalKind> = layout.messages.iter().flat_map(|m| m.signals.iter().map(|s| s.kind)).collect();
+    let mut missing = Vec::new();
+    for c in cylinders {
+        let j = c.joint;
+        let mut need = vec![SignalKind::JointAngle(j), SignalKind::ValveVoltage(j)];
+        if c.load_pin {
+            need.push(SignalKind::RamForce(j));
+        } else {
+            need.extend([SignalKind::HeadPressure(j), SignalKind::RodPressure(j)]);
+        }
+        missing.extend(need.into_iter().filter(|k| !carried.contains(k)).map(SignalKind::spec_name));
+    }
+    if !missing.is_empty() {
+        cx.error(
+            &join(path, "messages"),
+            format!(
+                "no signal carries {} (the controller needs every joint angle, each cylinder's ram force from its load pin or both chamber pressures, and every valve voltage)",
+                missing.join(", ")
+            ),
+        );
+    }
+}

@@ -1,0 +1,275 @@
+//! Controller gains: the impedance controller (eqs. 12–23), the electrohydraulic sliding
+//! controller (eqs. 36–41) and the observer (eqs. 30–31).
+
+use serde_yaml::Value;
+
+use super::context::{Context, item, join, num, written};
+use super::matrix;
+use crate::ir::{Complex, Controller, HydraulicGains, ImpedanceGains, Mat3, ObserverGains, Valve, round_sig};
+use crate::raw::{RawController, RawHydraulicControl, RawImpedance, RawObserver};
+use crate::units::Dimension;
+
+/// Remark 5: the observer should be three to five times faster than the sliding surface.
+pub const OBSERVER_SPEED_BAND: (f64, f64) = (3.0, 5.0);
+
+pub fn controller(cx: &mut Context, raw: &RawController, path: &str, valves: &[&Valve]) -> Option<Controller> {
+    let sample_time = cx.positive(&join(path, "sample_time"), raw.sample_time.as_ref(), Dimension::TIME);
+    let ip = join(path, "impedance");
+    let impedance = cx
+        .required(&ip, raw.impedance.as_ref(), "the target impedance and sliding gains")
+        .and_then(|r| impedance(cx, r, &ip));
+    let hp = join(path, "hydraulic");
+    let hydraulic = cx
+        .required(&hp, raw.hydraulic.as_ref(), "the electrohydraulic sliding controller's gains")
+        .and_then(|r| hydraulic(cx, r, &hp, valves));
+    let op = join(path, "observer");
+    let observer = cx.required(&op, raw.observer.as_ref(), "the observer gains").and_then(|r| observer(cx, r, &op));
+    if let (Some(h), Some(o)) = (&hydraulic, &observer) {
+        remark_5(cx, &op, h, o);
+    }
+    Some(Controller { sample_time: sample_time?, impedance: impedance?, hydraulic: hydraulic?, observer: observer? })
+}
+
+const TRANSLATION_AND_ROTATION: &str = "(x4, z4, θ_O4)";
+
+fn impedance(cx: &mut Context, raw: &RawImpedance, path: &str) -> Option<ImpedanceGains> {
+    use Dimension as D;
+    let mass = impedance_matrix(cx, &join(path, "mass"), raw.mass.as_ref(), [D::MASS, D::MASS, D::INERTIA], "M_t");
+    let damping = impedance_matrix(
+        cx,
+        &join(path, "damping"),
+        raw.damping.as_ref(),
+        [D::DAMPING, D::DAMPING, D::ROTATIONAL_DAMPING],
+        "B_t",
+    );
+    let stiffness = impedance_matrix(
+        cx,
+        &join(path, "stiffness"),
+        raw.stiffness.as_ref(),
+        [D::STIFFNESS, D::STIFFNESS, D::ROTATIONAL_STIFFNESS],
+        "K_t",
+    );
+    let q =
+        per_axis(cx, &join(path, "switching_gain"), raw.switching_gain.as_ref(), [D::FORCE, D::FORCE, D::TORQUE], true);
+    let kmax = per_axis(
+        cx,
+        &join(path, "tuning_gain_max"),
+        raw.tuning_gain_max.as_ref(),
+        [D::DAMPING, D::DAMPING, D::ROTATIONAL_DAMPING],
+        true,
+    );
+    let delta = per_axis(
+        cx,
+        &join(path, "tuning_width"),
+        raw.tuning_width.as_ref(),
+        [D::VELOCITY, D::VELOCITY, D::ANGULAR_VELOCITY],
+        false,
+    );
+    Some(ImpedanceGains {
+        mass: mass?,
+        damping: damping?,
+        stiffness: stiffness?,
+        switching_gain: q?,
+        tuning_gain_max: kmax?,
+        tuning_width: delta?,
+    })
+}
+
+/// A gain per Cartesian axis: a scalar for all three, or a list of three.
+fn per_axis(
+    cx: &mut Context,
+    path: &str,
+    leaf: Option<&Value>,
+    dims: [Dimension; 3],
+    zero_allowed: bool,
+) -> Option<[f64; 3]> {
+    let leaf = cx.required(path, leaf, "a number, or a list of three for (x4, z4, θ_O4)")?;
+    let values = match leaf {
+        Value::Sequence(_) => cx.quantities(path, Some(leaf), dims, "three values for (x4, z4, θ_O4)")?,
+        Value::String(s) if s.chars().any(char::is_alphabetic) => {
+            cx.error(
+                path,
+                format!(
+                    "a single value with a unit cannot serve both the translational and the rotational axis (got {}); give a list of three for {TRANSLATION_AND_ROTATION}",
+                    written(leaf)
+                ),
+            );
+            return None;
+        }
+        _ => {
+            let x = cx.quantity_value(path, leaf, Dimension::NONE)?;
+            [x; 3]
+        }
+    };
+    let bad = values.iter().any(|v| if zero_allowed { *v < 0.0 } else { *v <= 0.0 });
+    if bad {
+        let rule = if zero_allowed { "must not be negative" } else { "must be positive" };
+        cx.error(path, format!("{rule} (got {})", written(leaf)));
+        return None;
+    }
+    Some(values)
+}
+
+/// M_t, B_t, K_t: a scalar (times I₃), a diagonal of three, or a full 3×3 matrix; it must be
+/// symmetric positive definite (eq. 12).
+fn impedance_matrix(
+    cx: &mut Context,
+    path: &str,
+    leaf: Option<&Value>,
+    dims: [Dimension; 3],
+    symbol: &str,
+) -> Option<Mat3> {
+    let leaf = cx.required(path, leaf, "a number, a diagonal of three, or a 3x3 matrix")?;
+    let m = match leaf {
+        Value::Sequence(rows) if rows.iter().any(|r| matches!(r, Value::Sequence(_))) => {
+            if rows.len() != 3 {
+                cx.error(path, format!("expected a 3x3 matrix (got {} rows)", rows.len()));
+                return None;
+            }
+            let mut m = [[0.0; 3]; 3];
+            for (i, row) in rows.iter().enumerate() {
+                m[i] = cx.quantities(&item(path, i), Some(row), [Dimension::NONE; 3], "a row of three numbers (SI)")?;
+            }
+            m
+        }
+        Value::Sequence(_) => {
+            let d = cx.quantities(path, Some(leaf), dims, "a diagonal of three for (x4, z4, θ_O4)")?;
+            [[d[0], 0.0, 0.0], [0.0, d[1], 0.0], [0.0, 0.0, d[2]]]
+        }
+        _ => {
+            let d = per_axis(cx, path, Some(leaf), dims, true)?;
+            [[d[0], 0.0, 0.0], [0.0, d[1], 0.0], [0.0, 0.0, d[2]]]
+        }
+    };
+    if !matrix::is_symmetric(&m) {
+        cx.error(path, format!("the target impedance {symbol} must be symmetric (got {m:?})"));
+        return None;
+    }
+    if !matrix::is_positive_definite(&m) {
+        let e = matrix::symmetric_eigenvalues(&m);
+        cx.error(
+            path,
+            format!(
+                "the target impedance {symbol} must be positive definite (got eigenvalues [{}, {}, {}]; expected all > 0)",
+                round_sig(e[0]),
+                round_sig(e[1]),
+                round_sig(e[2])
+            ),
+        );
+        return None;
+    }
+    Some(m)
+}
+
+fn hydraulic(cx: &mut Context, raw: &RawHydraulicControl, path: &str, valves: &[&Valve]) -> Option<HydraulicGains> {
+    let sp = join(path, "surface");
+    let surface = cx.required(&sp, raw.surface.as_ref(), "c1 and c2, or poles").and_then(|s| {
+        match (&s.c1, &s.c2, &s.poles) {
+            (c1, c2, None) if c1.is_some() || c2.is_some() => {
+                let c1 = cx.positive(&join(&sp, "c1"), c1.as_ref(), Dimension::PER_SECOND_SQUARED);
+                let c2 = cx.positive(&join(&sp, "c2"), c2.as_ref(), Dimension::FREQUENCY);
+                Some((c1?, c2?))
+            }
+            (None, None, Some(p)) => {
+                let pp = join(&sp, "poles");
+                let [p1, p2] =
+                    cx.quantities(&pp, Some(p), [Dimension::FREQUENCY; 2], "two real poles [p1, p2] in 1/s")?;
+                if p1 >= 0.0 || p2 >= 0.0 {
+                    cx.error(
+                        &pp,
+                        format!(
+                            "the sliding surface must be stable (got poles [{}, {}] 1/s; expected both < 0)",
+                            num(p1),
+                            num(p2)
+                        ),
+                    );
+                    return None;
+                }
+                // s² + c₂s + c₁ = (s − p₁)(s − p₂)
+                Some((p1 * p2, -(p1 + p2)))
+            }
+            (None, None, None) => {
+                cx.error(&sp, "missing c1 and c2, or poles");
+                None
+            }
+            _ => {
+                cx.error(&sp, "give c1 and c2, or poles, not both");
+                None
+            }
+        }
+    });
+    let rho_path = join(path, "switching_gain");
+    let rho = cx.non_negative(&rho_path, raw.switching_gain.as_ref(), Dimension::VOLTAGE);
+    let ufm_path = join(path, "fuzzy_gain");
+    let ufm = cx.non_negative(&ufm_path, raw.fuzzy_gain.as_ref(), Dimension::VOLTAGE);
+    let phi = cx.positive(&join(path, "boundary_layer"), raw.boundary_layer.as_ref(), Dimension::ACCELERATION);
+    let limit = valves.iter().map(|v| v.voltage_max.min(-v.voltage_min)).fold(f64::INFINITY, f64::min);
+    for (p, gain) in [(&rho_path, rho), (&ufm_path, ufm)] {
+        if let Some(g) = gain
+            && g > limit
+        {
+            cx.error(
+                p,
+                format!(
+                    "{} V exceeds the smallest valve voltage limit ±{} V: the valve would always saturate",
+                    num(g),
+                    num(limit)
+                ),
+            );
+        }
+    }
+    let (c1, c2) = surface?;
+    Some(HydraulicGains { c1, c2, switching_gain: rho?, fuzzy_gain: ufm?, boundary_layer: phi? })
+}
+
+fn observer(cx: &mut Context, raw: &RawObserver, path: &str) -> Option<ObserverGains> {
+    let l1_path = join(path, "l1");
+    let l1 = cx.quantity(&l1_path, raw.l1.as_ref(), Dimension::FREQUENCY);
+    let l2_path = join(path, "l2");
+    let l2 = cx.quantity(&l2_path, raw.l2.as_ref(), Dimension::PER_SECOND_SQUARED);
+    let mu = cx.positive(&join(path, "mu"), raw.mu.as_ref(), Dimension::VELOCITY);
+    let gamma = cx.positive(&join(path, "gamma_e"), raw.gamma_e.as_ref(), Dimension::LENGTH);
+    let (l1, l2) = (l1?, l2?);
+    // s² − l₁s + l₂ is Hurwitz iff l₁ < 0 and l₂ > 0.
+    if l1 >= 0.0 || l2 <= 0.0 {
+        let g = ObserverGains { l1, l2, mu: 1.0, gamma_e: 1.0 };
+        cx.error(
+            path,
+            format!(
+                "the observer is unstable: s^2 - l1 s + l2 = 0 has roots {} (got l1 = {}, l2 = {}; expected l1 < 0 and l2 > 0)",
+                poles(&g.poles()),
+                num(l1),
+                num(l2)
+            ),
+        );
+        return None;
+    }
+    Some(ObserverGains { l1, l2, mu: mu?, gamma_e: gamma? })
+}
+
+/// The decay rate of the slowest pole.
+pub fn slowest_decay(p: &[Complex; 2]) -> f64 {
+    (-p[0].re).min(-p[1].re)
+}
+
+pub fn poles(p: &[Complex; 2]) -> String {
+    format!("{{{}, {}}} 1/s", p[0], p[1])
+}
+
+fn remark_5(cx: &mut Context, path: &str, h: &HydraulicGains, o: &ObserverGains) {
+    let surface = h.surface_poles();
+    let obs = o.poles();
+    let ratio = slowest_decay(&obs) / slowest_decay(&surface);
+    let (lo, hi) = OBSERVER_SPEED_BAND;
+    if !(lo..=hi).contains(&ratio) {
+        cx.error(
+            path,
+            format!(
+                "the observer poles {} are {} times as fast as the sliding-surface poles {} (expected {lo} to {hi} times, paper Remark 5)",
+                poles(&obs),
+                round_sig(ratio),
+                poles(&surface)
+            ),
+        );
+    }
+}

@@ -1,0 +1,103 @@
+//! Raw spec → validated [`MachineSpec`], collecting every problem.
+
+pub mod can;
+pub mod context;
+pub mod controller;
+pub mod cylinders;
+pub mod hydraulics;
+pub mod linkage;
+pub mod matrix;
+
+use std::path::PathBuf;
+
+use context::{Context, num};
+
+use crate::ir::MachineSpec;
+use crate::raw::{RawMachine, RawSpec};
+use crate::units::Dimension;
+
+/// Validates `raw`; diagnostics go to `cx`. `files` collects every further file read (a
+/// URDF), so that the proc-macro can make cargo track it.
+pub fn validate(cx: &mut Context, raw: &RawSpec, files: &mut Vec<PathBuf>) -> Option<MachineSpec> {
+    let machine = cx.required("machine", raw.machine.as_ref(), "the machine section (name, description, gravity)");
+    let machine = machine.and_then(|m| self::machine(cx, m));
+
+    let linkage = cx.required("linkage", raw.linkage.as_ref(), "the linkage section").and_then(|l| {
+        if l.urdf.is_some() || l.joints.is_some() || l.tip_frame.is_some() {
+            crate::urdf::linkage(cx, l, "linkage", files)
+        } else {
+            linkage::linkage(cx, l, "linkage")
+        }
+    });
+
+    let hydraulics_raw = cx.required("hydraulics", raw.hydraulics.as_ref(), "the hydraulics section");
+    let hydraulics = hydraulics_raw.and_then(|h| hydraulics::hydraulics(cx, h, "hydraulics"));
+    let default_valve = hydraulics_raw.and_then(|h| {
+        cx.required("hydraulics.valve", h.valve.as_ref(), "the servovalve (flow gain or rating, voltage range)")
+            .and_then(|v| hydraulics::valve(cx, v, "hydraulics.valve"))
+    });
+
+    let cylinders = cx
+        .required("cylinders", raw.cylinders.as_ref(), "the cylinders section (boom, arm, bucket)")
+        .and_then(|c| cylinders::cylinders(cx, c, "cylinders", linkage.as_ref(), default_valve.as_ref()));
+
+    let valves: Vec<_> = match &cylinders {
+        Some(c) => c.iter().map(|c| &c.valve).collect(),
+        None => default_valve.iter().collect(),
+    };
+    let controller = cx
+        .required("controller", raw.controller.as_ref(), "the controller section")
+        .and_then(|c| controller::controller(cx, c, "controller", &valves));
+
+    let can = cx
+        .required("can", raw.can.as_ref(), "the CAN section (bitrate, messages)")
+        .and_then(|c| can::can_layout(cx, c, "can", cylinders.as_ref()));
+
+    let (name, description, gravity) = machine?;
+    Some(MachineSpec {
+        name,
+        description,
+        gravity,
+        linkage: linkage?,
+        cylinders: cylinders?,
+        hydraulics: hydraulics?,
+        controller: controller?,
+        can: can?,
+    })
+}
+
+fn machine(cx: &mut Context, raw: &RawMachine) -> Option<(String, String, [f64; 2])> {
+    let mut name = cx.string("machine.name", raw.name.as_ref(), "the machine's name, a Rust identifier such as pc05");
+    if let Some(n) = name.clone() {
+        let mut chars = n.chars();
+        let ok = chars.next().is_some_and(|c| c.is_ascii_lowercase())
+            && chars.all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+        if !ok {
+            cx.error(
+                "machine.name",
+                format!("expected a lower-case Rust identifier such as pc05 (it names the generated crate; got {n:?})"),
+            );
+            name = None;
+        }
+    }
+    let description = cx.string("machine.description", raw.description.as_ref(), "a one-line description");
+    let g = cx.quantities(
+        "machine.gravity",
+        raw.gravity.as_ref(),
+        [Dimension::ACCELERATION; 3],
+        "the gravity vector [x, y, z] in the base frame, m/s^2",
+    );
+    if let Some([_, gy, _]) = g
+        && gy != 0.0
+    {
+        cx.error(
+            &context::item("machine.gravity", 1),
+            format!(
+                "the model is planar in x-z: a lateral gravity component would be lost (got y = {} m/s^2; expected 0)",
+                num(gy)
+            ),
+        );
+    }
+    let [gx, gy, gz] = g?;
+    Some((name?, description?, [gx, gz])).filter(|_| gy == 0.0)
+}

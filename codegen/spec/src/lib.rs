@@ -93,9 +93,11 @@ pub fn load_source(source: SourceFile) -> Result<LoadedSpec, Diagnostics> {
 /// location, its message without the trailing "at line L column C".
 fn yaml_error(source: &SourceFile, e: &serde_yaml::Error) -> Diagnostics {
     let location = e.location().map_or(Location::START, |l| Location { line: l.line(), column: l.column() });
-    let mut message = e.to_string();
-    if let Some(cut) = message.rfind(" at line ") {
-        message.truncate(cut);
+    let mut message = strip_position(&e.to_string());
+    if message.starts_with("repetition limit exceeded") || message.starts_with("recursion limit exceeded") {
+        message = format!(
+            "the YAML nests or repeats aliases beyond serde_yaml's limits ({message}); a machine spec needs neither"
+        );
     }
     // serde_yaml prefixes the YAML path ("cylinders.boom: unknown field ..."); keep it as
     // the diagnostic's path.
@@ -104,4 +106,35 @@ fn yaml_error(source: &SourceFile, e: &serde_yaml::Error) -> Diagnostics {
         _ => (String::new(), message),
     };
     source.error(location, path, message).into()
+}
+
+/// Removes serde_yaml's " at line L column C" from a message (it may stand mid-sentence),
+/// since the diagnostic already starts with the position.
+fn strip_position(message: &str) -> String {
+    let mut out = message.to_owned();
+    while let Some(start) = out.find(" at line ") {
+        let rest = &out[start + " at line ".len()..];
+        let digits = |s: &str| s.bytes().take_while(u8::is_ascii_digit).count();
+        let n = digits(rest);
+        let Some(after) = rest[n..].strip_prefix(" column ") else { break };
+        let m = digits(after);
+        if n == 0 || m == 0 {
+            break;
+        }
+        let end = start + " at line ".len() + n + " column ".len() + m;
+        out.replace_range(start..end, "");
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::strip_position;
+
+    #[test]
+    fn positions_are_stripped_wherever_they_stand() {
+        assert_eq!(strip_position("bad at line 4 column 8, while parsing"), "bad, while parsing");
+        assert_eq!(strip_position("unknown field `x` at line 3 column 1"), "unknown field `x`");
+        assert_eq!(strip_position("at line is fine"), "at line is fine");
+    }
 }

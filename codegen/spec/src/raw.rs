@@ -12,7 +12,10 @@ use serde::Deserialize;
 pub type Leaf = serde_yaml::Value;
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a machine spec: a mapping with the sections machine, linkage, cylinders, hydraulics, controller and can"
+)]
 pub struct RawSpec {
     pub machine: Option<RawMachine>,
     pub linkage: Option<RawLinkage>,
@@ -23,7 +26,7 @@ pub struct RawSpec {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "the machine section: a mapping with name, description and gravity")]
 pub struct RawMachine {
     pub name: Option<Leaf>,
     pub description: Option<Leaf>,
@@ -32,7 +35,10 @@ pub struct RawMachine {
 
 /// Either the three bodies written out, or a URDF with the names of its joints.
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "the linkage section: a mapping with boom, arm, bucket and tip, or urdf, joints and tip_frame"
+)]
 pub struct RawLinkage {
     pub boom: Option<RawBody>,
     pub arm: Option<RawBody>,
@@ -47,7 +53,7 @@ pub struct RawLinkage {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a mapping naming the URDF joints of boom, arm and bucket")]
 pub struct RawUrdfJoints {
     pub boom: Option<Leaf>,
     pub arm: Option<Leaf>,
@@ -55,7 +61,10 @@ pub struct RawUrdfJoints {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a body: a mapping with joint, mass, centre_of_mass and pitch_inertia or inertia_tensor"
+)]
 pub struct RawBody {
     pub joint: Option<RawJoint>,
     pub mass: Option<Leaf>,
@@ -65,7 +74,7 @@ pub struct RawBody {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a joint: a mapping with origin, axis, lower and upper")]
 pub struct RawJoint {
     pub origin: Option<Leaf>,
     pub angle_offset: Option<Leaf>,
@@ -75,7 +84,7 @@ pub struct RawJoint {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "the cylinders section: a mapping with boom, arm and bucket")]
 pub struct RawCylinders {
     pub boom: Option<RawCylinder>,
     pub arm: Option<RawCylinder>,
@@ -83,7 +92,7 @@ pub struct RawCylinders {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a cylinder: a mapping with its pins, sizes, friction and load_pin")]
 pub struct RawCylinder {
     pub base_pin: Option<RawPin>,
     pub rod_pin: Option<RawPin>,
@@ -100,14 +109,17 @@ pub struct RawCylinder {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a pin: a mapping with link and at")]
 pub struct RawPin {
     pub link: Option<Leaf>,
     pub at: Option<Leaf>,
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a four-bar: a mapping with h_link_pivot, h_link_length, bucket_link_pin, bucket_link_length and assembly"
+)]
 pub struct RawFourBar {
     pub h_link_pivot: Option<RawPin>,
     pub h_link_length: Option<Leaf>,
@@ -117,7 +129,10 @@ pub struct RawFourBar {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "friction: a mapping with coulomb, viscous and optionally breakaway and breakaway_velocity"
+)]
 pub struct RawFriction {
     pub coulomb: Option<Leaf>,
     pub viscous: Option<Leaf>,
@@ -126,7 +141,10 @@ pub struct RawFriction {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "the hydraulics section: a mapping with pressures, bulk_modulus, internal_leakage and valve"
+)]
 pub struct RawHydraulics {
     pub supply_pressure: Option<Leaf>,
     pub tank_pressure: Option<Leaf>,
@@ -137,7 +155,7 @@ pub struct RawHydraulics {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "a valve: a mapping with flow_gain or its rating, and voltage_range")]
 pub struct RawValve {
     pub flow_gain: Option<Leaf>,
     pub rated_flow: Option<Leaf>,
@@ -148,7 +166,10 @@ pub struct RawValve {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "the controller section: a mapping with sample_time, impedance, hydraulic and observer"
+)]
 pub struct RawController {
     pub sample_time: Option<Leaf>,
     pub impedance: Option<RawImpedance>,
@@ -157,7 +178,10 @@ pub struct RawController {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "the impedance gains: a mapping with mass, damping, stiffness, switching_gain, tuning_gain_max and tuning_width"
+)]
 pub struct RawImpedance {
     pub mass: Option<Leaf>,
     pub damping: Option<Leaf>,
@@ -168,7 +192,10 @@ pub struct RawImpedance {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "the hydraulic controller gains: a mapping with surface, switching_gain, fuzzy_gain and boundary_layer"
+)]
 pub struct RawHydraulicControl {
     pub surface: Option<RawSurface>,
     pub switching_gain: Option<Leaf>,
@@ -177,7 +204,7 @@ pub struct RawHydraulicControl {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "the sliding surface: a mapping with c1 and c2, or poles")]
 pub struct RawSurface {
     pub c1: Option<Leaf>,
     pub c2: Option<Leaf>,
@@ -185,7 +212,7 @@ pub struct RawSurface {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "the observer gains: a mapping with l1, l2, mu and gamma_e")]
 pub struct RawObserver {
     pub l1: Option<Leaf>,
     pub l2: Option<Leaf>,
@@ -194,14 +221,17 @@ pub struct RawObserver {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, expecting = "the CAN section: a mapping with bitrate and messages")]
 pub struct RawCan {
     pub bitrate: Option<Leaf>,
     pub messages: Option<Vec<RawCanMessage>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a CAN message: a mapping with name, id, length, cycle_time, direction and signals"
+)]
 pub struct RawCanMessage {
     pub name: Option<Leaf>,
     pub id: Option<Leaf>,
@@ -213,7 +243,10 @@ pub struct RawCanMessage {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a CAN signal: a mapping with name, carries, start_bit, length, byte_order, signed, scale and range"
+)]
 pub struct RawSignal {
     pub name: Option<Leaf>,
     pub carries: Option<Leaf>,

@@ -39,7 +39,7 @@ fn write_summary(s: &mut String, m: &MachineSpec) -> std::fmt::Result {
         let k = &l.links[j.index()];
         writeln!(
             s,
-            "  {:<7} joint {:<14} range {:<18} mass {} kg   pitch inertia {} kg m^2",
+            "  {:<7} joint {:<14} range {:<21} mass {} kg   pitch inertia {} kg m^2",
             j.key(),
             l.joint_names[j.index()],
             format!("[{}, {}] deg", deg(g.lower), deg(g.upper)),

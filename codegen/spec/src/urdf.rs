@@ -48,7 +48,7 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str, files: &mut Vec<P
     let yaml_dir = cx.source.path.parent().map(Path::to_path_buf).unwrap_or_default();
     let display_dir = Path::new(&cx.source.display).parent().map(Path::to_path_buf).unwrap_or_default();
     let file_path = yaml_dir.join(&written);
-    let display = display_dir.join(&written).to_string_lossy().replace('\\', "/");
+    let display = normalize(&display_dir.join(&written));
     let source = match read_source(&file_path, &display) {
         Ok(s) => s,
         Err(e) => {
@@ -64,7 +64,7 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str, files: &mut Vec<P
             cx.push(source.error(
                 Location { line: p.row as usize, column: p.col as usize },
                 "",
-                format!("not well-formed XML: {e}"),
+                format!("not well-formed XML: {}", strip_xml_position(&e.to_string())),
             ));
             return None;
         }
@@ -104,8 +104,8 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str, files: &mut Vec<P
             cx.push(u.at_joint(
                 b,
                 format!(
-                    "joint {} must be mounted on {}, the link joint {} moves (got parent {})",
-                    b.name, a.child.link, a.name, b.parent.link
+                    "must be mounted on {}, the link that {} moves (got parent {})",
+                    a.child.link, a.name, b.parent.link
                 ),
             ));
         }
@@ -132,6 +132,31 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str, files: &mut Vec<P
         links,
         tip: tip?,
     })
+}
+
+/// `a/b/../c` → `a/c`, lexically, with forward slashes: for the file names in messages.
+fn normalize(p: &Path) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for c in p.components() {
+        match c {
+            std::path::Component::CurDir => {}
+            std::path::Component::ParentDir if parts.last().is_some_and(|l| l != "..") => {
+                parts.pop();
+            }
+            other => parts.push(other.as_os_str().to_string_lossy().into_owned()),
+        }
+    }
+    parts.join("/").replacen("//", "/", 1)
+}
+
+/// roxmltree ends its messages with " at ROW:COL"; the diagnostic already starts with it.
+fn strip_xml_position(message: &str) -> String {
+    match message.rsplit_once(" at ") {
+        Some((head, tail)) if tail.split(':').all(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit())) => {
+            head.to_owned()
+        }
+        _ => message.to_owned(),
+    }
 }
 
 fn leaf_name(cx: &mut Context, path: &str, leaf: Option<&Value>, what: &str) -> Option<String> {

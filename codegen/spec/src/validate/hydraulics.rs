@@ -1,6 +1,6 @@
 //! The hydraulic circuit and servovalves (eqs. 24–26).
 
-use super::context::{Context, join, num};
+use super::context::{Context, join, num, written};
 use crate::ir::{Hydraulics, Valve, ValveRating};
 use crate::raw::{RawHydraulics, RawValve};
 use crate::units::Dimension;
@@ -17,9 +17,9 @@ pub fn hydraulics(cx: &mut Context, raw: &RawHydraulics, path: &str) -> Option<H
         cx.error(
             &join(path, "tank_pressure"),
             format!(
-                "the tank pressure must be below the supply pressure (got {} Pa; supply {} Pa)",
-                num(tank),
-                num(supply)
+                "the tank pressure must be below the supply pressure (got {}; supply {})",
+                written_or(&raw.tank_pressure, tank),
+                written_or(&raw.supply_pressure, supply)
             ),
         );
         return None;
@@ -29,9 +29,9 @@ pub fn hydraulics(cx: &mut Context, raw: &RawHydraulics, path: &str) -> Option<H
         cx.error(
             &relief_path,
             format!(
-                "the relief pressure must be at least the supply pressure (got {} Pa; supply {} Pa)",
-                num(relief),
-                num(supply)
+                "the relief pressure must be at least the supply pressure (got {}; supply {})",
+                written_or(&raw.relief_pressure, relief),
+                written_or(&raw.supply_pressure, supply)
             ),
         );
         return None;
@@ -113,4 +113,9 @@ pub fn valve(cx: &mut Context, raw: &RawValve, path: &str) -> Option<Valve> {
         );
     }
     Some(Valve { flow_gain: flow_gain?, voltage_min: lo, voltage_max: hi, spool_time_constant: tau, rating })
+}
+
+/// A value as the user wrote it, or in SI when nothing was written.
+fn written_or(leaf: &Option<serde_yaml::Value>, si: f64) -> String {
+    leaf.as_ref().map_or_else(|| format!("{} Pa", num(si)), written)
 }

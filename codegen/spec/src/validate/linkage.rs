@@ -99,9 +99,9 @@ pub fn limits(cx: &mut Context, path: &str, lower: f64, upper: f64) -> Option<(f
         cx.error(
             &join(path, "lower"),
             format!(
-                "the lower limit must be below the upper limit (got lower {} rad; upper {} rad)",
-                num(lower),
-                num(upper)
+                "the lower limit must be below the upper limit (got lower {}; upper {})",
+                angle(lower),
+                angle(upper)
             ),
         );
         return None;
@@ -110,8 +110,8 @@ pub fn limits(cx: &mut Context, path: &str, lower: f64, upper: f64) -> Option<(f
         cx.error(
             &join(path, "upper"),
             format!(
-                "the joint range spans more than a full turn (got {} rad; expected at most 2π)",
-                num(upper - lower)
+                "the joint range spans more than a full turn (got {}; expected at most 360 deg)",
+                angle(upper - lower)
             ),
         );
         return None;
@@ -196,4 +196,9 @@ pub fn inertia_tensor_problem(m: &Mat3) -> Option<String> {
 
 fn fmt3(e: [f64; 3]) -> String {
     format!("[{}, {}, {}]", crate::ir::round_sig(e[0]), crate::ir::round_sig(e[1]), crate::ir::round_sig(e[2]))
+}
+
+/// An angle for messages: degrees, as specs usually write them, and radians.
+pub fn angle(rad: f64) -> String {
+    format!("{} deg = {} rad", crate::ir::round_sig(rad.to_degrees()), crate::ir::round_sig(rad))
 }

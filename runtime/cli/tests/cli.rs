@@ -1,0 +1,131 @@
+//! The `excavator` binary as a user runs it: exit codes, messages, and no panic on any
+//! input.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use excavator_tests::{check_snapshot, workspace_root};
+
+fn excavator(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_excavator"))
+        .args(args)
+        .current_dir(workspace_root())
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run excavator: {e}"))
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn no_panic(o: &Output) {
+    let err = stderr(o);
+    assert!(!err.contains("panicked"), "excavator panicked:\n{err}");
+    assert_ne!(o.status.code(), Some(101), "exit code 101 is a panic:\n{err}");
+}
+
+#[test]
+fn without_arguments_it_checks_the_built_in_pc05() {
+    let o = excavator(&[]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("ok: machine-specs/pc05.yaml is a valid machine spec"), "{}", stdout(&o));
+}
+
+#[test]
+fn pc05_passes_with_its_snapshotted_summary() {
+    let o = excavator(&["check", "machine-specs/pc05.yaml"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let snapshot = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/check-pc05.stdout");
+    check_snapshot(&snapshot, &stdout(&o)).unwrap_or_else(|e| panic!("{e}"));
+    // The built-in default is the same machine.
+    assert_eq!(stdout(&excavator(&[])), stdout(&o));
+}
+
+#[test]
+fn every_corpus_file_exits_1_with_its_messages() {
+    let dir = workspace_root().join("tests/corpus/invalid");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{e}")).filter_map(Result::ok) {
+        let path = entry.path();
+        if path.extension().is_none_or(|x| x != "yaml") {
+            continue;
+        }
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+        let rel = format!("tests/corpus/invalid/{name}");
+        let o = excavator(&["check", &rel]);
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(1), "{rel}: {}", stderr(&o));
+        let expected = std::fs::read_to_string(path.with_extension("expected")).unwrap_or_default();
+        let err = stderr(&o);
+        assert!(err.starts_with(&expected), "{rel}: stderr\n{err}\ndoes not start with\n{expected}");
+        let count = expected.lines().count();
+        assert!(err.ends_with(&format!("error: {count} problem{} found\n", if count == 1 { "" } else { "s" })), "{err}");
+        n += 1;
+    }
+    assert!(n >= 25, "only {n} corpus files");
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    for args in [&["frobnicate"][..], &["check", "--nonsense"], &["check", "a.yaml", "b.yaml"]] {
+        let o = excavator(args);
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn a_path_that_does_not_exist_or_is_a_directory_exits_2() {
+    let o = excavator(&["check", "machine-specs/no-such-machine.yaml"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("machine-specs/no-such-machine.yaml: cannot read the spec"), "{}", stderr(&o));
+    let o = excavator(&["check", "machine-specs"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("machine-specs: is a directory"), "{}", stderr(&o));
+}
+
+/// A scratch file that is removed again.
+struct Scratch(std::path::PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Scratch {
+        Scratch(std::env::temp_dir().join(format!("excavator-cli-{}-{name}", std::process::id())))
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
+#[test]
+fn a_100_mb_file_is_refused_without_reading_it() {
+    let f = Scratch::new("huge.yaml");
+    let file = std::fs::File::create(&f.0).unwrap_or_else(|e| panic!("{e}"));
+    file.set_len(100 * 1024 * 1024).unwrap_or_else(|e| panic!("{e}"));
+    let o = excavator(&["check", &f.0.to_string_lossy()]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("the file is 104857600 bytes; a spec file may have at most 4194304 bytes"), "{}", stderr(&o));
+}
+
+#[test]
+fn binary_garbage_is_an_error_not_a_panic() {
+    let f = Scratch::new("garbage.yaml");
+    // A deterministic byte soup with every byte value.
+    let bytes: Vec<u8> = (0..4096u32).map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8).collect();
+    std::fs::write(&f.0, bytes).unwrap_or_else(|e| panic!("{e}"));
+    let o = excavator(&["check", &f.0.to_string_lossy()]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("is not UTF-8 text"), "{}", stderr(&o));
+}

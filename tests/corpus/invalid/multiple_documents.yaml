@@ -1,0 +1,5 @@
+machine:
+  name: pc05
+---
+machine:
+  name: second

@@ -1,0 +1,2 @@
+- pc05
+- a list is not a machine spec

@@ -1,0 +1,3 @@
+machine:
+  name: pc05
+  description: "ÿþ broken"

@@ -1,0 +1,3 @@
+# The sections exist but have the wrong shape.
+machine: pc05
+cylinders: 5

@@ -1,0 +1,280 @@
+//! The invalid-spec corpus: every file in `tests/corpus/invalid/` breaks one rule of the
+//! spec language (or is not YAML at all) and must fail with exactly the messages in the
+//! `.expected` file beside it.
+//!
+//! Most cases are the PC05 spec (or its URDF twin) with one edit; the edits live below so
+//! that the committed case files cannot drift from their base unnoticed. Run with
+//! `UPDATE_SNAPSHOTS=1` to rewrite case files and snapshots after a deliberate change.
+
+use std::path::Path;
+
+use excavator_tests::{apply_edits, check_snapshot, updating_snapshots, workspace_root};
+
+const CORPUS: &str = "tests/corpus/invalid";
+
+#[derive(Clone, Copy)]
+enum Base {
+    Pc05,
+    Pc05Urdf,
+}
+
+struct Case {
+    name: &'static str,
+    base: Base,
+    yaml: &'static [(&'static str, &'static str)],
+    /// Edits to the base URDF; a URDF case gets its own copy named after the case.
+    urdf: Option<&'static [(&'static str, &'static str)]>,
+}
+
+const fn yaml(name: &'static str, edits: &'static [(&'static str, &'static str)]) -> Case {
+    Case { name, base: Base::Pc05, yaml: edits, urdf: None }
+}
+
+const fn urdf(name: &'static str, edits: &'static [(&'static str, &'static str)]) -> Case {
+    Case { name, base: Base::Pc05Urdf, yaml: &[], urdf: Some(edits) }
+}
+
+/// Each case names the one rule it breaks.
+const CASES: &[Case] = &[
+    yaml("negative_mass", &[("mass: 38.6 kg", "mass: -38.6 kg")]),
+    yaml("wrong_dimension", &[("stroke: 0.46 m", "stroke: 210 bar")]),
+    yaml(
+        "unknown_unit",
+        &[(
+            "    bore: 55 mm                         # EST: §1.2 (arm",
+            "    bore: 55 furlongs                   # EST: §1.2 (arm",
+        )],
+    ),
+    yaml(
+        "rod_wider_than_bore",
+        &[(
+            "    rod_diameter: 35 mm                 # EST: §1.2\n    stroke: 0.46",
+            "    rod_diameter: 60 mm                 # EST: §1.2\n    stroke: 0.46",
+        )],
+    ),
+    yaml("joint_limits_reversed", &[("lower: -25.9 deg", "lower: 70 deg")]),
+    yaml(
+        "inertia_not_positive_definite",
+        &[("pitch_inertia: 1.78 kg m^2", "inertia_tensor: [[0.2, 0, 0], [0, 1.78, 0], [0, 0, -1.6]]")],
+    ),
+    yaml(
+        "inertia_triangle_inequality",
+        &[("pitch_inertia: 1.78 kg m^2", "inertia_tensor: [[0.1, 0, 0], [0, 1.78, 0], [0, 0, 0.1]]")],
+    ),
+    yaml(
+        "both_inertias",
+        &[(
+            "pitch_inertia: 1.78 kg m^2",
+            "pitch_inertia: 1.78 kg m^2\n    inertia_tensor: [[0.2, 0, 0], [0, 1.78, 0], [0, 0, 1.6]]",
+        )],
+    ),
+    yaml("unknown_field", &[("    retracted_length: 0.756 m", "    retracted_lenght: 0.756 m")]),
+    yaml(
+        "missing_field",
+        &[(
+            "    stroke: 0.46 m                      # DER: eXact 0.510 m × λ; consistent with the paper's 0.07-0.17 m arm test (PUB §5.2)\n",
+            "",
+        )],
+    ),
+    yaml("pin_on_wrong_body", &[("rod_pin: { link: arm, at:", "rod_pin: { link: bucket, at:")]),
+    yaml("unknown_body_name", &[("rod_pin: { link: arm, at:", "rod_pin: { link: stick, at:")]),
+    yaml(
+        "four_bar_base_on_bucket",
+        &[(
+            "base_pin: { link: arm, at: [-0.1206 m, 0.2880 m] }",
+            "base_pin: { link: bucket, at: [-0.1206 m, 0.2880 m] }",
+        )],
+    ),
+    yaml("retracted_shorter_than_stroke", &[("retracted_length: 0.756 m", "retracted_length: 0.30 m")]),
+    yaml("tank_above_supply", &[("tank_pressure: 0 bar", "tank_pressure: 200 bar")]),
+    yaml("relief_below_supply", &[("relief_pressure: 175 bar", "relief_pressure: 120 bar")]),
+    yaml("valve_range_without_zero", &[("voltage_range: [-10 V, 10 V]", "voltage_range: [0 V, 10 V]")]),
+    yaml("valve_gain_and_rating", &[("    rated_flow: 20 L/min", "    flow_gain: 1.8e-8\n    rated_flow: 20 L/min")]),
+    yaml(
+        "impedance_not_positive_definite",
+        &[("stiffness: 10000 ", "stiffness: [[10000, 20000, 0], [20000, 10000, 0], [0, 0, 10000]] ")],
+    ),
+    yaml("surface_unstable", &[("surface: { c1: 100, c2: 20 }", "surface: { poles: [-10, 5] }")]),
+    yaml("observer_unstable", &[("l1: -70 ", "l1: 70 ")]),
+    yaml("observer_too_slow", &[("l1: -70 ", "l1: -30 "), ("l2: 2500", "l2: 400 ")]),
+    yaml("switching_gain_beyond_valve", &[("switching_gain: 3 V", "switching_gain: 12 V")]),
+    yaml("lateral_gravity", &[("gravity: [0, 0, -9.81 m/s^2]", "gravity: [0, 1, -9.81 m/s^2]")]),
+    yaml("bad_machine_name", &[("  name: pc05\n", "  name: PC-05\n")]),
+    yaml("can_duplicate_id", &[("id: 0x182", "id: 0x181")]),
+    yaml(
+        "can_overlapping_signals",
+        &[(
+            "- { name: arm_ram_force, carries: ram_force.arm, start_bit: 16,",
+            "- { name: arm_ram_force, carries: ram_force.arm, start_bit: 8,",
+        )],
+    ),
+    yaml(
+        "can_signal_outside_frame",
+        &[(
+            "- { name: bucket_valve, carries: valve_voltage.bucket, start_bit: 32,",
+            "- { name: bucket_valve, carries: valve_voltage.bucket, start_bit: 40,",
+        )],
+    ),
+    yaml(
+        "can_range_not_representable",
+        &[(
+            "carries: ram_force.boom, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 2 N",
+            "carries: ram_force.boom, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 1 N",
+        )],
+    ),
+    yaml("can_bus_overloaded", &[("bitrate: 250 kbit/s", "bitrate: 50 kbit/s")]),
+    yaml(
+        "can_missing_valve_command",
+        &[(
+            "        - { name: bucket_valve, carries: valve_voltage.bucket, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.001 V, range: [-10 V, 10 V] }\n",
+            "",
+        )],
+    ),
+    yaml(
+        "can_command_in_sensor_message",
+        &[("- { name: supply, carries: supply_pressure,", "- { name: supply, carries: valve_voltage.boom,")],
+    ),
+    yaml(
+        "many_errors",
+        &[
+            ("mass: 38.6 kg", "mass: -38.6 kg"),
+            ("stroke: 0.46 m", "stroke: 210 bar"),
+            ("tank_pressure: 0 bar", "tank_pressure: 200 bar"),
+            ("id: 0x182", "id: 0x181"),
+        ],
+    ),
+    urdf("urdf_negative_mass", &[("<mass value=\"94.9\"/>", "<mass value=\"-94.9\"/>")]),
+    urdf(
+        "urdf_axis_not_planar",
+        &[(
+            "<child link=\"arm_link\"/>\n    <axis xyz=\"0 -1 0\"/>",
+            "<child link=\"arm_link\"/>\n    <axis xyz=\"0 0 1\"/>",
+        )],
+    ),
+    urdf("urdf_inertia_not_physical", &[("ixx=\"1.79\"", "ixx=\"40\"")]),
+    urdf("urdf_malformed_xml", &[("  <link name=\"bucket_tip\"/>\n", "  <link name=\"bucket_tip\">\n")]),
+    urdf("urdf_broken_chain", &[("<parent link=\"arm_link\"/>", "<parent link=\"boom_link\"/>")]),
+];
+
+/// A URDF case whose sidecar names a joint the URDF does not have: a YAML edit on the
+/// URDF base, pointing at the base URDF.
+const SIDECAR_CASES: &[(&str, &[(&str, &str)])] = &[
+    ("urdf_unknown_joint", &[("arm: arm_joint,", "arm: stick_joint,")]),
+    ("urdf_unknown_tip", &[("tip_frame: bucket_tip", "tip_frame: teeth")]),
+    ("urdf_file_missing", &[("urdf: pc05.urdf ", "urdf: nowhere.urdf ")]),
+];
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Builds (or, when updating, writes) the generated case files and checks that the
+/// committed ones are what their edits make of the base.
+#[test]
+fn case_files_match_their_edits() {
+    let root = workspace_root();
+    let dir = root.join(CORPUS);
+    let pc05 = read(&root.join("machine-specs/pc05.yaml"));
+    let sidecar = read(&root.join("tests/corpus/urdf/pc05_urdf.yaml"));
+    let base_urdf = read(&root.join("tests/corpus/urdf/pc05.urdf"));
+    let mut problems = Vec::new();
+    let mut expect = |file: String, text: Result<String, String>| match text {
+        Err(e) => problems.push(format!("{file}: {e}")),
+        Ok(t) => {
+            if let Err(e) = check_snapshot(&dir.join(&file), &t) {
+                problems.push(e);
+            }
+        }
+    };
+    for c in CASES {
+        let base = match c.base {
+            Base::Pc05 => &pc05,
+            Base::Pc05Urdf => &sidecar,
+        };
+        let mut yaml_edits: Vec<(&str, String)> = c.yaml.iter().map(|(f, r)| (*f, (*r).to_owned())).collect();
+        // A URDF case's sidecar points at the case's own URDF, and the base sidecar's
+        // relative path is rewritten for the corpus directory.
+        let urdf_name = format!("{}.urdf", c.name);
+        if c.urdf.is_some() {
+            yaml_edits.push(("urdf: pc05.urdf ", format!("urdf: {urdf_name} ")));
+        }
+        let edits: Vec<(&str, &str)> = yaml_edits.iter().map(|(f, r)| (*f, r.as_str())).collect();
+        expect(format!("{}.yaml", c.name), apply_edits(base, &edits));
+        if let Some(u) = c.urdf {
+            expect(urdf_name, apply_edits(&base_urdf, u));
+        }
+    }
+    for (name, edits) in SIDECAR_CASES {
+        let mut edits = edits.to_vec();
+        if !edits.iter().any(|(f, _)| f.starts_with("urdf: ")) {
+            edits.push(("urdf: pc05.urdf ", "urdf: ../urdf/pc05.urdf "));
+        }
+        expect(format!("{name}.yaml"), apply_edits(&sidecar, &edits));
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n\n"));
+}
+
+/// Every case file fails validation with exactly the messages of its snapshot.
+#[test]
+fn every_corpus_file_fails_with_its_snapshotted_messages() {
+    let root = workspace_root();
+    let dir = root.join(CORPUS);
+    let mut cases: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .collect();
+    cases.sort();
+    assert!(cases.len() >= 25, "the corpus has only {} cases", cases.len());
+    let mut problems = Vec::new();
+    for path in &cases {
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+        let display = format!("{CORPUS}/{name}");
+        let diagnostics = match excavator_spec::load(path, &display) {
+            Ok(_) => {
+                problems.push(format!("{display}: validated, but every corpus file must fail"));
+                continue;
+            }
+            Err(d) => d,
+        };
+        for d in diagnostics.iter() {
+            let line = d.to_string();
+            if !line.starts_with(&format!("{}:{}:{}: ", d.file, d.location.line, d.location.column))
+                || !d.file.starts_with(CORPUS)
+            {
+                problems.push(format!("{display}: a message without file:line:col: {line}"));
+            }
+        }
+        if let Err(e) = check_snapshot(&path.with_extension("expected"), &diagnostics.to_string()) {
+            problems.push(e);
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n\n"));
+    if updating_snapshots() {
+        eprintln!("rewrote {} snapshots", cases.len());
+    }
+}
+
+/// The URDF twin of the PC05 spec gives the same linkage as the YAML one.
+#[test]
+fn the_urdf_route_gives_the_same_linkage() {
+    let root = workspace_root();
+    let yaml = excavator_spec::load(&root.join("machine-specs/pc05.yaml"), "pc05.yaml").expect("pc05.yaml is valid");
+    let urdf = excavator_spec::load(&root.join("tests/corpus/urdf/pc05_urdf.yaml"), "pc05_urdf.yaml")
+        .unwrap_or_else(|d| panic!("{d}"));
+    let (a, b) = (&yaml.spec.linkage, &urdf.spec.linkage);
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-6 * (1.0 + x.abs());
+    for i in 0..3 {
+        let (ja, jb) = (&a.joints[i], &b.joints[i]);
+        assert!(close(ja.origin[0], jb.origin[0]) && close(ja.origin[1], jb.origin[1]), "joint {i} origin");
+        assert!(close(ja.angle_offset, jb.angle_offset) && ja.axis_sign == jb.axis_sign, "joint {i} frame");
+        assert!(close(ja.lower, jb.lower) && close(ja.upper, jb.upper), "joint {i} limits {ja:?} {jb:?}");
+        let (la, lb) = (&a.links[i], &b.links[i]);
+        assert!(close(la.mass, lb.mass) && close(la.pitch_inertia, lb.pitch_inertia), "link {i}");
+        assert!(close(la.centre_of_mass[0], lb.centre_of_mass[0]) && close(la.centre_of_mass[1], lb.centre_of_mass[1]));
+    }
+    assert!(close(a.tip[0], b.tip[0]) && close(a.tip[1], b.tip[1]));
+    assert_eq!(b.body_names, ["base_link", "boom_link", "arm_link", "bucket_link"].map(String::from));
+    assert_eq!(urdf.files.len(), 2, "the URDF is among the files read: {:?}", urdf.files);
+}

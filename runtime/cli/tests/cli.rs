@@ -65,7 +65,10 @@ fn every_corpus_file_exits_1_with_its_messages() {
         let err = stderr(&o);
         assert!(err.starts_with(&expected), "{rel}: stderr\n{err}\ndoes not start with\n{expected}");
         let count = expected.lines().count();
-        assert!(err.ends_with(&format!("error: {count} problem{} found\n", if count == 1 { "" } else { "s" })), "{err}");
+        assert!(
+            err.ends_with(&format!("error: {count} problem{} found\n", if count == 1 { "" } else { "s" })),
+            "{err}"
+        );
         n += 1;
     }
     assert!(n >= 25, "only {n} corpus files");
@@ -115,7 +118,11 @@ fn a_100_mb_file_is_refused_without_reading_it() {
     let o = excavator(&["check", &f.0.to_string_lossy()]);
     no_panic(&o);
     assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("the file is 104857600 bytes; a spec file may have at most 4194304 bytes"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("the file is 104857600 bytes; a spec file may have at most 4194304 bytes"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]

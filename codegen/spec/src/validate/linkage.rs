@@ -2,7 +2,7 @@
 
 use serde_yaml::Value;
 
-use super::context::{Context, join, num, written};
+use super::context::{Context, join, written};
 use super::matrix;
 use crate::ir::{Joint, JointGeometry, LinkInertia, Linkage, LinkageSource, Mat3};
 use crate::raw::{RawBody, RawJoint, RawLinkage};

@@ -134,6 +134,31 @@ const CASES: &[Case] = &[
         "can_command_in_sensor_message",
         &[("- { name: supply, carries: supply_pressure,", "- { name: supply, carries: valve_voltage.boom,")],
     ),
+    // The kinematic checks of the reference model.
+    yaml("cylinder_too_short", &[("    stroke: 0.36 m ", "    stroke: 0.30 m ")]),
+    yaml("supply_too_low_to_hold_the_boom", &[("supply_pressure: 160 bar", "supply_pressure: 40 bar ")]),
+    yaml(
+        "singular_pose_in_range",
+        &[
+            // The bucket pin moves a quarter turn around the arm's origin (with the bucket
+            // linkage's pins on the arm, and the bucket frame turned back by the same
+            // angle), so that boom and arm line up inside the arm's range.
+            ("      origin: [0.945 m, 0 m]        ", "      origin: [0 m, 0.945 m]        "),
+            (
+                "      axis: 1\n      lower: -158.3 deg",
+                "      axis: 1\n      angle_offset: 90 deg\n      lower: -158.3 deg",
+            ),
+            (
+                "base_pin: { link: arm, at: [-0.1206 m, 0.2880 m] }",
+                "base_pin: { link: arm, at: [-0.2880 m, -0.1206 m] }",
+            ),
+            ("h_link_pivot: { link: arm, at: [0.792 m, 0 m] }", "h_link_pivot: { link: arm, at: [0 m, 0.792 m] }"),
+        ],
+    ),
+    yaml(
+        "dead_point",
+        &[("      upper: 60.5 deg  ", "      upper: 110 deg   "), ("    stroke: 0.36 m ", "    stroke: 0.42 m ")],
+    ),
     yaml(
         "many_errors",
         &[
@@ -231,7 +256,7 @@ fn every_corpus_file_fails_with_its_snapshotted_messages() {
     for path in &cases {
         let name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
         let display = format!("{CORPUS}/{name}");
-        let diagnostics = match excavator_spec::load(path, &display) {
+        let diagnostics = match excavator_model::checks::load_and_check(path, &display) {
             Ok(_) => {
                 problems.push(format!("{display}: validated, but every corpus file must fail"));
                 continue;

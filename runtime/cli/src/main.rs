@@ -1,17 +1,16 @@
 //! `excavator`: the command-line front end of the excavator controller compiler.
 //!
-//! Exit codes: 0 success; 1 the input is invalid (a spec with errors); 2 a usage error
-//! (bad arguments, or a path that is not a readable file).
+//! Exit codes: 0 success; 1 the input is invalid (a spec with errors, malformed input
+//! lines); 2 a usage error (bad arguments, or a path that is not a readable file).
 
-use std::path::{Path, PathBuf};
+mod eval;
+mod spec_arg;
+
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use excavator_spec::{Diagnostics, LoadedSpec, SourceFile};
-
-/// The built-in default machine, the paper's Komatsu PC05-7.
-const PC05_SPEC: &str = include_str!("../../../machine-specs/pc05.yaml");
-const PC05_PATH: &str = "machine-specs/pc05.yaml";
+use excavator_spec::Diagnostics;
 
 #[derive(Parser, Debug)]
 #[command(name = "excavator", version, about = "Controller compiler for hydraulic excavators")]
@@ -22,26 +21,47 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Validate a machine spec and print its summary (exit 0), or every error in it (exit 1).
+    /// Validate a machine spec and print its summary and margins (exit 0), or every error
+    /// in it (exit 1).
     Check {
         /// The spec (YAML); without it, the built-in PC05 spec.
         spec: Option<PathBuf>,
     },
+    /// Evaluate the model on JSON lines from stdin: each line {"q": [θ2, θ3, θ4], "qd":
+    /// [...], "qdd": [...]} (qdd optional, zero if absent) gives one line of D, C, C_qd, G,
+    /// tau, tip, J, Jdot_qd, y and A (the moment arms, the diagonal of Ã).
+    Eval {
+        /// The spec, evaluated by the reference model.
+        #[arg(long)]
+        spec: PathBuf,
+    },
+    /// Write the spec's linkage as a URDF (for RViz, Pinocchio, MuJoCo) to stdout.
+    Urdf {
+        /// The spec (YAML).
+        spec: PathBuf,
+    },
 }
 
-enum Failure {
+/// Why a command failed.
+pub enum Failure {
     /// The input is wrong: exit 1.
     Invalid(Diagnostics),
+    /// Some input lines were wrong (already reported): exit 1.
+    BadLines(usize),
     /// The command line is wrong, or names something that is not a readable file: exit 2.
     Usage(String),
+    /// Writing the output failed (a closed pipe): exit 1.
+    Output(std::io::Error),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         // The main job until the simulator exists: check the built-in machine.
-        None => check(None),
-        Some(Command::Check { spec }) => check(spec.as_deref()),
+        None => spec_arg::check(None),
+        Some(Command::Check { spec }) => spec_arg::check(spec.as_deref()),
+        Some(Command::Eval { spec }) => eval::eval_spec(&spec),
+        Some(Command::Urdf { spec }) => spec_arg::urdf(&spec),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -50,38 +70,19 @@ fn main() -> ExitCode {
             eprintln!("error: {} problem{} found", d.len(), if d.len() == 1 { "" } else { "s" });
             ExitCode::from(1)
         }
+        Err(Failure::BadLines(n)) => {
+            eprintln!("error: {n} input line{} could not be evaluated", if n == 1 { "" } else { "s" });
+            ExitCode::from(1)
+        }
         Err(Failure::Usage(m)) => {
             eprintln!("error: {m}");
             ExitCode::from(2)
         }
-    }
-}
-
-fn load(spec: Option<&Path>) -> Result<LoadedSpec, Failure> {
-    match spec {
-        None => excavator_spec::load_source(SourceFile::in_memory(PC05_PATH, PC05_PATH, PC05_SPEC))
-            .map_err(Failure::Invalid),
-        Some(path) => {
-            let display = path.to_string_lossy().into_owned();
-            match std::fs::metadata(path) {
-                Err(e) => {
-                    return Err(Failure::Usage(format!("{display}: cannot read the spec: {e}")));
-                }
-                Ok(m) if m.is_dir() => {
-                    return Err(Failure::Usage(format!("{display}: is a directory, not a spec file")));
-                }
-                Ok(_) => {}
-            }
-            excavator_spec::load(path, &display).map_err(Failure::Invalid)
+        Err(Failure::Output(e)) => {
+            eprintln!("error: cannot write the output: {e}");
+            ExitCode::from(1)
         }
     }
-}
-
-fn check(spec: Option<&Path>) -> Result<(), Failure> {
-    let loaded = load(spec)?;
-    print!("{}", excavator_spec::summary::summary(&loaded.spec));
-    println!("ok: {} is a valid machine spec", loaded.source.display);
-    Ok(())
 }
 
 #[cfg(test)]

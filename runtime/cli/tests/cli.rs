@@ -136,3 +136,79 @@ fn binary_garbage_is_an_error_not_a_panic() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("is not UTF-8 text"), "{}", stderr(&o));
 }
+
+fn excavator_with_stdin(args: &[&str], input: &str) -> Output {
+    use std::io::Write;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_excavator"))
+        .args(args)
+        .current_dir(workspace_root())
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot run excavator: {e}"));
+    if let Some(mut stdin) = child.stdin.take() {
+        stdin.write_all(input.as_bytes()).unwrap_or_else(|e| panic!("{e}"));
+    }
+    child.wait_with_output().unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn eval_prints_one_json_line_per_input_line_and_reports_bad_lines() {
+    let input = "{\"q\":[0.5,-1.5,-1.0],\"qd\":[0.1,0.2,0.3]}\n\
+                 not json\n\
+                 \n\
+                 {\"q\":[0.5,-1.5],\"qd\":[0,0,0]}\n\
+                 {\"q\":[0.5,-1.5,-1.0],\"qd\":[0,0,0],\"qdd\":[1,0,0],\"extra\":1}\n\
+                 {\"q\":[0.5,-1.5,-1.0],\"qd\":[0,0,0],\"qdd\":[1,0,0]}\n";
+    let o = excavator_with_stdin(&["eval", "--spec", "machine-specs/pc05.yaml"], input);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 2, "{out}");
+    for l in &lines {
+        for key in ["\"D\":", "\"C\":", "\"C_qd\":", "\"G\":", "\"tau\":", "\"tip\":", "\"J\":", "\"Jdot_qd\":", "\"y\":", "\"A\":"] {
+            assert!(l.contains(key), "{key} missing from {l}");
+        }
+    }
+    // The first line's D₁₁ is the PC05 value at this pose (see the model's tests).
+    assert!(lines[0].starts_with("{\"D\":[[809.15"), "{}", lines[0]);
+    let err = stderr(&o);
+    for n in ["line 2:", "line 4:", "line 5:"] {
+        assert!(err.contains(n), "{n} not reported in\n{err}");
+    }
+    assert!(!err.contains("line 3:") && !err.contains("line 6:"), "{err}");
+    assert!(err.contains("3 input lines could not be evaluated"), "{err}");
+}
+
+#[test]
+fn eval_of_good_input_exits_0() {
+    let o = excavator_with_stdin(&["eval", "--spec", "machine-specs/pc05.yaml"], "{\"q\":[0,-1,-1],\"qd\":[0,0,0]}\n");
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stdout(&o).lines().count(), 1);
+}
+
+#[test]
+fn eval_needs_a_valid_spec() {
+    let o = excavator_with_stdin(&["eval", "--spec", "tests/corpus/invalid/negative_mass.yaml"], "");
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1));
+    let o = excavator_with_stdin(&["eval"], "");
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn urdf_writes_the_linkage() {
+    let o = excavator(&["urdf", "machine-specs/pc05.yaml"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("<robot name=\"pc05\">"), "{out}");
+    for name in ["boom_joint", "arm_joint", "bucket_joint", "bucket_tip"] {
+        assert!(out.contains(&format!("\"{name}\"")), "{name} missing");
+    }
+    let o = excavator(&["urdf", "tests/corpus/invalid/dead_point.yaml"]);
+    assert_eq!(o.status.code(), Some(1));
+}

@@ -1,0 +1,417 @@
+//! The kinematic half of the validator: checks that need the reference model. Each failure
+//! names the spec location, the pose where it fails and the numbers.
+//!
+//! - every cylinder reaches its joint's whole range: its pin-to-pin length stays within
+//!   [retracted, retracted + stroke] over the joint limits;
+//! - no dead point: each moment arm keeps one sign and a useful size over the range, and
+//!   the bucket four-bar closes, away from its toggle positions, over the whole range;
+//! - the tip Jacobian is non-singular over the joint-limit box (sampled on a grid);
+//! - the supply pressure holds the machine against gravity at the worst pose.
+
+use std::fmt::Write;
+
+use excavator_control::Machine;
+use excavator_spec::ir::{Joint, round_sig};
+use excavator_spec::{Diagnostics, LoadedSpec};
+use nalgebra::{Matrix3, Vector3};
+
+use crate::ReferenceModel;
+use crate::cylinders::MapKind;
+use crate::planar::{Point, angle};
+
+/// Samples per joint range for the one-joint checks.
+pub const RANGE_SAMPLES: usize = 2001;
+/// Grid points per joint for the joint-box checks (Jacobian, gravity).
+pub const GRID_POINTS: usize = 21;
+/// A moment arm under this fraction of its largest value over the range counts as a dead
+/// point: the cylinder has lost its leverage on the joint.
+pub const MIN_MOMENT_ARM_FRACTION: f64 = 0.05;
+/// The four-bar's transmission angle (between H-link and bucket link at H) must stay this
+/// far from 0° and 180°, deg.
+pub const MIN_TRANSMISSION_ANGLE_DEG: f64 = 10.0;
+/// The largest condition number of the normalised tip Jacobian (position rows divided by
+/// the arm's reach) accepted in the joint-limit box.
+pub const MAX_JACOBIAN_CONDITION: f64 = 1.0e3;
+
+/// How far a cylinder stays from its ends over its joint's range.
+#[derive(Clone, Copy, Debug)]
+pub struct ReachMargin {
+    /// Smallest clearance to the retracted end, m, and the joint angle where it occurs.
+    pub retracted: (f64, f64),
+    /// Smallest clearance to the extended end, m, and the joint angle.
+    pub extended: (f64, f64),
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct GravityMargin {
+    /// The largest static ram force needed to hold the machine, N (signed: > 0 pushes).
+    pub force: f64,
+    /// What the cylinder can give in that direction at supply pressure, N.
+    pub capacity: f64,
+    /// The pose where it is needed, rad.
+    pub pose: [f64; 3],
+}
+
+impl GravityMargin {
+    /// capacity / force: > 1 holds.
+    pub fn ratio(&self) -> f64 {
+        if self.force == 0.0 { f64::INFINITY } else { self.capacity / self.force.abs() }
+    }
+}
+
+/// The margins `excavator check` prints.
+#[derive(Clone, Debug)]
+pub struct Margins {
+    pub reach: [ReachMargin; 3],
+    /// Smallest and largest |dy/dθ| over each range, m/rad.
+    pub moment_arm: [(f64, f64); 3],
+    /// Smallest transmission angle of the four-bar, deg, where there is one.
+    pub transmission_angle: Option<f64>,
+    /// The worst normalised condition number of J on the grid, and its pose.
+    pub jacobian_condition: (f64, [f64; 3]),
+    pub gravity: [GravityMargin; 3],
+}
+
+fn deg(x: f64) -> String {
+    format!("{} deg", round_sig(x.to_degrees()))
+}
+
+fn pose_deg(q: &[f64; 3]) -> String {
+    format!(
+        "(boom {}, arm {}, bucket {})",
+        round_sig(q[0].to_degrees()),
+        round_sig(q[1].to_degrees()),
+        round_sig(q[2].to_degrees())
+    )
+}
+
+fn samples(lower: f64, upper: f64, n: usize) -> impl Iterator<Item = f64> {
+    (0..n).map(move |i| lower + (upper - lower) * i as f64 / (n - 1) as f64)
+}
+
+/// Loads a spec and runs every check, structural and kinematic: what `excavator check`
+/// and the proc-macro accept.
+pub fn load_and_check(path: &std::path::Path, display: &str) -> Result<(LoadedSpec, Margins), Diagnostics> {
+    let loaded = excavator_spec::load(path, display)?;
+    let margins = validate(&loaded)?;
+    Ok((loaded, margins))
+}
+
+/// The kinematic checks of a spec that passed the structural validation: its margins, or
+/// every failure.
+pub fn validate(loaded: &LoadedSpec) -> Result<Margins, Diagnostics> {
+    let (margins, mut d) = check(loaded);
+    d.sort();
+    d.into_result(margins)
+}
+
+/// Runs every kinematic check on a spec that passed the structural validation.
+pub fn check(loaded: &LoadedSpec) -> (Margins, Diagnostics) {
+    let model = ReferenceModel::new(&loaded.spec);
+    let mut d = Diagnostics::new();
+    let mut reach = [ReachMargin { retracted: (0.0, 0.0), extended: (0.0, 0.0) }; 3];
+    let mut arms = [(0.0, 0.0); 3];
+    let mut transmission = None;
+    for joint in Joint::ALL {
+        let i = joint.index();
+        let (r, a, t) = one_joint(loaded, &model, joint, &mut d);
+        reach[i] = r;
+        arms[i] = a;
+        if t.is_some() {
+            transmission = t;
+        }
+    }
+    let jacobian_condition = jacobian(loaded, &model, &mut d);
+    let gravity = gravity(loaded, &model, &mut d);
+    (Margins { reach, moment_arm: arms, transmission_angle: transmission, jacobian_condition, gravity }, d)
+}
+
+/// Reach, dead points and four-bar closure over one joint's range.
+fn one_joint(
+    loaded: &LoadedSpec,
+    model: &ReferenceModel,
+    joint: Joint,
+    d: &mut Diagnostics,
+) -> (ReachMargin, (f64, f64), Option<f64>) {
+    let i = joint.index();
+    let name = joint.key();
+    let path = format!("cylinders.{name}");
+    let map = &model.cylinders[i];
+    let (lower, upper) = (model.limits().lower[i], model.limits().upper[i]);
+    let mut margin = ReachMargin { retracted: (f64::INFINITY, lower), extended: (f64::INFINITY, lower) };
+    let (mut min_arm, mut max_arm) = (f64::INFINITY, 0.0f64);
+    let mut min_arm_at = lower;
+    let mut sign_change = None;
+    let mut previous_arm: Option<(f64, f64)> = None;
+    let mut open_at = None;
+    let mut min_transmission = f64::INFINITY;
+    let mut min_transmission_at = lower;
+    for theta in samples(lower, upper, RANGE_SAMPLES) {
+        let y = map.position(theta);
+        if y < margin.retracted.0 {
+            margin.retracted = (y, theta);
+        }
+        if map.stroke - y < margin.extended.0 {
+            margin.extended = (map.stroke - y, theta);
+        }
+        let arm = map.moment_arm(theta);
+        if arm.abs() < min_arm {
+            (min_arm, min_arm_at) = (arm.abs(), theta);
+        }
+        max_arm = max_arm.max(arm.abs());
+        if let Some((p, at)) = previous_arm
+            && sign_change.is_none()
+            && p.signum() != arm.signum()
+        {
+            sign_change = Some(0.5 * (at + theta));
+        }
+        previous_arm = Some((arm, theta));
+        if let MapKind::FourBar { j, .. } = &map.kind {
+            let pose = map.four_bar_pose(theta);
+            if !pose.closes && open_at.is_none() {
+                open_at = Some((theta, (pose.k - j).norm()));
+            }
+            let mu = (angle(&(j - pose.h)) - angle(&(pose.k - pose.h))).sin().abs().asin().to_degrees();
+            if mu < min_transmission {
+                (min_transmission, min_transmission_at) = (mu, theta);
+            }
+        }
+    }
+    let limit_name = |theta: f64| {
+        if theta == lower {
+            format!("at the lower joint limit ({})", deg(lower))
+        } else if theta == upper {
+            format!("at the upper joint limit ({})", deg(upper))
+        } else {
+            format!("at {} (inside the joint range)", deg(theta))
+        }
+    };
+    if margin.retracted.0 < 0.0 {
+        let (y, at) = margin.retracted;
+        d.push(loaded.diagnostic(
+            &format!("{path}.retracted_length"),
+            format!(
+                "the {name} cylinder cannot reach its joint's whole range: {} the pin-to-pin length is {} m, {} mm shorter than the retracted length {} m",
+                limit_name(at),
+                round_sig(y + map.retracted_length),
+                round_sig(-y * 1e3),
+                map.retracted_length
+            ),
+        ));
+    }
+    if margin.extended.0 < 0.0 {
+        let (gap, at) = margin.extended;
+        d.push(loaded.diagnostic(
+            &format!("{path}.stroke"),
+            format!(
+                "the {name} cylinder cannot reach its joint's whole range: {} the pin-to-pin length is {} m, {} mm longer than retracted length + stroke = {} m",
+                limit_name(at),
+                round_sig(map.retracted_length + map.stroke - gap),
+                round_sig(-gap * 1e3),
+                round_sig(map.retracted_length + map.stroke)
+            ),
+        ));
+    }
+    let mut transmission = None;
+    if let MapKind::FourBar { r_jh, r_hk, .. } = &map.kind {
+        if let Some((at, jk)) = open_at {
+            d.push(loaded.diagnostic(
+                &format!("{path}.four_bar"),
+                format!(
+                    "the four-bar cannot close at {}: the H-link pivot and the bucket-link pin are {} m apart, more than |JH| + |HK| = {} m or less than their difference",
+                    deg(at),
+                    round_sig(jk),
+                    round_sig(r_jh + r_hk)
+                ),
+            ));
+        } else if min_transmission < MIN_TRANSMISSION_ANGLE_DEG {
+            d.push(loaded.diagnostic(
+                &format!("{path}.four_bar"),
+                format!(
+                    "the four-bar comes within {} deg of a toggle position at {} (the angle between H-link and bucket link must stay {MIN_TRANSMISSION_ANGLE_DEG} deg from 0 and 180 deg)",
+                    round_sig(min_transmission),
+                    deg(min_transmission_at)
+                ),
+            ));
+        }
+        transmission = Some(min_transmission);
+    }
+    if let Some(at) = sign_change {
+        d.push(loaded.diagnostic(
+            &path,
+            format!(
+                "dead point: the {name} cylinder's moment arm changes sign near {}, inside the joint range [{}, {}]",
+                deg(at),
+                deg(lower),
+                deg(upper)
+            ),
+        ));
+    } else if min_arm < MIN_MOMENT_ARM_FRACTION * max_arm {
+        d.push(loaded.diagnostic(
+            &path,
+            format!(
+                "near a dead point: the {name} cylinder's moment arm drops to {} mm/rad at {}, under {} % of its largest value {} mm/rad",
+                round_sig(min_arm * 1e3),
+                deg(min_arm_at),
+                100.0 * MIN_MOMENT_ARM_FRACTION,
+                round_sig(max_arm * 1e3)
+            ),
+        ));
+    }
+    (margin, (min_arm, max_arm), transmission)
+}
+
+fn grid(model: &ReferenceModel) -> impl Iterator<Item = [f64; 3]> + '_ {
+    let l = model.limits();
+    samples(l.lower[0], l.upper[0], GRID_POINTS).flat_map(move |a| {
+        samples(l.lower[1], l.upper[1], GRID_POINTS)
+            .flat_map(move |b| samples(l.lower[2], l.upper[2], GRID_POINTS).map(move |c| [a, b, c]))
+    })
+}
+
+/// The arm's reach, for normalising the position rows of J.
+fn reach(model: &ReferenceModel) -> f64 {
+    let c = &model.chain;
+    c.origin[1].norm() + c.origin[2].norm() + c.tip.norm()
+}
+
+fn condition(j: &Matrix3<f64>) -> f64 {
+    let s = j.singular_values();
+    let (max, min) = (s.max(), s.min());
+    if min == 0.0 { f64::INFINITY } else { max / min }
+}
+
+fn jacobian(loaded: &LoadedSpec, model: &ReferenceModel, d: &mut Diagnostics) -> (f64, [f64; 3]) {
+    let scale = Matrix3::from_diagonal(&Vector3::new(1.0 / reach(model), 1.0 / reach(model), 1.0));
+    let mut worst = (0.0, [0.0; 3]);
+    let mut det_sign = None;
+    let mut flips = None;
+    for q in grid(model) {
+        let j = scale * model.jacobian(&Vector3::from(q));
+        let c = condition(&j);
+        if c > worst.0 {
+            worst = (c, q);
+        }
+        let s = j.determinant().signum();
+        match det_sign {
+            None => det_sign = Some(s),
+            Some(first) if first != s && flips.is_none() => flips = Some(q),
+            _ => {}
+        }
+    }
+    if let Some(q) = flips {
+        d.push(loaded.diagnostic(
+            "linkage",
+            format!(
+                "the tip Jacobian is singular inside the joint-limit box: det J changes sign between the grid's first pose and {} (the boom and arm line up); narrow the arm's range",
+                pose_deg(&q)
+            ),
+        ));
+    } else if worst.0 > MAX_JACOBIAN_CONDITION {
+        d.push(loaded.diagnostic(
+            "linkage",
+            format!(
+                "the tip Jacobian is nearly singular at {}: condition number {} (position rows normalised by the reach; expected at most {MAX_JACOBIAN_CONDITION})",
+                pose_deg(&worst.1),
+                round_sig(worst.0)
+            ),
+        ));
+    }
+    worst
+}
+
+fn gravity(loaded: &LoadedSpec, model: &ReferenceModel, d: &mut Diagnostics) -> [GravityMargin; 3] {
+    let p = model.parameters();
+    let h = &p.hydraulics;
+    let mut worst = [GravityMargin { force: 0.0, capacity: f64::INFINITY, pose: [0.0; 3] }; 3];
+    for q in grid(model) {
+        let qv = Vector3::from(q);
+        let g = model.gravity_vector(&qv);
+        let arm = model.moment_arms(&qv);
+        for i in 0..3 {
+            let c = &p.cylinders[i];
+            // τ = Ã F must balance G: F = G / (dy/dθ).
+            let force = if arm[i] == 0.0 { f64::INFINITY } else { g[i] / arm[i] };
+            let capacity = if force >= 0.0 {
+                c.head_area * h.supply_pressure - c.annulus_area * h.tank_pressure
+            } else {
+                c.annulus_area * h.supply_pressure - c.head_area * h.tank_pressure
+            };
+            let m = GravityMargin { force, capacity, pose: q };
+            if m.ratio() < worst[i].ratio() {
+                worst[i] = m;
+            }
+        }
+    }
+    for (i, m) in worst.iter().enumerate() {
+        if m.ratio() < 1.0 {
+            let name = Joint::ALL[i].key();
+            let (verb, area) = if m.force >= 0.0 { ("push", "A1") } else { ("pull", "A2") };
+            d.push(loaded.diagnostic(
+                "hydraulics.supply_pressure",
+                format!(
+                    "the supply pressure cannot hold the machine against gravity: at {} the {name} cylinder must {verb} {} kN, more than {area}·P_S = {} kN",
+                    pose_deg(&m.pose),
+                    round_sig(m.force.abs() / 1e3),
+                    round_sig(m.capacity / 1e3)
+                ),
+            ));
+        }
+    }
+    worst
+}
+
+/// The margins as the summary lines of `excavator check`.
+pub fn summary(m: &Margins) -> String {
+    let mut s = String::new();
+    let _ = write_summary(&mut s, m);
+    s
+}
+
+fn write_summary(s: &mut String, m: &Margins) -> std::fmt::Result {
+    writeln!(s, "kinematic margins")?;
+    for j in Joint::ALL {
+        let i = j.index();
+        let r = &m.reach[i];
+        let (min_arm, max_arm) = m.moment_arm[i];
+        writeln!(
+            s,
+            "  {:<7} stroke margin {} mm retracted (at {}), {} mm extended (at {}); moment arm {}-{} mm/rad",
+            j.key(),
+            round_sig(r.retracted.0 * 1e3),
+            deg(r.retracted.1),
+            round_sig(r.extended.0 * 1e3),
+            deg(r.extended.1),
+            round_sig(min_arm * 1e3),
+            round_sig(max_arm * 1e3)
+        )?;
+    }
+    if let Some(t) = m.transmission_angle {
+        writeln!(s, "  bucket four-bar: smallest transmission angle {} deg", round_sig(t))?;
+    }
+    let (c, q) = m.jacobian_condition;
+    writeln!(
+        s,
+        "  tip Jacobian: worst condition number {} at {} (limit {MAX_JACOBIAN_CONDITION})",
+        round_sig(c),
+        pose_deg(&q)
+    )?;
+    for j in Joint::ALL {
+        let g = &m.gravity[j.index()];
+        writeln!(
+            s,
+            "  gravity: the {} cylinder needs at most {} kN of {} kN available ({}x margin) at {}",
+            j.key(),
+            round_sig(g.force.abs() / 1e3),
+            round_sig(g.capacity / 1e3),
+            round_sig(g.ratio()),
+            pose_deg(&g.pose)
+        )?;
+    }
+    Ok(())
+}
+
+/// A point, for tests and messages.
+pub fn fmt_point(p: &Point) -> String {
+    format!("({}, {})", round_sig(p.x), round_sig(p.y))
+}

@@ -1,0 +1,49 @@
+//! Commands that take a spec file: `check` and `urdf`.
+
+use std::io::Write;
+use std::path::Path;
+
+use excavator_model::checks::{self, Margins};
+use excavator_spec::{LoadedSpec, SourceFile};
+
+use crate::Failure;
+
+/// The built-in default machine, the paper's Komatsu PC05-7.
+const PC05_SPEC: &str = include_str!("../../../machine-specs/pc05.yaml");
+const PC05_PATH: &str = "machine-specs/pc05.yaml";
+
+/// Reads and fully checks a spec (structure and kinematics); `None` is the built-in PC05.
+pub fn load(spec: Option<&Path>) -> Result<(LoadedSpec, Margins), Failure> {
+    let loaded = match spec {
+        None => excavator_spec::load_source(SourceFile::in_memory(PC05_PATH, PC05_PATH, PC05_SPEC)),
+        Some(path) => {
+            let display = path.to_string_lossy().into_owned();
+            match std::fs::metadata(path) {
+                Err(e) => return Err(Failure::Usage(format!("{display}: cannot read the spec: {e}"))),
+                Ok(m) if m.is_dir() => {
+                    return Err(Failure::Usage(format!("{display}: is a directory, not a spec file")));
+                }
+                Ok(_) => {}
+            }
+            excavator_spec::load(path, &display)
+        }
+    }
+    .map_err(Failure::Invalid)?;
+    let margins = checks::validate(&loaded).map_err(Failure::Invalid)?;
+    Ok((loaded, margins))
+}
+
+pub fn check(spec: Option<&Path>) -> Result<(), Failure> {
+    let (loaded, margins) = load(spec)?;
+    let mut out = std::io::stdout().lock();
+    write!(out, "{}", excavator_spec::summary::summary(&loaded.spec)).map_err(Failure::Output)?;
+    write!(out, "{}", checks::summary(&margins)).map_err(Failure::Output)?;
+    writeln!(out, "ok: {} is a valid machine spec", loaded.source.display).map_err(Failure::Output)?;
+    Ok(())
+}
+
+pub fn urdf(spec: &Path) -> Result<(), Failure> {
+    let (loaded, margins) = load(Some(spec))?;
+    let text = excavator_model::urdf_export::urdf(&loaded.spec, &margins.moment_arm);
+    std::io::stdout().lock().write_all(text.as_bytes()).map_err(Failure::Output)
+}

@@ -1,0 +1,23 @@
+//! The `no_std` core of the excavator controller compiler.
+//!
+//! [`Machine`] is what a machine is to the controllers, the simulator and the tests: its
+//! kinematics, dynamics and cylinder geometry as functions of the joint angles, and its
+//! constants. Two kinds of types implement it: the reference model (built from a spec at
+//! run time, for checks, the plant simulator and as the test oracle), and the zero-sized
+//! types the `excavator::machine!` macro generates for each machine (fast, unrolled).
+//!
+//! Everything here is fixed-size and allocation-free. Notation and equation numbers are
+//! those of Ha, Nguyen, Rye & Durrant-Whyte (2000); frames and signs are those of
+//! `docs/conventions.md`.
+
+#![no_std]
+#![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+
+pub mod hydraulics;
+pub mod machine;
+pub mod math;
+pub mod parameters;
+
+pub use machine::{CartesianDynamics, DynamicsTerms, KinematicsError, Machine};
+pub use nalgebra::{Matrix3, Vector3};
+pub use parameters::{CylinderParameters, HydraulicParameters, Parameters};

@@ -168,7 +168,18 @@ fn eval_prints_one_json_line_per_input_line_and_reports_bad_lines() {
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines.len(), 2, "{out}");
     for l in &lines {
-        for key in ["\"D\":", "\"C\":", "\"C_qd\":", "\"G\":", "\"tau\":", "\"tip\":", "\"J\":", "\"Jdot_qd\":", "\"y\":", "\"A\":"] {
+        for key in [
+            "\"D\":",
+            "\"C\":",
+            "\"C_qd\":",
+            "\"G\":",
+            "\"tau\":",
+            "\"tip\":",
+            "\"J\":",
+            "\"Jdot_qd\":",
+            "\"y\":",
+            "\"A\":",
+        ] {
             assert!(l.contains(key), "{key} missing from {l}");
         }
     }

@@ -1,0 +1,80 @@
+//! The reference model's evaluation functions allocate nothing (a counting global
+//! allocator, per thread, because the test harness runs tests on several threads).
+
+#![allow(unsafe_code)]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use excavator_control::Machine;
+use excavator_model::ReferenceModel;
+use nalgebra::Vector3;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+// SAFETY: every call is forwarded to the system allocator unchanged; counting touches only
+// a const-initialised thread-local (no allocation, no destructor).
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        count();
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
+        count();
+        unsafe { System.alloc_zeroed(l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        count();
+        unsafe { System.realloc(p, l, n) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = ALLOCATIONS.with(Cell::get);
+    let r = std::hint::black_box(f());
+    (ALLOCATIONS.with(Cell::get) - before, r)
+}
+
+#[test]
+fn the_counter_sees_a_heap_allocation() {
+    let (n, v) = allocations(|| vec![1.0f64; 16]);
+    assert!(n >= 1 && v.len() == 16, "the counting allocator counted {n}");
+}
+
+#[test]
+fn model_evaluation_does_not_allocate() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../machine-specs/pc05.yaml");
+    let spec = excavator_spec::load(&root, "pc05.yaml").unwrap_or_else(|d| panic!("{d}")).spec;
+    let m = ReferenceModel::new(&spec);
+    let (q, qd, qdd) = (Vector3::new(0.5, -1.5, -1.0), Vector3::new(0.1, -0.2, 0.3), Vector3::new(1.0, 0.5, -0.5));
+    let (n, _) = allocations(|| {
+        let mut acc = 0.0;
+        for _ in 0..100 {
+            let t = m.dynamics_terms(&q, &qd);
+            acc += t.inertia[(0, 0)] + t.coriolis[0] + t.gravity[0] + t.jacobian[(0, 0)] + t.tip[0];
+            acc += m.coriolis_matrix(&q, &qd)[(0, 1)] + m.inverse_dynamics(&q, &qd, &qdd)[0];
+            acc += m.forward_dynamics(&q, &qd, &qdd).map_or(0.0, |a| a[0]);
+            acc += m.cartesian_dynamics(&q, &qd).map_or(0.0, |c| c.inertia[(0, 0)]);
+            acc += m.inverse_kinematics(&t.tip).map_or(0.0, |x| x[0]);
+            let y = m.cylinder_positions(&q);
+            acc += m.joint_angles(&y).map_or(0.0, |x| x[0]) + m.moment_arms(&q)[0];
+            acc += m.load_torques(&q, &Vector3::new(100.0, 10.0, 0.0))[0];
+        }
+        acc
+    });
+    assert_eq!(n, 0, "the reference model allocated {n} times");
+}

@@ -45,6 +45,33 @@ pub fn apply_edits(base: &str, edits: &[(&str, &str)]) -> Result<String, String>
     Ok(text)
 }
 
+/// The PC05 spec with its linkage read from `tests/corpus/urdf/pc05.urdf` instead of
+/// written out: the base of the URDF cases of the corpus. Derived from `pc05.yaml`, so the
+/// two cannot drift apart.
+pub fn pc05_urdf_sidecar(pc05: &str) -> Result<String, String> {
+    let start = pc05.find("\nlinkage:\n").ok_or("pc05.yaml has no linkage section")?;
+    let end = pc05.find("\ncylinders:\n").ok_or("pc05.yaml has no cylinders section")?;
+    let machine = pc05.find("machine:\n").ok_or("pc05.yaml has no machine section")?;
+    let text = format!(
+        "# machine-specs/pc05.yaml with its linkage read from a URDF instead of written out: the\n\
+         # base of the URDF cases of the invalid-spec corpus, and the check that both routes give\n\
+         # the same machine. Generated from pc05.yaml by tests/tests/corpus.rs (UPDATE_SNAPSHOTS=1).\n\n\
+         {}\nlinkage:\n  urdf: pc05.urdf                       # the linkage of machine-specs/pc05.yaml, as a URDF\n  \
+         joints: {{ boom: boom_joint, arm: arm_joint, bucket: bucket_joint }}\n  tip_frame: bucket_tip\n{}",
+        &pc05[machine..start],
+        &pc05[end..]
+    );
+    let renamed = [
+        ("link: base,", "link: base_link,"),
+        ("link: boom,", "link: boom_link,"),
+        ("link: arm,", "link: arm_link,"),
+        ("link: bucket,", "link: bucket_link,"),
+    ]
+    .iter()
+    .fold(text, |t, (a, b)| t.replace(a, b));
+    Ok(renamed.replacen("  name: pc05\n", "  name: pc05_urdf\n", 1))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

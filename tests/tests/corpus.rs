@@ -8,7 +8,7 @@
 
 use std::path::Path;
 
-use excavator_tests::{apply_edits, check_snapshot, updating_snapshots, workspace_root};
+use excavator_tests::{apply_edits, check_snapshot, pc05_urdf_sidecar, updating_snapshots, workspace_root};
 
 const CORPUS: &str = "tests/corpus/invalid";
 
@@ -89,7 +89,7 @@ const CASES: &[Case] = &[
     yaml("tank_above_supply", &[("tank_pressure: 0 bar", "tank_pressure: 200 bar")]),
     yaml("relief_below_supply", &[("relief_pressure: 175 bar", "relief_pressure: 120 bar")]),
     yaml("valve_range_without_zero", &[("voltage_range: [-10 V, 10 V]", "voltage_range: [0 V, 10 V]")]),
-    yaml("valve_gain_and_rating", &[("    rated_flow: 20 L/min", "    flow_gain: 1.8e-8\n    rated_flow: 20 L/min")]),
+    yaml("valve_gain_and_rating", &[("    rated_flow: 40 L/min", "    flow_gain: 3.6e-8\n    rated_flow: 40 L/min")]),
     yaml(
         "impedance_not_positive_definite",
         &[("stiffness: 10000 ", "stiffness: [[10000, 20000, 0], [20000, 10000, 0], [0, 0, 10000]] ")],
@@ -155,6 +155,8 @@ const CASES: &[Case] = &[
             ("h_link_pivot: { link: arm, at: [0.792 m, 0 m] }", "h_link_pivot: { link: arm, at: [0 m, 0.792 m] }"),
         ],
     ),
+    yaml("boundary_layer_too_thin", &[("boundary_layer: sampled ", "boundary_layer: 0.1 m/s^2")]),
+    yaml("hybrid_release_above_contact", &[("release_threshold: 200 N", "release_threshold: 600 N")]),
     yaml(
         "dead_point",
         &[("      upper: 60.5 deg  ", "      upper: 110 deg   "), ("    stroke: 0.36 m ", "    stroke: 0.42 m ")],
@@ -200,9 +202,12 @@ fn case_files_match_their_edits() {
     let root = workspace_root();
     let dir = root.join(CORPUS);
     let pc05 = read(&root.join("machine-specs/pc05.yaml"));
-    let sidecar = read(&root.join("tests/corpus/urdf/pc05_urdf.yaml"));
     let base_urdf = read(&root.join("tests/corpus/urdf/pc05.urdf"));
     let mut problems = Vec::new();
+    let sidecar = pc05_urdf_sidecar(&pc05).unwrap_or_else(|e| panic!("{e}"));
+    if let Err(e) = check_snapshot(&root.join("tests/corpus/urdf/pc05_urdf.yaml"), &sidecar) {
+        problems.push(e);
+    }
     let mut expect = |file: String, text: Result<String, String>| match text {
         Err(e) => problems.push(format!("{file}: {e}")),
         Ok(t) => {

@@ -123,6 +123,7 @@ pub fn check(loaded: &LoadedSpec) -> (Margins, Diagnostics) {
     }
     let jacobian_condition = jacobian(loaded, &model, &mut d);
     let gravity = gravity(loaded, &model, &mut d);
+    boundary_layer(loaded, &model, &mut d);
     (Margins { reach, moment_arm: arms, transmission_angle: transmission, jacobian_condition, gravity }, d)
 }
 
@@ -359,6 +360,46 @@ fn gravity(loaded: &LoadedSpec, model: &ReferenceModel, d: &mut Diagnostics) -> 
         }
     }
     worst
+}
+
+/// The largest b₁ of eq. 28 over the stroke, with both chambers at half the supply-to-tank
+/// drop: the valve's strongest grip on the ram force, N/(s·V).
+pub fn largest_valve_gain(
+    c: &excavator_control::CylinderParameters,
+    h: &excavator_control::HydraulicParameters,
+) -> f64 {
+    let mid = 0.5 * (h.supply_pressure + h.tank_pressure);
+    [0.0, c.stroke]
+        .iter()
+        .map(|y| excavator_control::hydraulics::force_model(c, h, *y, mid, mid, 1.0).b1)
+        .fold(0.0, f64::max)
+}
+
+/// A fixed boundary layer must be wide enough for the sample time: the switching and fuzzy
+/// terms move S by (b₁/M)·T·(ρ_sw + u_fm)/Φ of itself per sample, which must stay at most 1
+/// or S overshoots zero every sample (chattering; paper-notes on eqs. 40–41).
+fn boundary_layer(loaded: &LoadedSpec, model: &ReferenceModel, d: &mut Diagnostics) {
+    let c = &loaded.spec.controller;
+    let excavator_spec::ir::BoundaryLayer::Fixed(phi) = c.hydraulic.boundary_layer else { return };
+    let p = model.parameters();
+    for j in Joint::ALL {
+        let cyl = &p.cylinders[j.index()];
+        let per_volt = largest_valve_gain(cyl, &p.hydraulics) / cyl.moving_mass * c.sample_time;
+        let gain = per_volt * (c.hydraulic.switching_gain + c.hydraulic.fuzzy_gain) / phi;
+        if gain > 1.0 {
+            d.push(loaded.diagnostic(
+                "controller.hydraulic.boundary_layer",
+                format!(
+                    "the boundary layer {} m/s^2 is too thin for the {} ms sample time: the {} cylinder's switching terms would move S by {} times itself per sample (expected at most 1); use at least {} m/s^2, or `sampled`",
+                    phi,
+                    round_sig(c.sample_time * 1e3),
+                    j.key(),
+                    round_sig(gain),
+                    round_sig(per_volt * (c.hydraulic.switching_gain + c.hydraulic.fuzzy_gain))
+                ),
+            ));
+        }
+    }
 }
 
 /// The margins as the summary lines of `excavator check`.

@@ -16,8 +16,12 @@ pub mod ik;
 pub mod planar;
 pub mod urdf_export;
 
-use excavator_control::{CylinderParameters, HydraulicParameters, KinematicsError, Machine, Parameters};
+use excavator_control::{
+    ControllerGains, CylinderParameters, HybridGains, HydraulicGains, HydraulicParameters, ImpedanceGains,
+    KinematicsError, Machine, ObserverGains, Parameters, PositionGains,
+};
 use excavator_spec::MachineSpec;
+use excavator_spec::ir::BoundaryLayer;
 use nalgebra::{Matrix3, Vector3};
 
 use chain::{Chain, Frames};
@@ -66,6 +70,49 @@ pub fn parameters(spec: &MachineSpec) -> Parameters {
             relief_pressure: h.relief_pressure,
             bulk_modulus: h.bulk_modulus,
             internal_leakage: h.internal_leakage,
+        },
+    }
+}
+
+fn matrix(m: &excavator_spec::ir::Mat3) -> Matrix3<f64> {
+    Matrix3::from_fn(|r, c| m[r][c])
+}
+
+/// The control crate's gains for a validated spec.
+pub fn controller_gains(spec: &MachineSpec) -> ControllerGains {
+    let c = &spec.controller;
+    let (imp, hyd, obs) = (&c.impedance, &c.hydraulic, &c.observer);
+    ControllerGains {
+        sample_time: c.sample_time,
+        impedance: ImpedanceGains {
+            mass: matrix(&imp.mass),
+            damping: matrix(&imp.damping),
+            stiffness: matrix(&imp.stiffness),
+            switching_gain: imp.switching_gain,
+            tuning_gain_max: imp.tuning_gain_max,
+            tuning_width: imp.tuning_width,
+        },
+        hydraulic: HydraulicGains {
+            c1: hyd.c1,
+            c2: hyd.c2,
+            switching_gain: hyd.switching_gain,
+            fuzzy_gain: hyd.fuzzy_gain,
+            boundary_layer: match hyd.boundary_layer {
+                BoundaryLayer::Sampled => None,
+                BoundaryLayer::Fixed(phi) => Some(phi),
+            },
+        },
+        observer: ObserverGains { l1: obs.l1, l2: obs.l2, mu: obs.mu, gamma_e: obs.gamma_e },
+        position: PositionGains {
+            natural_frequency: c.position.natural_frequency,
+            damping_ratio: c.position.damping_ratio,
+        },
+        hybrid: HybridGains {
+            force_axes: c.hybrid.force_axes,
+            contact_threshold: c.hybrid.contact_threshold,
+            release_threshold: c.hybrid.release_threshold,
+            force_integral_gain: c.hybrid.force_integral_gain,
+            force_damping: c.hybrid.force_damping,
         },
     }
 }

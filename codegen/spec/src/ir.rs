@@ -275,6 +275,43 @@ pub struct Controller {
     pub impedance: ImpedanceGains,
     pub hydraulic: HydraulicGains,
     pub observer: ObserverGains,
+    pub position: PositionGains,
+    pub hybrid: HybridGains,
+}
+
+/// Baseline (a), the "pure position controller": joint-space computed-torque PD with
+/// K_p = ω², K_d = 2ζω.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PositionGains {
+    /// ω, rad/s.
+    pub natural_frequency: f64,
+    /// ζ.
+    pub damping_ratio: f64,
+}
+
+/// Baseline (b), hybrid position/force control.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HybridGains {
+    /// The Cartesian axes (x4, z4, θ_O4) that switch to force control on contact.
+    pub force_axes: [bool; 3],
+    /// N.
+    pub contact_threshold: f64,
+    /// N; below the contact threshold (hysteresis).
+    pub release_threshold: f64,
+    /// 1/s.
+    pub force_integral_gain: f64,
+    /// N·s/m.
+    pub force_damping: f64,
+}
+
+/// Φ of eqs. 40–41.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BoundaryLayer {
+    /// Set each sample from the valve gain so that the switching terms remove S within one
+    /// sample (paper-notes on eqs. 40–41).
+    Sampled,
+    /// A fixed width in the units of S, m/s².
+    Fixed(f64),
 }
 
 /// Section 3 of the paper: target impedance (eq. 12) and the sliding controller's gains
@@ -309,8 +346,8 @@ pub struct HydraulicGains {
     pub switching_gain: f64,
     /// u_fm of eq. 41, V.
     pub fuzzy_gain: f64,
-    /// Φ, the boundary layer of eq. 41 in the units of S (m/s²).
-    pub boundary_layer: f64,
+    /// Φ, the boundary layer of eqs. 40–41.
+    pub boundary_layer: BoundaryLayer,
 }
 
 impl HydraulicGains {

@@ -168,13 +168,38 @@ pub struct RawValve {
 #[derive(Debug, Default, Deserialize)]
 #[serde(
     deny_unknown_fields,
-    expecting = "the controller section: a mapping with sample_time, impedance, hydraulic and observer"
+    expecting = "the controller section: a mapping with sample_time, impedance, hydraulic, observer, position and hybrid"
 )]
 pub struct RawController {
     pub sample_time: Option<Leaf>,
     pub impedance: Option<RawImpedance>,
     pub hydraulic: Option<RawHydraulicControl>,
     pub observer: Option<RawObserver>,
+    pub position: Option<RawPositionControl>,
+    pub hybrid: Option<RawHybridControl>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "the position baseline's gains: a mapping with natural_frequency and damping_ratio"
+)]
+pub struct RawPositionControl {
+    pub natural_frequency: Option<Leaf>,
+    pub damping_ratio: Option<Leaf>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "the hybrid baseline's gains: a mapping with force_axes, contact_threshold, release_threshold, force_integral_gain and force_damping"
+)]
+pub struct RawHybridControl {
+    pub force_axes: Option<Leaf>,
+    pub contact_threshold: Option<Leaf>,
+    pub release_threshold: Option<Leaf>,
+    pub force_integral_gain: Option<Leaf>,
+    pub force_damping: Option<Leaf>,
 }
 
 #[derive(Debug, Default, Deserialize)]

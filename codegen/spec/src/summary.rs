@@ -3,7 +3,7 @@
 use std::fmt::Write;
 
 use crate::can::{MAX_BUS_LOAD, bus_load, message_bit_rate};
-use crate::ir::{CylinderLinkage, Joint, LinkageSource, MachineSpec, round_sig};
+use crate::ir::{BoundaryLayer, CylinderLinkage, Joint, LinkageSource, MachineSpec, round_sig};
 use crate::validate::controller::{OBSERVER_SPEED_BAND, poles, slowest_decay};
 
 /// Four significant digits; scientific notation for the very small and very large.
@@ -97,6 +97,18 @@ fn write_summary(s: &mut String, m: &MachineSpec) -> std::fmt::Result {
     let surface = c.hydraulic.surface_poles();
     let observer = c.observer.poles();
     writeln!(s, "  sliding surface poles {} (c1 = {}, c2 = {})", poles(&surface), c.hydraulic.c1, c.hydraulic.c2)?;
+    match c.hydraulic.boundary_layer {
+        BoundaryLayer::Sampled => writeln!(
+            s,
+            "  switching ρ_sw {} V, fuzzy u_fm {} V, boundary layer sampled (S removed within one sample)",
+            c.hydraulic.switching_gain, c.hydraulic.fuzzy_gain
+        )?,
+        BoundaryLayer::Fixed(phi) => writeln!(
+            s,
+            "  switching ρ_sw {} V, fuzzy u_fm {} V, boundary layer {} m/s^2",
+            c.hydraulic.switching_gain, c.hydraulic.fuzzy_gain, phi
+        )?,
+    }
     writeln!(
         s,
         "  observer poles {}: {}x the surface's decay rate (Remark 5 band {}-{}x)",
@@ -104,6 +116,25 @@ fn write_summary(s: &mut String, m: &MachineSpec) -> std::fmt::Result {
         round_sig(slowest_decay(&observer) / slowest_decay(&surface)),
         OBSERVER_SPEED_BAND.0,
         OBSERVER_SPEED_BAND.1
+    )?;
+
+    let pg = &c.position;
+    writeln!(
+        s,
+        "  position baseline: joint computed-torque PD, ω {} rad/s, ζ {}",
+        pg.natural_frequency, pg.damping_ratio
+    )?;
+    let hg = &c.hybrid;
+    let axes: Vec<&str> =
+        ["x4", "z4", "theta_O4"].iter().zip(hg.force_axes).filter(|(_, on)| *on).map(|(a, _)| *a).collect();
+    writeln!(
+        s,
+        "  hybrid baseline: force control on {} above {} N (release below {} N), k_I {} 1/s, damping {} N s/m",
+        axes.join(", "),
+        hg.contact_threshold,
+        hg.release_threshold,
+        hg.force_integral_gain,
+        hg.force_damping
     )?;
 
     let can = &m.can;

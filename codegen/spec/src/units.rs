@@ -371,6 +371,11 @@ impl UnitParser<'_> {
     }
 
     fn factor(&mut self) -> Result<(f64, Dimension), String> {
+        // "1/s": a literal one as the numerator of a reciprocal unit.
+        if self.peek() == Some('1') {
+            self.pos += 1;
+            return Ok((1.0, Dimension::NONE));
+        }
         let (base, is_symbol) = if self.peek() == Some('(') {
             self.depth += 1;
             if self.depth > 8 {
@@ -503,6 +508,8 @@ mod tests {
         assert!(close(si("9.81 m/s^2", Dimension::ACCELERATION), 9.81));
         assert!(close(si("9.81 m s⁻²", Dimension::ACCELERATION), 9.81));
         assert!(close(si("100 cm^2", Dimension::AREA), 0.01));
+        assert!(close(si("5 1/s", Dimension::FREQUENCY), 5.0));
+        assert!(close(si("2500 1/s^2", Dimension::PER_SECOND_SQUARED), 2500.0));
     }
 
     #[test]

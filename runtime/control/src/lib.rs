@@ -13,11 +13,22 @@
 #![no_std]
 #![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 
+pub mod arm;
+pub mod cascade;
+pub mod cylinder_control;
+pub mod gains;
+pub mod hybrid;
 pub mod hydraulics;
+pub mod impedance;
 pub mod machine;
 pub mod math;
+pub mod observer;
 pub mod parameters;
+pub mod position;
 
+pub use arm::{ArmState, Flags, JointCommand, TipReference};
+pub use cascade::{Cascade, HybridCascade, ImpedanceCascade, OuterLaw, Output, PositionCascade, Sensors};
+pub use gains::{ControllerGains, HybridGains, HydraulicGains, ImpedanceGains, ObserverGains, PositionGains};
 pub use machine::{CartesianDynamics, DynamicsTerms, KinematicsError, Machine};
 pub use nalgebra::{Matrix3, Vector3};
 pub use parameters::{CylinderParameters, HydraulicParameters, Parameters};

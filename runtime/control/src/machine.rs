@@ -163,9 +163,9 @@ pub trait Machine {
         })
     }
 
-    /// T_L = Jᵀ F_e: the joint load torques of the generalised tip force F_e = [F_x, F_z,
-    /// M_y] (the soil reaction of eqs. 2–3, expressed in the base frame; see
-    /// [`soil_reaction`]).
+    /// T_L = Jᵀ F_e (eqs. 1 and 5): the joint load torques of the generalised force F_e =
+    /// [F_x, F_z, M_y] that the tip exerts on the environment (the negative of the soil's
+    /// reaction on the tip; see [`soil_load`]). Eq. 1 subtracts T_L from ÃF.
     fn load_torques(&self, q: &Vector3<f64>, f_e: &Vector3<f64>) -> Vector3<f64> {
         self.jacobian(q).transpose() * f_e
     }
@@ -183,15 +183,16 @@ pub trait Machine {
     }
 }
 
-/// The soil's reaction on the tip as a generalised force F_e = [F_x, F_z, 0] in the base
-/// frame: the tangential force F_t (eq. 2) against the cutting direction and the normal
-/// force F_n = ψF_t (eq. 3) at a right angle to it, pushing the tip out of the soil.
+/// The paper's F_e for a cut: the generalised force the tip exerts on the soil, the
+/// negative of the soil's reaction on the tip. The reaction has the tangential force F_t
+/// (eq. 2) against the cutting direction and the normal force F_n = ψF_t (eq. 3) at a
+/// right angle to it, on the side that pushes the tip up out of the soil.
 /// `cutting_direction` is the angle of the tip's motion through the soil, rad
-/// (counterclockwise from +x). The forces act at O₄, so they exert no moment about it.
-pub fn soil_reaction(tangential: f64, normal: f64, cutting_direction: f64) -> Vector3<f64> {
+/// (counterclockwise from +x). Both act at O₄, so they exert no moment about it.
+pub fn soil_load(tangential: f64, normal: f64, cutting_direction: f64) -> Vector3<f64> {
     let (s, c) = crate::math::sin_cos(cutting_direction);
-    // Tangential: −(c, s). Normal: the direction 90° counterclockwise of the cut when the
-    // cut runs in −x (towards the machine, the usual drag), i.e. upwards out of the soil.
+    // The unit normal with a non-negative z component.
     let (nx, nz) = if c <= 0.0 { (s, -c) } else { (-s, c) };
-    Vector3::new(-tangential * c + normal * nx, -tangential * s + normal * nz, 0.0)
+    // Reaction R = −F_t(c, s) + F_n(nx, nz); F_e = −R.
+    Vector3::new(tangential * c - normal * nx, tangential * s - normal * nz, 0.0)
 }

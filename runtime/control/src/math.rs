@@ -30,3 +30,8 @@ pub fn atan2(y: f64, x: f64) -> f64 {
 pub fn acos(x: f64) -> f64 {
     libm::acos(x)
 }
+
+#[inline]
+pub fn ceil(x: f64) -> f64 {
+    libm::ceil(x)
+}

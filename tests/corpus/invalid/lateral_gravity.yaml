@@ -112,7 +112,7 @@ hydraulics:
   bulk_modulus: 1.0 GPa                 # EST: effective value with hoses (§1.2, §7)
   internal_leakage: 5e-13 m^3/(s Pa)    # EST: a worn piston seal, 0.3-0.6 L/min at 100 bar (§1.2)
   valve:                                # PUB: direct-drive servovalves with spool position control (paper §4.1)
-    rated_flow: 20 L/min                # EST: DDV catalogue size (§1.2, Moog D661 format)
+    rated_flow: 40 L/min                # DER: the paper's {-10, -10} response to its 0.1 m arm steps (Fig. 7) peaks at 0.37 m/s, more than the notes' 20 L/min valve gives (0.27 m/s); 40 L/min is K = 3.6e-8, the top of the notes' range (§1.2)
     rated_pressure_drop: 35 bar         # PUB: catalogue convention, per land (§7)
     rated_voltage: 10 V                 # EST: standard DDV input (§1.2)
     voltage_range: [-10 V, 10 V]        # EST: §1.2; the paper's ρ_sw = u_fm = 3 V sit inside it
@@ -131,12 +131,22 @@ controller:
     surface: { c1: 100, c2: 20 }        # PUB: c1 = 100, c2 = 20, the poles {-10, -10} of eq. 37 on the mass-normalised surface
     switching_gain: 3 V                 # PUB: ρ_sw = 3
     fuzzy_gain: 3 V                     # PUB: u_fm = 3
-    boundary_layer: 0.1 m/s^2           # PUB: γ_t = 0.1, read in the units of the normalised S (paper-notes, eq. 41)
+    boundary_layer: sampled             # DER: the paper's γ_t = 0.1 (PUB) is far thinner than S moves in one 10 ms sample; the sampled-data layer instead (paper-notes, eqs. 40-41)
   observer:
     l1: -70                             # PUB: paper §5.2
     l2: 2500                            # PUB
     mu: 5 m/s                           # PUB: μ = 5
     gamma_e: 0.01 m                     # PUB: γ_e = 0.01
+  # The baselines the paper's claims are judged against (not in the paper; EST).
+  position:                             # the "pure position controller" (paper §5.2, its Refs. [2, 4]): joint computed-torque PD
+    natural_frequency: 10 rad/s         # EST: the bandwidth of the target impedance (ω_n = 10 rad/s) and of the cylinder surface poles
+    damping_ratio: 1.0                  # EST: critically damped
+  hybrid:                               # hybrid position/force control (paper §1)
+    force_axes: [z4]                    # EST: force control normal to the ground, position control along the cut
+    contact_threshold: 500 N            # EST: well above the load-pin noise, well below the 3.4 kN digging force (PUB §5.2)
+    release_threshold: 200 N            # EST
+    force_integral_gain: 5 1/s          # EST: removes the static force error within ~0.5 s
+    force_damping: 5000 N s/m           # EST: the target impedance's B_t, for a like-for-like comparison
 
 can:
   bitrate: 250 kbit/s                   # PUB: paper §5.3

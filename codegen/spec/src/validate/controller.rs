@@ -5,8 +5,11 @@ use serde_yaml::Value;
 
 use super::context::{Context, item, join, num, written};
 use super::matrix;
-use crate::ir::{Complex, Controller, HydraulicGains, ImpedanceGains, Mat3, ObserverGains, Valve, round_sig};
-use crate::raw::{RawController, RawHydraulicControl, RawImpedance, RawObserver};
+use crate::ir::{
+    BoundaryLayer, Complex, Controller, HybridGains, HydraulicGains, ImpedanceGains, Mat3, ObserverGains,
+    PositionGains, Valve, round_sig,
+};
+use crate::raw::{RawController, RawHybridControl, RawHydraulicControl, RawImpedance, RawObserver, RawPositionControl};
 use crate::units::Dimension;
 
 /// Remark 5: the observer should be three to five times faster than the sliding surface.
@@ -27,7 +30,20 @@ pub fn controller(cx: &mut Context, raw: &RawController, path: &str, valves: &[&
     if let (Some(h), Some(o)) = (&hydraulic, &observer) {
         remark_5(cx, &op, h, o);
     }
-    Some(Controller { sample_time: sample_time?, impedance: impedance?, hydraulic: hydraulic?, observer: observer? })
+    let pp = join(path, "position");
+    let position = cx
+        .required(&pp, raw.position.as_ref(), "the position baseline's gains (natural_frequency, damping_ratio)")
+        .and_then(|r| position(cx, r, &pp));
+    let yp = join(path, "hybrid");
+    let hybrid = cx.required(&yp, raw.hybrid.as_ref(), "the hybrid baseline's gains").and_then(|r| hybrid(cx, r, &yp));
+    Some(Controller {
+        sample_time: sample_time?,
+        impedance: impedance?,
+        hydraulic: hydraulic?,
+        observer: observer?,
+        position: position?,
+        hybrid: hybrid?,
+    })
 }
 
 const TRANSLATION_AND_ROTATION: &str = "(x4, z4, θ_O4)";
@@ -202,7 +218,11 @@ fn hydraulic(cx: &mut Context, raw: &RawHydraulicControl, path: &str, valves: &[
     let rho = cx.non_negative(&rho_path, raw.switching_gain.as_ref(), Dimension::VOLTAGE);
     let ufm_path = join(path, "fuzzy_gain");
     let ufm = cx.non_negative(&ufm_path, raw.fuzzy_gain.as_ref(), Dimension::VOLTAGE);
-    let phi = cx.positive(&join(path, "boundary_layer"), raw.boundary_layer.as_ref(), Dimension::ACCELERATION);
+    let bp = join(path, "boundary_layer");
+    let phi = match &raw.boundary_layer {
+        Some(Value::String(s)) if s == "sampled" => Some(BoundaryLayer::Sampled),
+        leaf => cx.positive(&bp, leaf.as_ref(), Dimension::ACCELERATION).map(BoundaryLayer::Fixed),
+    };
     let limit = valves.iter().map(|v| v.voltage_max.min(-v.voltage_min)).fold(f64::INFINITY, f64::min);
     for (p, gain) in [(&rho_path, rho), (&ufm_path, ufm)] {
         if let Some(g) = gain
@@ -272,4 +292,70 @@ fn remark_5(cx: &mut Context, path: &str, h: &HydraulicGains, o: &ObserverGains)
             ),
         );
     }
+}
+
+fn position(cx: &mut Context, raw: &RawPositionControl, path: &str) -> Option<PositionGains> {
+    let w = cx.positive(&join(path, "natural_frequency"), raw.natural_frequency.as_ref(), Dimension::FREQUENCY);
+    let z = cx.positive(&join(path, "damping_ratio"), raw.damping_ratio.as_ref(), Dimension::NONE);
+    Some(PositionGains { natural_frequency: w?, damping_ratio: z? })
+}
+
+fn hybrid(cx: &mut Context, raw: &RawHybridControl, path: &str) -> Option<HybridGains> {
+    let ap = join(path, "force_axes");
+    let axes = force_axes(cx, &ap, raw.force_axes.as_ref());
+    let cp = join(path, "contact_threshold");
+    let contact = cx.positive(&cp, raw.contact_threshold.as_ref(), Dimension::FORCE);
+    let rp = join(path, "release_threshold");
+    let release = cx.positive(&rp, raw.release_threshold.as_ref(), Dimension::FORCE);
+    if let (Some(c), Some(r)) = (contact, release)
+        && r >= c
+    {
+        cx.error(
+            &rp,
+            format!(
+                "the release threshold must be below the contact threshold, or contact chatters (got release {} N; contact {} N)",
+                num(r),
+                num(c)
+            ),
+        );
+    }
+    let ki =
+        cx.non_negative(&join(path, "force_integral_gain"), raw.force_integral_gain.as_ref(), Dimension::FREQUENCY);
+    let kv = cx.non_negative(&join(path, "force_damping"), raw.force_damping.as_ref(), Dimension::DAMPING);
+    Some(HybridGains {
+        force_axes: axes?,
+        contact_threshold: contact?,
+        release_threshold: release.filter(|r| *r < contact.unwrap_or(0.0))?,
+        force_integral_gain: ki?,
+        force_damping: kv?,
+    })
+}
+
+fn force_axes(cx: &mut Context, path: &str, leaf: Option<&Value>) -> Option<[bool; 3]> {
+    const AXES: [&str; 3] = ["x4", "z4", "theta_O4"];
+    let what = "a non-empty list of the axes x4, z4, theta_O4";
+    let leaf = cx.required(path, leaf, what)?;
+    let Value::Sequence(items) = leaf else {
+        cx.error(path, format!("expected {what} (got {})", written(leaf)));
+        return None;
+    };
+    let mut axes = [false; 3];
+    for (i, it) in items.iter().enumerate() {
+        match AXES.iter().position(|a| Value::String((*a).to_owned()) == *it) {
+            Some(k) if !axes[k] => axes[k] = true,
+            Some(_) => {
+                cx.error(&item(path, i), format!("{} is listed twice", written(it)));
+                return None;
+            }
+            None => {
+                cx.error(&item(path, i), format!("expected one of x4, z4, theta_O4 (got {})", written(it)));
+                return None;
+            }
+        }
+    }
+    if !axes.iter().any(|a| *a) {
+        cx.error(path, format!("expected {what} (got an empty list)"));
+        return None;
+    }
+    Some(axes)
 }

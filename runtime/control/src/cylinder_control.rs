@@ -1,0 +1,187 @@
+//! The electrohydraulic sliding controller of Section 4.3 (eqs. 32–41), one per cylinder:
+//! it tracks a ram-force reference F_r and a piston-position reference y_r together.
+//!
+//! Errors (eq. 32): e₁ = y − y_r, e₂ = v̂ − v_r, e₃ = F − F_r. The surface is the
+//! mass-normalised S = e₃/M + c₂e₂ + c₁e₁ (paper-notes on eq. 37), on which
+//! ë₁ + c₂ė₁ + c₁e₁ = 0 for any cylinder mass when F_r is dynamically consistent.
+//!
+//! Control (eq. 38): u_v = u_eq + u_sw + u_ft, with
+//! - u_eq the equivalent control that makes Ṡ = 0 on the nominal model (eq. 39, re-derived
+//!   for the normalised surface from eq. 28 with its corrections);
+//! - u_sw = −ρ_sw sat(S/Φ) (eq. 40, with the relay smoothed inside the boundary layer);
+//! - u_ft = −u_fm tanh(S/Φ) (eq. 41, with Φ in the units of S);
+//!
+//! saturated to the valve's voltage range.
+//!
+//! At a 10 ms sample time the hydraulic force responds far faster than the controller
+//! samples (b₁T/M is tens of m/s² per volt), so a thin boundary layer makes S jump across
+//! it every sample: the chattering the paper's fuzzy term was meant to remove. Unless the
+//! spec fixes Φ, it is set each sample so that the switching and fuzzy terms together
+//! remove the fraction [`REACHING_FACTOR`] of S per sample (inside the layer):
+//! Φ = (b₁/M)·T·(ρ_sw + u_fm)/REACHING_FACTOR (paper-notes).
+
+use crate::gains::HydraulicGains;
+use crate::hydraulics::force_model;
+use crate::math::tanh;
+use crate::parameters::{CylinderParameters, HydraulicParameters};
+
+/// What the cylinder should do this sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CylinderReference {
+    /// y_r, m.
+    pub position: f64,
+    /// v_r, m/s.
+    pub velocity: f64,
+    /// v̇_r, m/s².
+    pub acceleration: f64,
+    /// F_r, N.
+    pub force: f64,
+    /// Ḟ_r, N/s.
+    pub force_rate: f64,
+}
+
+/// What was measured (y from the joint encoder through f(θ), F from the load pin or the
+/// chamber pressures) and estimated (v̂, F̂_L from the observer).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CylinderState {
+    /// y, m.
+    pub position: f64,
+    /// F, N.
+    pub force: f64,
+    /// P₁, Pa.
+    pub head_pressure: f64,
+    /// P₂, Pa.
+    pub rod_pressure: f64,
+    /// v̂, m/s.
+    pub velocity: f64,
+    /// F̂_L, N.
+    pub load_force: f64,
+}
+
+/// One sample's command and what went into it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CylinderCommand {
+    /// u_v, V, inside the valve range.
+    pub voltage: f64,
+    /// S, m/s².
+    pub surface: f64,
+    pub equivalent: f64,
+    pub switching: f64,
+    pub fuzzy: f64,
+    /// The unsaturated command was outside the valve range.
+    pub saturated: bool,
+    /// A non-finite input or a vanishing valve gain: the command was forced to zero.
+    pub degenerate: bool,
+}
+
+/// The fraction of S the switching and fuzzy terms remove per sample inside the
+/// sampled-data boundary layer: 1 is deadbeat on the nominal model, and the loop stays
+/// stable for a valve gain b₁ up to twice its model value (k < 2). Smaller values slow
+/// the reaching phase: at 0.5 the PC05 arm's 0.1 m step settles 13 % later than the
+/// surface poles predict, at 1.0 within 8 % (tests/cylinder.rs).
+pub const REACHING_FACTOR: f64 = 1.0;
+
+/// The controller of one cylinder.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CylinderController {
+    pub cylinder: CylinderParameters,
+    pub hydraulics: HydraulicParameters,
+    c1: f64,
+    c2: f64,
+    switching_gain: f64,
+    fuzzy_gain: f64,
+    boundary_layer: Option<f64>,
+    sample_time: f64,
+}
+
+/// sat(x) = x clamped to [−1, 1].
+fn sat(x: f64) -> f64 {
+    x.clamp(-1.0, 1.0)
+}
+
+impl CylinderController {
+    pub fn new(
+        cylinder: CylinderParameters,
+        hydraulics: HydraulicParameters,
+        gains: &HydraulicGains,
+        sample_time: f64,
+    ) -> Self {
+        CylinderController {
+            cylinder,
+            hydraulics,
+            c1: gains.c1,
+            c2: gains.c2,
+            switching_gain: gains.switching_gain,
+            fuzzy_gain: gains.fuzzy_gain,
+            boundary_layer: gains.boundary_layer,
+            sample_time,
+        }
+    }
+
+    /// Φ for a valve gain b₁: the spec's, or the sampled-data layer.
+    pub fn boundary_layer(&self, b1: f64) -> f64 {
+        match self.boundary_layer {
+            Some(phi) => phi,
+            None => {
+                b1 / self.cylinder.moving_mass * self.sample_time * (self.switching_gain + self.fuzzy_gain)
+                    / REACHING_FACTOR
+            }
+        }
+    }
+
+    /// S = e₃/M + c₂e₂ + c₁e₁ (eq. 36, mass-normalised).
+    pub fn sliding_surface(&self, r: &CylinderReference, s: &CylinderState) -> f64 {
+        let e1 = s.position - r.position;
+        let e2 = s.velocity - r.velocity;
+        let e3 = s.force - r.force;
+        e3 / self.cylinder.moving_mass + self.c2 * e2 + self.c1 * e1
+    }
+
+    /// The valve command for one sample.
+    pub fn control(&self, r: &CylinderReference, s: &CylinderState) -> CylinderCommand {
+        let c = &self.cylinder;
+        let (lo, hi) = (c.voltage_min, c.voltage_max);
+        let inputs = [r.position, r.velocity, r.acceleration, r.force, r.force_rate];
+        let states = [s.position, s.force, s.head_pressure, s.rod_pressure, s.velocity, s.load_force];
+        if !inputs.iter().chain(&states).all(|x| x.is_finite()) {
+            return CylinderCommand { degenerate: true, ..CylinderCommand::default() };
+        }
+        let m = c.moving_mass;
+        let surface = self.sliding_surface(r, s);
+        // M·Ṡ = drift + b₁u, from eq. 28: Ḟ = a₁₂v + a₁₃F + a₁₄P₁ + b₁u and
+        // v̇ = (F − F̂_L)/M. The a-coefficients do not depend on the flow direction; b₁
+        // does (eq. 26), so the direction is found by trying both.
+        let try_direction = |sign: f64| -> Option<(f64, f64, f64, f64)> {
+            let f = force_model(c, &self.hydraulics, s.position, s.head_pressure, s.rod_pressure, sign);
+            // The piston's motion squeezes the oil during the whole coming sample, and the oil
+            // column is stiff (|a₁₂|/M puts the hydraulic resonance near the sample rate):
+            // the flow term uses the velocity predicted for mid-sample.
+            let v_mid = s.velocity + 0.5 * self.sample_time * (s.force - s.load_force) / m;
+            let drift = f.a12 * v_mid + f.a13 * s.force + f.a14 * s.head_pressure - r.force_rate
+                + self.c2 * (s.force - s.load_force)
+                - m * self.c2 * r.acceleration
+                + m * self.c1 * (s.velocity - r.velocity);
+            // A valve that cannot pass flow in this direction (a chamber at supply or tank
+            // pressure) has no equivalent control.
+            if f.b1 <= f64::EPSILON {
+                return None;
+            }
+            let equivalent = -drift / f.b1;
+            let phi = surface / self.boundary_layer(f.b1);
+            // eqs. 40–41 (b₁ > 0, so sgn(φ) = sgn(S))
+            let switching = -self.switching_gain * sat(phi);
+            let fuzzy = -self.fuzzy_gain * tanh(phi);
+            let u = equivalent + switching + fuzzy;
+            (u * sign >= 0.0).then_some((u, equivalent, switching, fuzzy))
+        };
+        let chosen = try_direction(1.0).or_else(|| try_direction(-1.0));
+        let (u, equivalent, switching, fuzzy, degenerate) = match chosen {
+            Some((u, eq, sw, ft)) if u.is_finite() => (u, eq, sw, ft, false),
+            // Neither direction is consistent (or the gain vanished): the command sits at
+            // the switch of eq. 26, which is zero.
+            _ => (0.0, 0.0, 0.0, 0.0, true),
+        };
+        let voltage = u.clamp(lo, hi);
+        CylinderCommand { voltage, surface, equivalent, switching, fuzzy, saturated: voltage != u, degenerate }
+    }
+}

@@ -1,0 +1,336 @@
+//! The CAN layout as code: one struct per message with its signals in SI, `decode` from the
+//! data bytes and `encode` to them, the bit layout (Intel or Motorola sawtooth, from
+//! `excavator_spec::can::signal_bits`) unrolled into byte-wise shifts and masks and the
+//! scaling folded in.
+
+use excavator_spec::can::signal_bits;
+use excavator_spec::ir::{CanMessage, Direction, Signal};
+use excavator_spec::{Diagnostics, LoadedSpec};
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::quote;
+
+use crate::expr::{int, lit};
+use crate::names::{field_ident, type_ident};
+
+/// A run of value bits that sit next to each other in one byte of the frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Run {
+    byte: usize,
+    /// The run's lowest bit within the byte.
+    bit: u32,
+    len: u32,
+    /// The value bit the run starts at.
+    shift: u32,
+}
+
+/// The runs of a signal, from the value's least significant bit up.
+fn runs(bits: &[u16]) -> Vec<Run> {
+    let mut out: Vec<Run> = Vec::new();
+    for (i, &b) in bits.iter().enumerate() {
+        let (byte, bit) = (usize::from(b / 8), u32::from(b % 8));
+        match out.last_mut() {
+            Some(r) if r.byte == byte && r.bit + r.len == bit => r.len += 1,
+            _ => out.push(Run { byte, bit, len: 1, shift: i as u32 }),
+        }
+    }
+    out
+}
+
+fn mask(len: u32) -> u64 {
+    if len >= 64 { u64::MAX } else { (1u64 << len) - 1 }
+}
+
+fn u8_lit(x: u64) -> TokenStream {
+    let l = Literal::u8_unsuffixed(x as u8);
+    quote!(#l)
+}
+
+fn u32_lit(x: u32) -> TokenStream {
+    let l = Literal::u32_unsuffixed(x);
+    quote!(#l)
+}
+
+/// The raw value of a signal read from `data`, as a `u64` (bit patterns) expression.
+fn read_raw(runs: &[Run]) -> TokenStream {
+    let parts = runs.iter().map(|r| {
+        let byte = int(r.byte);
+        let mut e = quote!(u64::from(data[#byte]));
+        if r.bit > 0 {
+            let b = u32_lit(r.bit);
+            e = quote!((#e >> #b));
+        }
+        if r.bit + r.len < 8 {
+            let m = u8_lit(mask(r.len));
+            e = quote!((#e & #m));
+        }
+        if r.shift > 0 {
+            let s = u32_lit(r.shift);
+            e = quote!((#e << #s));
+        }
+        e
+    });
+    quote!(#(#parts)|*)
+}
+
+/// Statements or-ing the `i64` `raw` into `data`.
+fn write_raw(runs: &[Run]) -> TokenStream {
+    let parts = runs.iter().map(|r| {
+        let byte = int(r.byte);
+        let mut e = if r.shift > 0 {
+            let s = u32_lit(r.shift);
+            quote!((raw >> #s) as u8)
+        } else {
+            quote!(raw as u8)
+        };
+        if r.len < 8 {
+            let m = u8_lit(mask(r.len));
+            e = quote!((#e & #m));
+        }
+        if r.bit > 0 {
+            let b = u32_lit(r.bit);
+            e = quote!((#e << #b));
+        }
+        quote!(data[#byte] |= #e;)
+    });
+    quote!(#(#parts)*)
+}
+
+/// The raw integers whose physical values lie in the declared range (to half a count).
+fn raw_bounds(s: &Signal) -> (i64, i64) {
+    let a = ((s.min - s.offset) / s.scale).round();
+    let b = ((s.max - s.offset) / s.scale).round();
+    (a.min(b) as i64, a.max(b) as i64)
+}
+
+fn i64_lit(x: i64) -> TokenStream {
+    let l = Literal::i64_unsuffixed(x.abs());
+    if x < 0 { quote!(-#l) } else { quote!(#l) }
+}
+
+struct MessageCode {
+    items: TokenStream,
+    variant: Ident,
+    name: Ident,
+}
+
+fn message(m: &CanMessage, name: Ident, fields: &[Ident]) -> MessageCode {
+    let length = usize::from(m.length);
+    let message_name = &m.name;
+    let mut decode = Vec::new();
+    let mut encode = Vec::new();
+    let mut docs = Vec::new();
+    for (s, field) in m.signals.iter().zip(fields) {
+        let bits = signal_bits(s.start_bit, s.length, s.byte_order, m.length).unwrap_or_default();
+        let runs = runs(&bits);
+        let (scale, offset, min, max) = (lit(s.scale), lit(s.offset), lit(s.min), lit(s.max));
+        let (raw_lo, raw_hi) = raw_bounds(s);
+        let (raw_lo, raw_hi) = (i64_lit(raw_lo), i64_lit(raw_hi));
+        let signal_name = &s.name;
+        let read = read_raw(&runs);
+        let bits_n = u32::from(s.length);
+        let raw = if s.signed {
+            let unused = u32_lit(64 - bits_n);
+            quote!(((#read) << #unused) as i64 >> #unused)
+        } else {
+            quote!((#read) as i64)
+        };
+        let physical =
+            if s.offset == 0.0 { quote!(#scale * raw as f64) } else { quote!(#offset + #scale * raw as f64) };
+        decode.push(quote! {
+            let #field = {
+                let raw = #raw;
+                if !(#raw_lo..=#raw_hi).contains(&raw) {
+                    return Err(CanError::OutOfRange { message: #message_name, signal: #signal_name, value: #physical, min: #min, max: #max });
+                }
+                #physical
+            };
+        });
+        let shifted = if s.offset == 0.0 { quote!(value) } else { quote!((value - #offset)) };
+        let write = write_raw(&runs);
+        encode.push(quote! {
+            let value = self.#field;
+            if !(#min..=#max).contains(&value) {
+                return Err(CanError::OutOfRange { message: #message_name, signal: #signal_name, value, min: #min, max: #max });
+            }
+            let raw = round(#shifted / #scale) as i64;
+            #write
+        });
+        let order = match s.byte_order {
+            excavator_spec::ir::ByteOrder::LittleEndian => "little-endian",
+            excavator_spec::ir::ByteOrder::BigEndian => "big-endian",
+        };
+        let unit = s.kind.unit();
+        let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
+        docs.push(format!(
+            " {}: {}, {}{unit} in [{}, {}]{unit}; bits {}|{} {order}, {}, × {} + {}.",
+            s.name,
+            s.kind.spec_name(),
+            if unit.is_empty() { "a plain number" } else { "in" },
+            s.min,
+            s.max,
+            s.start_bit,
+            s.length,
+            if s.signed { "signed" } else { "unsigned" },
+            s.scale,
+            s.offset,
+        ));
+    }
+    let id: TokenStream = match format!("0x{:X}", m.id).parse::<Literal>() {
+        Ok(hex) => quote!(#hex),
+        Err(_) => {
+            let decimal = Literal::u32_unsuffixed(m.id);
+            quote!(#decimal)
+        }
+    };
+    let extended = m.extended;
+    let cycle = lit(m.cycle_time);
+    let direction = match m.direction {
+        Direction::Sensor => "the machine to the controller",
+        Direction::Command => "the controller to the machine",
+    };
+    let doc = format!(
+        " `{}`: ID 0x{:X}{}, {} bytes, every {} s, from {direction}.",
+        m.name,
+        m.id,
+        if m.extended { " (extended)" } else { "" },
+        m.length,
+        m.cycle_time
+    );
+    let len = int(length);
+    let variant = name.clone();
+    let items = quote! {
+        #[doc = #doc]
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct #name {
+            #(#[doc = #docs] pub #fields: f64,)*
+        }
+
+        impl #name {
+            pub const NAME: &'static str = #message_name;
+            pub const ID: u32 = #id;
+            pub const EXTENDED: bool = #extended;
+            /// Data bytes.
+            pub const LENGTH: usize = #len;
+            /// s.
+            pub const CYCLE_TIME: f64 = #cycle;
+
+            /// The message from its data bytes: every signal scaled to SI and checked against
+            /// its declared range.
+            pub fn decode(data: &[u8]) -> Result<Self, CanError> {
+                if data.len() != #len {
+                    return Err(CanError::WrongLength { message: #message_name, expected: #len, got: data.len() });
+                }
+                #(#decode)*
+                Ok(Self { #(#fields),* })
+            }
+
+            /// The data bytes of the message; a signal outside its declared range (or not a
+            /// number) is an error, never a wrapped or saturated value.
+            pub fn encode(&self) -> Result<[u8; #len], CanError> {
+                let mut data = [0u8; #len];
+                #(#encode)*
+                Ok(data)
+            }
+        }
+    };
+    MessageCode { items, variant, name }
+}
+
+/// The `can` module, or why a name cannot be used.
+pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
+    let mut d = Diagnostics::new();
+    let mut codes = Vec::new();
+    let mut types: Vec<(String, String)> = Vec::new();
+    for (i, m) in loaded.spec.can.messages.iter().enumerate() {
+        let path = format!("can.messages[{i}].name");
+        let Some(name) = type_ident(&m.name) else {
+            d.push(loaded.diagnostic(&path, format!("the message name {:?} gives no Rust type name", m.name)));
+            continue;
+        };
+        let type_name = name.to_string();
+        if ["CanError", "Message"].contains(&type_name.as_str()) {
+            d.push(loaded.diagnostic(&path, format!("{type_name} is a name the generated CAN module already uses")));
+            continue;
+        }
+        if let Some((_, other)) = types.iter().find(|(t, _)| *t == type_name) {
+            d.push(
+                loaded.diagnostic(&path, format!("{:?} and {other:?} would both be the Rust type {type_name}", m.name)),
+            );
+            continue;
+        }
+        types.push((type_name, m.name.clone()));
+        let fields: Vec<Ident> = m.signals.iter().map(|s| field_ident(&s.name)).collect();
+        codes.push((m, message(m, name, &fields)));
+    }
+    d.into_result(())?;
+    let items = codes.iter().map(|(_, c)| &c.items);
+    let variants = codes.iter().map(|(_, c)| &c.variant);
+    let names: Vec<&Ident> = codes.iter().map(|(_, c)| &c.name).collect();
+    let arms = codes.iter().map(|(m, c)| {
+        let (name, variant) = (&c.name, &c.variant);
+        let extended = m.extended;
+        quote!((#name::ID, #extended) => #name::decode(data).map(Message::#variant),)
+    });
+    let variants2 = variants.clone();
+    Ok(quote! {
+        /// The machine's CAN layout: one type per message, `decode` and `encode` with the
+        /// scaling of every signal folded in.
+        pub mod can {
+            pub use ::excavator::can::CanError;
+            use ::excavator::support::round;
+
+            #(#items)*
+
+            /// Any message of the layout.
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub enum Message {
+                #(#variants(#names),)*
+            }
+
+            /// The message with this identifier, decoded.
+            pub fn decode(id: u32, extended: bool, data: &[u8]) -> Result<Message, CanError> {
+                match (id, extended) {
+                    #(#arms)*
+                    _ => Err(CanError::UnknownId { id, extended }),
+                }
+            }
+
+            impl Message {
+                /// The identifier and data bytes of the message.
+                pub fn encode(&self) -> Result<(u32, bool, [u8; 8], usize), CanError> {
+                    let mut frame = [0u8; 8];
+                    let (id, extended, n) = match self {
+                        #(Message::#variants2(m) => {
+                            let data = m.encode()?;
+                            frame[..data.len()].copy_from_slice(&data);
+                            (#names::ID, #names::EXTENDED, data.len())
+                        })*
+                    };
+                    Ok((id, extended, frame, n))
+                }
+            }
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use excavator_spec::ir::ByteOrder;
+
+    #[test]
+    fn intel_bytes_are_whole_runs() {
+        let bits = signal_bits(16, 16, ByteOrder::LittleEndian, 8).unwrap_or_default();
+        assert_eq!(runs(&bits), [Run { byte: 2, bit: 0, len: 8, shift: 0 }, Run { byte: 3, bit: 0, len: 8, shift: 8 }]);
+    }
+
+    #[test]
+    fn motorola_runs_follow_the_sawtooth() {
+        // MSB at bit 3 of byte 0, 12 bits: the top 4 value bits in byte 0 (bits 0..=3), the
+        // low 8 in byte 1.
+        let bits = signal_bits(3, 12, ByteOrder::BigEndian, 2).unwrap_or_default();
+        assert_eq!(runs(&bits), [Run { byte: 1, bit: 0, len: 8, shift: 0 }, Run { byte: 0, bit: 0, len: 4, shift: 8 }]);
+        let odd = signal_bits(2, 1, ByteOrder::LittleEndian, 1).unwrap_or_default();
+        assert_eq!(runs(&odd), [Run { byte: 0, bit: 2, len: 1, shift: 0 }]);
+    }
+}

@@ -1,0 +1,139 @@
+//! θ = L⁻¹(x) in closed form: the wrist from the bucket orientation, the boom–arm triangle
+//! by the law of cosines, both elbow solutions, the one inside the joint limits (the
+//! machine's own side first), each angle wrapped into its joint's range. The same
+//! conventions as `excavator_model::ik`, with the chain's constants folded.
+
+use excavator_model::ik::elbow_branch;
+use proc_macro2::TokenStream;
+use quote::quote;
+
+use crate::Context;
+use crate::constants::LinkageConstants;
+use crate::expr::{Val, ident, linear, lit, sub};
+
+/// `sign_k·(relative − offset_k)`, the joint angle whose relative angle is `relative`.
+pub fn joint_angle_of(cx: &Context, k: usize, relative: TokenStream) -> TokenStream {
+    let j = &cx.spec.linkage.joints[k];
+    let shifted = if j.angle_offset == 0.0 {
+        relative
+    } else {
+        let off = lit(j.angle_offset);
+        quote!((#relative - #off))
+    };
+    if j.axis_sign > 0.0 { shifted } else { quote!(-#shifted) }
+}
+
+/// `wrap_into(θ, lower, upper)` for joint k.
+pub fn wrapped(cx: &Context, k: usize, theta: TokenStream) -> TokenStream {
+    let j = &cx.spec.linkage.joints[k];
+    let (lower, upper) = (lit(j.lower), lit(j.upper));
+    quote!(wrap_into(#theta, #lower, #upper))
+}
+
+/// The methods `inverse_kinematics` (of the trait) and `elbow_solution` (private).
+pub fn inverse_kinematics(cx: &Context, linkage: &LinkageConstants) -> (TokenStream, TokenStream) {
+    let chain = &cx.model.chain;
+    let (o1, o2) = (chain.origin[1], chain.origin[2]);
+    let (l1, l2) = (o1.norm(), o2.norm());
+    let (g1, g2) = (o1.y.atan2(o1.x), o2.y.atan2(o2.x));
+    let limits = cx.model.limits();
+    let preferred = elbow_branch(chain, 0.5 * (limits.lower[1] + limits.upper[1]));
+    let (l1_sq, l2_sq, two_l1_l2) = (lit(l1 * l1), lit(l2 * l2), lit(2.0 * l1 * l2));
+    let (min, max) = (lit((l1 - l2).abs()), lit(l1 + l2));
+    let g12 = g1 - g2;
+    let (sin_g12, cos_g12) = (g12.sin(), g12.cos());
+    let tip = crate::chain::rotated(&linkage.tip, "c_psi", "s_psi");
+    let wx = sub(&Val::expr(quote!(x[0] - tip_x)), &Val::Const(linkage.boom_foot.x.value)).tokens();
+    let wz = sub(&Val::expr(quote!(x[1] - tip_z)), &Val::Const(linkage.boom_foot.z.value)).tokens();
+    let vx = linear(o1.x, &[(o2.x, quote!(c_beta)), (-o2.y, quote!(s_beta))]);
+    let vz = linear(o1.y, &[(o2.x, quote!(s_beta)), (o2.y, quote!(c_beta))]);
+    // β = γ₁ − γ₂ ± acos(c), the preferred elbow first (the sign of sin(β + γ₂ − γ₁) at the
+    // arm's mid-range angle); sin β and cos β by angle addition.
+    let elbow = |branch: f64| {
+        let beta = linear(g12, &[(branch, quote!(elbow))]);
+        let s_beta = linear(0.0, &[(sin_g12, quote!(c)), (branch * cos_g12, quote!(sin_elbow))]);
+        let c_beta = linear(0.0, &[(cos_g12, quote!(c)), (-branch * sin_g12, quote!(sin_elbow))]);
+        quote!(Self::elbow_solution(#beta, #s_beta, #c_beta, heading, psi))
+    };
+    let (first, second) = (elbow(preferred), elbow(-preferred));
+    let relative = [0usize, 1, 2].map(|k| {
+        let r = [quote!(a2), quote!(beta), quote!(psi - a3)][k].clone();
+        wrapped(cx, k, joint_angle_of(cx, k, r))
+    });
+    let [q2, q3, q4] = relative;
+    let distances = [0usize, 1, 2].map(|k| {
+        let j = &cx.spec.linkage.joints[k];
+        let (lower, upper) = (lit(j.lower), lit(j.upper));
+        let v = ident(["q2", "q3", "q4"][k]);
+        quote!(distance_to_range(#v, #lower, #upper))
+    });
+    let [v2, v3, v4] = distances;
+    let lowers = cx.spec.linkage.joints.each_ref().map(|j| lit(j.lower));
+    let uppers = cx.spec.linkage.joints.each_ref().map(|j| lit(j.upper));
+    let [lo2, lo3, lo4] = lowers;
+    let [up2, up3, up4] = uppers;
+    let ik = quote! {
+        fn inverse_kinematics(&self, x: &Vector3<f64>) -> Result<Vector3<f64>, KinematicsError> {
+            if !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite()) {
+                return Err(KinematicsError::NotFinite);
+            }
+            let psi = x[2];
+            let (s_psi, c_psi) = sin_cos(psi);
+            let (tip_x, tip_z) = #tip;
+            /// The wrist (bucket pin O₃) = O₄ − R(θ_O4)·TIP, relative to the boom foot O₁.
+            let wx = #wx;
+            let wz = #wz;
+            let r = sqrt(wx * wx + wz * wz);
+            /// cos(β + γ₂ − γ₁) by the law of cosines in the boom–arm triangle.
+            let c = (r * r - #l1_sq - #l2_sq) / #two_l1_l2;
+            if !(-1.0..=1.0).contains(&c) {
+                return Err(KinematicsError::OutOfReach { distance: r, min: #min, max: #max });
+            }
+            let elbow = acos(c);
+            let sin_elbow = sqrt((1.0 - c) * (1.0 + c));
+            let heading = atan2(wz, wx);
+            /// The arm angle β = γ₁ − γ₂ ± elbow, on the machine's own side first.
+            let preferred = #first;
+            if preferred.1 == 0.0 {
+                return Ok(preferred.0);
+            }
+            let other = #second;
+            if other.1 == 0.0 {
+                return Ok(other.0);
+            }
+            let q = if other.1 < preferred.1 { other.0 } else { preferred.0 };
+            /// Report the joint farthest outside its range (the last of equals).
+            let (d2, d3, d4) = (
+                distance_to_range(q[0], #lo2, #up2),
+                distance_to_range(q[1], #lo3, #up3),
+                distance_to_range(q[2], #lo4, #up4),
+            );
+            let (joint, lower, upper) = if d4 >= d3 && d4 >= d2 {
+                (2, #lo4, #up4)
+            } else if d3 >= d2 {
+                (1, #lo3, #up3)
+            } else {
+                (0, #lo2, #up2)
+            };
+            Err(KinematicsError::OutsideJointLimits { joint, angle: q[joint], lower, upper })
+        }
+    };
+    let helper = quote! {
+        /// One elbow solution of the inverse kinematics for the arm angle β (with its sine
+        /// and cosine), the direction `heading` of the wrist from the boom foot and θ_O4:
+        /// the joint angles wrapped into their ranges and their total distance outside them.
+        #[inline]
+        fn elbow_solution(beta: f64, s_beta: f64, c_beta: f64, heading: f64, psi: f64) -> (Vector3<f64>, f64) {
+            /// O₃ − O₁ in the boom frame: ARM_PIN + R(β)·BUCKET_PIN.
+            let vx = #vx;
+            let vz = #vz;
+            let a2 = heading - atan2(vz, vx);
+            let a3 = a2 + beta;
+            let q2 = #q2;
+            let q3 = #q3;
+            let q4 = #q4;
+            (Vector3::new(q2, q3, q4), #v2 + #v3 + #v4)
+        }
+    };
+    (ik, helper)
+}

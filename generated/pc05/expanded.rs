@@ -19,6 +19,8 @@ pub mod machine {
     impl Pc05 {
         /// The spec's `machine.name`.
         pub const NAME: &'static str = "pc05";
+        /// The spec's `machine.description`.
+        pub const DESCRIPTION: &'static str = "Komatsu PC05-7 robotic mini-excavator (1.5 t), ACFR University of Sydney; surrogate linkage";
         /// The boom foot pin O₁ in the base frame: x, m.
         pub const BOOM_FOOT_X: f64 = 0.25;
         /// The boom foot pin O₁ in the base frame: z, m.

@@ -147,10 +147,12 @@ pub fn items(cx: &Context, linkage: &LinkageConstants) -> TokenStream {
         let (name, value, doc) = (ident(&n.name), lit(n.value), format!(" {}", n.doc));
         quote!(#[doc = #doc] pub const #name: f64 = #value;)
     });
-    let name = &cx.spec.name;
+    let (name, description) = (&cx.spec.name, &cx.spec.description);
     quote! {
         /// The spec's `machine.name`.
         pub const NAME: &'static str = #name;
+        /// The spec's `machine.description`.
+        pub const DESCRIPTION: &'static str = #description;
         #(#consts)*
         /// Joint limits, gravity, cylinders and hydraulic circuit, in SI (see
         /// `excavator::Parameters` for the units of each field).

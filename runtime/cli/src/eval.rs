@@ -102,7 +102,18 @@ pub fn eval_lines<M: Machine>(
 
 pub fn eval_spec(spec: &Path) -> Result<(), Failure> {
     let (loaded, _) = crate::spec_arg::load(Some(spec))?;
-    let model = excavator_model::ReferenceModel::new(&loaded.spec);
-    let bad = eval_lines(&model, std::io::stdin().lock(), std::io::stdout().lock(), std::io::stderr().lock())?;
+    eval_stdio(&excavator_model::ReferenceModel::new(&loaded.spec))
+}
+
+/// The same, computed by a built-in machine's generated code.
+pub fn eval_machine(name: &str) -> Result<(), Failure> {
+    match name {
+        "pc05" => eval_stdio(&pc05::Pc05),
+        _ => Err(Failure::Usage(format!("no built-in machine is called {name:?} ({})", crate::machines::names()))),
+    }
+}
+
+fn eval_stdio<M: Machine>(m: &M) -> Result<(), Failure> {
+    let bad = eval_lines(m, std::io::stdin().lock(), std::io::stdout().lock(), std::io::stderr().lock())?;
     if bad > 0 { Err(Failure::BadLines(bad)) } else { Ok(()) }
 }

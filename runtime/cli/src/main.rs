@@ -4,6 +4,8 @@
 //! lines); 2 a usage error (bad arguments, or a path that is not a readable file).
 
 mod eval;
+mod expand;
+mod machines;
 mod spec_arg;
 
 use std::path::PathBuf;
@@ -30,11 +32,24 @@ enum Command {
     /// Evaluate the model on JSON lines from stdin: each line {"q": [θ2, θ3, θ4], "qd":
     /// [...], "qdd": [...]} (qdd optional, zero if absent) gives one line of D, C, C_qd, G,
     /// tau, tip, J, Jdot_qd, y and A (the moment arms, the diagonal of Ã).
+    #[command(group = clap::ArgGroup::new("model").required(true).args(["spec", "machine"]))]
     Eval {
         /// The spec, evaluated by the reference model.
         #[arg(long)]
+        spec: Option<PathBuf>,
+        /// A built-in machine (see `excavator machines`), evaluated by its generated code.
+        #[arg(long)]
+        machine: Option<String>,
+    },
+    /// Print the code `excavator::machine!` generates for a spec, formatted. The path is
+    /// also what the generated tests load the spec from, relative to the manifest directory
+    /// of the crate that compiles the code (as the macro's argument is).
+    Expand {
+        /// The spec (YAML).
         spec: PathBuf,
     },
+    /// List the built-in machines (the generated crates this tool is built with).
+    Machines,
     /// Write the spec's linkage as a URDF (for RViz, Pinocchio, MuJoCo) to stdout.
     Urdf {
         /// The spec (YAML).
@@ -52,6 +67,8 @@ pub enum Failure {
     Usage(String),
     /// Writing the output failed (a closed pipe): exit 1.
     Output(std::io::Error),
+    /// A bug of this tool, reported rather than a panic: exit 1.
+    Internal(String),
 }
 
 fn main() -> ExitCode {
@@ -60,7 +77,10 @@ fn main() -> ExitCode {
         // The main job until the simulator exists: check the built-in machine.
         None => spec_arg::check(None),
         Some(Command::Check { spec }) => spec_arg::check(spec.as_deref()),
-        Some(Command::Eval { spec }) => eval::eval_spec(&spec),
+        Some(Command::Eval { spec: Some(spec), .. }) => eval::eval_spec(&spec),
+        Some(Command::Eval { machine, .. }) => eval::eval_machine(machine.as_deref().unwrap_or_default()),
+        Some(Command::Expand { spec }) => expand::expand(&spec),
+        Some(Command::Machines) => machines::list(),
         Some(Command::Urdf { spec }) => spec_arg::urdf(&spec),
     };
     match result {
@@ -80,6 +100,10 @@ fn main() -> ExitCode {
         }
         Err(Failure::Output(e)) => {
             eprintln!("error: cannot write the output: {e}");
+            ExitCode::from(1)
+        }
+        Err(Failure::Internal(m)) => {
+            eprintln!("internal error: {m}");
             ExitCode::from(1)
         }
     }

@@ -223,3 +223,96 @@ fn urdf_writes_the_linkage() {
     let o = excavator(&["urdf", "tests/corpus/invalid/dead_point.yaml"]);
     assert_eq!(o.status.code(), Some(1));
 }
+
+#[test]
+fn machines_lists_the_built_in_pc05() {
+    let o = excavator(&["machines"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.starts_with("pc05\tmachine-specs/pc05.yaml\tKomatsu PC05-7"), "{out}");
+    assert_eq!(out.lines().count(), 1, "{out}");
+}
+
+/// The numbers of one `eval` output line, in order.
+fn numbers(line: &str) -> Vec<f64> {
+    fn walk(v: &serde_json::Value, out: &mut Vec<f64>) {
+        match v {
+            serde_json::Value::Number(n) => out.extend(n.as_f64()),
+            serde_json::Value::Array(a) => a.iter().for_each(|x| walk(x, out)),
+            serde_json::Value::Object(o) => o.values().for_each(|x| walk(x, out)),
+            _ => {}
+        }
+    }
+    let v: serde_json::Value = serde_json::from_str(line).unwrap_or_else(|e| panic!("{e}: {line}"));
+    let mut out = Vec::new();
+    walk(&v, &mut out);
+    out
+}
+
+#[test]
+fn eval_of_the_generated_code_prints_what_the_reference_model_prints() {
+    let input = "{\"q\":[0.5,-1.5,-1.0],\"qd\":[0.1,0.2,0.3]}\n\
+                 {\"q\":[1]}\n\
+                 {\"q\":[-0.3,-2.2,0.4],\"qd\":[-0.5,0.7,-1.1],\"qdd\":[2,-1,3]}\n";
+    let generated = excavator_with_stdin(&["eval", "--machine", "pc05"], input);
+    let reference = excavator_with_stdin(&["eval", "--spec", "machine-specs/pc05.yaml"], input);
+    for o in [&generated, &reference] {
+        no_panic(o);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(o));
+    }
+    assert_eq!(stderr(&generated), stderr(&reference));
+    let (a, b) = (stdout(&generated), stdout(&reference));
+    assert_eq!(a.lines().count(), 2, "{a}");
+    for (la, lb) in a.lines().zip(b.lines()) {
+        // The same keys in the same order, the same numbers to rounding.
+        let keys = |l: &str| l.split('"').skip(1).step_by(2).map(str::to_owned).collect::<Vec<_>>();
+        assert_eq!(keys(la), keys(lb));
+        let (na, nb) = (numbers(la), numbers(lb));
+        assert_eq!(na.len(), nb.len());
+        let scale = nb.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        for (x, y) in na.iter().zip(&nb) {
+            assert!((x - y).abs() <= 1e-10 * scale, "{x} vs {y}\n{la}\n{lb}");
+        }
+    }
+}
+
+#[test]
+fn eval_of_an_unknown_machine_or_of_both_is_a_usage_error() {
+    let o = excavator_with_stdin(&["eval", "--machine", "pc06"], "");
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("no built-in machine is called \"pc06\" (the built-in machines are pc05)"),
+        "{}",
+        stderr(&o)
+    );
+    let o = excavator_with_stdin(&["eval", "--machine", "pc05", "--spec", "machine-specs/pc05.yaml"], "");
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn expand_prints_the_checked_in_expansion() {
+    let dir = workspace_root().join("generated/pc05");
+    let o = Command::new(env!("CARGO_BIN_EXE_excavator"))
+        .args(["expand", "../../machine-specs/pc05.yaml"])
+        .current_dir(&dir)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run excavator: {e}"));
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let expected = std::fs::read_to_string(dir.join("expanded.rs")).unwrap_or_else(|e| panic!("{e}"));
+    assert!(stdout(&o) == expected, "`excavator expand` differs from generated/pc05/expanded.rs");
+}
+
+#[test]
+fn expand_of_a_bad_spec_reports_it() {
+    let o = excavator(&["expand", "tests/corpus/invalid/many_errors.yaml"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1));
+    let expected = std::fs::read_to_string(workspace_root().join("tests/corpus/invalid/many_errors.expected"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(stderr(&o).starts_with(&expected), "{}", stderr(&o));
+    let o = excavator(&["expand", "machine-specs/no-such-machine.yaml"]);
+    assert_eq!(o.status.code(), Some(2));
+}

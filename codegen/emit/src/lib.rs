@@ -133,3 +133,71 @@ pub fn pretty(tokens: &TokenStream, spec_path: &str) -> Result<String, syn::Erro
         prettyplease::unparse(&file)
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pc05() -> LoadedSpec {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../machine-specs/pc05.yaml");
+        excavator_spec::load(&path, "machine-specs/pc05.yaml").unwrap_or_else(|d| panic!("{d}"))
+    }
+
+    fn messages(d: Diagnostics) -> Vec<String> {
+        d.iter().map(ToString::to_string).collect()
+    }
+
+    #[test]
+    fn a_machine_name_that_would_shadow_an_import_is_an_error() {
+        let mut loaded = pc05();
+        loaded.spec.name = "parameters".to_owned();
+        let m = messages(emit(&loaded, "pc05.yaml").err().unwrap_or_default());
+        assert_eq!(m.len(), 1, "{m:?}");
+        assert!(m[0].starts_with("machine-specs/pc05.yaml:"), "{m:?}");
+        assert!(m[0].contains(": machine.name: \"parameters\" would name the generated type Parameters"), "{m:?}");
+    }
+
+    #[test]
+    fn message_names_that_give_one_type_are_an_error_with_the_others() {
+        let mut loaded = pc05();
+        loaded.spec.name = "self".to_owned();
+        loaded.spec.can.messages[3].name = "boom__status".to_owned();
+        loaded.spec.can.messages[4].name = "_".to_owned();
+        let m = messages(emit(&loaded, "pc05.yaml").err().unwrap_or_default());
+        assert_eq!(m.len(), 3, "{m:?}");
+        assert!(m[0].contains("machine.name: \"self\" gives no Rust type name"), "{m:?}");
+        assert!(
+            m[1].contains(
+                "can.messages[3].name: \"boom__status\" and \"boom_status\" would both be the Rust type BoomStatus"
+            ),
+            "{m:?}"
+        );
+        assert!(m[2].contains("can.messages[4].name: the message name \"_\" gives no Rust type name"), "{m:?}");
+    }
+
+    #[test]
+    fn the_macro_reports_every_problem_on_the_literal() {
+        let lit: syn::LitStr = syn::parse_quote!("tests/corpus/invalid/many_errors.yaml");
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let out = machine(&lit, &root).to_string();
+        assert_eq!(out.matches("compile_error").count(), 4, "{out}");
+        assert!(
+            out.contains("tests/corpus/invalid/many_errors.yaml:51:11: linkage.bucket.mass: must be positive"),
+            "{out}"
+        );
+    }
+
+    #[test]
+    fn the_macro_tracks_every_file_it_read() {
+        let lit: syn::LitStr = syn::parse_quote!("machine-specs/pc05.yaml");
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let out = machine(&lit, &root).to_string();
+        assert_eq!(out.matches("include_bytes").count(), 1, "{}", &out[..200]);
+        assert!(out.contains("pub struct Pc05"));
+        // A URDF linkage: the YAML and the URDF.
+        let lit: syn::LitStr = syn::parse_quote!("tests/corpus/urdf/pc05_urdf.yaml");
+        let out = machine(&lit, &root).to_string();
+        assert_eq!(out.matches("include_bytes").count(), 2, "{}", &out[..200.min(out.len())]);
+        assert!(out.contains("pc05.urdf"));
+    }
+}

@@ -1,0 +1,3 @@
+excavator::machine!("../../tests/corpus/invalid/dead_point.yaml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+excavator::machine!("../../tests/corpus/invalid/many_errors.yaml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+excavator::machine!("../../tests/corpus/invalid/missing_field.yaml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+excavator::machine!("../../tests/corpus/invalid/negative_mass.yaml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+excavator::machine!(pc05);
+
+fn main() {}

@@ -1,0 +1,3 @@
+excavator::machine!("../../tests/corpus/invalid/not_utf8.yaml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+excavator::machine!("../../tests/corpus/invalid/syntax_error.yaml");
+
+fn main() {}

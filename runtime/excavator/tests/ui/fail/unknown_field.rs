@@ -1,0 +1,3 @@
+excavator::machine!("../../tests/corpus/invalid/unknown_field.yaml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+excavator::machine!("../../tests/corpus/invalid/wrong_dimension.yaml");
+
+fn main() {}

@@ -1,5 +1,7 @@
 //! Helpers shared by the cross-crate integration tests in `tests/tests/`.
 
+pub mod allocations;
+
 use std::path::{Path, PathBuf};
 
 /// The workspace root (the parent of this package).

@@ -2,53 +2,13 @@
 //! because the test harness runs tests on several threads) around calls of each one, on
 //! good input and on the error paths.
 
-#![allow(unsafe_code)]
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use excavator::{Machine, Vector3};
+use excavator_tests::allocations::{Counting, allocations};
 use pc05::Pc05;
 use pc05::can::{self, ArmStatus, BoomStatus, BucketStatus, EmergencyStop, SpoolPositions, ValveCommands};
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-// SAFETY: every call is forwarded to the system allocator unchanged; counting touches only
-// a const-initialised thread-local (no allocation, no destructor).
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc_zeroed(l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(p, l, n) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-}
-
 #[global_allocator]
 static GLOBAL: Counting = Counting;
-
-fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    let before = ALLOCATIONS.with(Cell::get);
-    let r = std::hint::black_box(f());
-    (ALLOCATIONS.with(Cell::get) - before, r)
-}
 
 #[test]
 fn the_counter_sees_a_heap_allocation() {
@@ -78,7 +38,8 @@ fn the_machine_functions_do_not_allocate() {
             acc += m.joint_angles(&y).map_or(0.0, |x| x[0]) + m.moment_arms(&q)[0];
             acc += m.joint_angles(&(y * 10.0)).map_or(1.0, |x| x[0]);
             acc += m.load_torques(&q, &Vector3::new(100.0, 10.0, 0.0))[0];
-            acc += Pc05::bucket_force_model(0.1, 5e6, 2e6, 1.0).b1 + Pc05::arm_pressure_rates(0.2, 0.1, 5e6, 2e6, -1.0).0;
+            acc +=
+                Pc05::bucket_force_model(0.1, 5e6, 2e6, 1.0).b1 + Pc05::arm_pressure_rates(0.2, 0.1, 5e6, 2e6, -1.0).0;
             acc += Pc05::boom_ram_force(5e6, 2e6);
         }
         acc

@@ -76,6 +76,9 @@ pub fn emit(loaded: &LoadedSpec, spec_path: &str) -> Result<TokenStream, Diagnos
     let cx = Context { spec: &loaded.spec, model: ReferenceModel::new(&loaded.spec) };
     let machine = machine::module(&cx, &name);
     let tests = selftest::module(&cx, &name, spec_path);
+    // Further per-machine items (the controllers with this machine's gains, as
+    // `pc05::Controller`) go beside `machine` and `can`: a module emitter of their own,
+    // re-exported below like the machine type.
     Ok(quote! {
         #machine
         #can

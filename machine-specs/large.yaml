@@ -193,6 +193,7 @@ hydraulics:
 
 controller:
   sample_time: 10 ms                    # EST: the paper's 10 ms (PUB §5.3), kept (header)
+  axis_sample_time: 1 ms                # EST: as pc05.yaml, the axis controllers' 1 kHz for the cylinder loops
   impedance:
     mass: [5240 kg, 5240 kg, 60100]     # DER: the paper's M_t = 100 (PUB §5.2) × 52.39 (moving mass) on x4, z4; × 52.39 × 11.48 (λ²) on θ_O4, kg m^2
     damping: [1.415e5, 1.415e5, 1.623e6]      # DER: 2ζω_n M_t = 27 M_t (N s/m, N m s/rad): ζ = 2.5 (PUB ratio) at ω_n = 5.4 rad/s

@@ -108,6 +108,7 @@ hydraulics:
 
 controller:
   sample_time: 10 ms                    # PUB: the paper's 10 ms (§5.3), kept (see the gain scaling above)
+  axis_sample_time: 1 ms                # EST: as pc05.yaml, the axis controllers' 1 kHz for the cylinder loops
   impedance:
     mass: [137 kg, 137 kg, 169]         # DER: the paper's M_t = 100 (PUB §5.2) × 1.372 (moving mass) on x4, z4; × 1.372 × 1.235 (reach²) on θ_O4, kg m^2
     damping: [6850, 6850, 8450]         # DER: 50 M_t (N s/m, N m s/rad): ζ = 2.5 at ω_n = 10 rad/s, the paper's B_t = 5000 ratio

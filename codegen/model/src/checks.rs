@@ -384,15 +384,15 @@ fn boundary_layer(loaded: &LoadedSpec, model: &ReferenceModel, d: &mut Diagnosti
     let p = model.parameters();
     for j in Joint::ALL {
         let cyl = &p.cylinders[j.index()];
-        let per_volt = largest_valve_gain(cyl, &p.hydraulics) / cyl.moving_mass * c.sample_time;
+        let per_volt = largest_valve_gain(cyl, &p.hydraulics) / cyl.moving_mass * c.axis_sample_time;
         let gain = per_volt * (c.hydraulic.switching_gain + c.hydraulic.fuzzy_gain) / phi;
         if gain > 1.0 {
             d.push(loaded.diagnostic(
                 "controller.hydraulic.boundary_layer",
                 format!(
-                    "the boundary layer {} m/s^2 is too thin for the {} ms sample time: the {} cylinder's switching terms would move S by {} times itself per sample (expected at most 1); use at least {} m/s^2, or `sampled`",
+                    "the boundary layer {} m/s^2 is too thin for the {} ms axis sample time: the {} cylinder's switching terms would move S by {} times itself per sample (expected at most 1); use at least {} m/s^2, or `sampled`",
                     phi,
-                    round_sig(c.sample_time * 1e3),
+                    round_sig(c.axis_sample_time * 1e3),
                     j.key(),
                     round_sig(gain),
                     round_sig(per_volt * (c.hydraulic.switching_gain + c.hydraulic.fuzzy_gain))

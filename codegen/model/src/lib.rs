@@ -84,6 +84,7 @@ pub fn controller_gains(spec: &MachineSpec) -> ControllerGains {
     let (imp, hyd, obs) = (&c.impedance, &c.hydraulic, &c.observer);
     ControllerGains {
         sample_time: c.sample_time,
+        axis_sample_time: c.axis_sample_time,
         impedance: ImpedanceGains {
             mass: matrix(&imp.mass),
             damping: matrix(&imp.damping),

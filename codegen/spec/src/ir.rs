@@ -110,6 +110,17 @@ pub struct Linkage {
     pub links: [LinkInertia; 3],
     /// The bucket tip O4 in the bucket frame, m.
     pub tip: Vec2,
+    /// The bucket: its cutting width b (eq. 2) and heaped capacity, when the spec gives
+    /// them (the simulator's soil model needs them).
+    pub bucket: Option<Bucket>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bucket {
+    /// m.
+    pub width: f64,
+    /// m³.
+    pub capacity: f64,
 }
 
 /// A revolute joint about the y axis (normal to the digging plane).
@@ -270,8 +281,11 @@ pub struct Hydraulics {
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Controller {
-    /// s.
+    /// The outer law's sample time (the paper's PC), s.
     pub sample_time: f64,
+    /// The observers' and cylinder controllers' sample time (the paper's digital axis
+    /// controllers), s; `sample_time` is a whole multiple of it.
+    pub axis_sample_time: f64,
     pub impedance: ImpedanceGains,
     pub hydraulic: HydraulicGains,
     pub observer: ObserverGains,

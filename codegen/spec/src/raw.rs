@@ -50,6 +50,10 @@ pub struct RawLinkage {
     pub joints: Option<RawUrdfJoints>,
     /// The URDF link of the bucket tip (child of a fixed joint on the bucket link).
     pub tip_frame: Option<Leaf>,
+    /// The bucket's cutting width b of eq. 2, m (for the soil model).
+    pub bucket_width: Option<Leaf>,
+    /// The bucket's heaped capacity, m³ (for the payload).
+    pub bucket_capacity: Option<Leaf>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -172,6 +176,7 @@ pub struct RawValve {
 )]
 pub struct RawController {
     pub sample_time: Option<Leaf>,
+    pub axis_sample_time: Option<Leaf>,
     pub impedance: Option<RawImpedance>,
     pub hydraulic: Option<RawHydraulicControl>,
     pub observer: Option<RawObserver>,

@@ -48,6 +48,9 @@ fn write_summary(s: &mut String, m: &MachineSpec) -> std::fmt::Result {
         )?;
     }
     writeln!(s, "  tip O4 in the bucket frame: [{}, {}] m; moving mass {} kg", l.tip[0], l.tip[1], round_sig(total))?;
+    if let Some(b) = &l.bucket {
+        writeln!(s, "  bucket: width {} m, capacity {} m^3", b.width, b.capacity)?;
+    }
 
     writeln!(s, "cylinders")?;
     for c in &m.cylinders {
@@ -83,7 +86,12 @@ fn write_summary(s: &mut String, m: &MachineSpec) -> std::fmt::Result {
     )?;
 
     let c = &m.controller;
-    writeln!(s, "controller: sample time {} ms", round_sig(c.sample_time * 1e3))?;
+    writeln!(
+        s,
+        "controller: sample time {} ms (outer law), {} ms (observers and cylinder controllers)",
+        round_sig(c.sample_time * 1e3),
+        round_sig(c.axis_sample_time * 1e3)
+    )?;
     let imp = &c.impedance;
     for (i, axis) in ["x4", "z4", "θ_O4"].iter().enumerate() {
         let (mt, bt, kt) = (imp.mass[i][i], imp.damping[i][i], imp.stiffness[i][i]);

@@ -114,6 +114,7 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str, files: &mut Vec<P
     let links: Vec<Option<LinkInertia>> =
         [boom, arm, bucket].iter().map(|j| u.link_inertia(cx, &j.child.link)).collect();
     let tip = tip_name.and_then(|t| u.tip(cx, &tip_path, &bucket.child.link, &t));
+    let bucket_size = crate::validate::linkage::bucket(cx, raw, path);
     if !chain_ok {
         return None;
     }
@@ -131,6 +132,7 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str, files: &mut Vec<P
         joints,
         links,
         tip: tip?,
+        bucket: bucket_size?,
     })
 }
 

@@ -14,6 +14,7 @@
 use nalgebra::Vector3;
 
 use crate::arm::{ArmState, Flags, JointCommand, TipReference, guarded_inverse};
+use crate::contact_observer::ContactObserver;
 use crate::cylinder_control::{CylinderCommand, CylinderController, CylinderReference, CylinderState};
 use crate::gains::ControllerGains;
 use crate::hybrid::HybridLaw;
@@ -76,19 +77,41 @@ pub struct Output {
     pub diagnostics: Diagnostics,
 }
 
+/// The reflected equivalent mass is kept within this factor range of the spec's moving mass.
+const MASS_RANGE: (f64, f64) = (0.05, 50.0);
 /// Moment arms smaller than this (m/rad) are not divided by.
 const MIN_MOMENT_ARM: f64 = 1e-4;
 /// The step for d(dy/dθ)/dθ by central differences, rad.
 const ARM_DERIVATIVE_STEP: f64 = 1e-5;
 
+/// What the outer law decided at its last sample, held (and extrapolated) by the axis loops
+/// until its next.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct OuterDecision {
+    command: JointCommand,
+    references: [CylinderReference; 3],
+    tip_force: Vector3<f64>,
+    flags: Flags,
+}
+
 /// The cascade: one outer law, three observers, three cylinder controllers.
+///
+/// Two rates, as on the paper's machine (§5.1): the outer law runs every controller sample
+/// (the PC, 10 ms), the observers and cylinder controllers every axis sample (the digital
+/// axis controllers). [`Cascade::step`] is called once per axis sample; between outer
+/// samples the cylinder references are extrapolated from their rates.
 #[derive(Clone, Copy, Debug)]
 pub struct Cascade<L> {
     pub law: L,
     pub observers: [Observer; 3],
     pub cylinders: [CylinderController; 3],
+    pub contact: ContactObserver,
     sample_time: f64,
-    previous_force_reference: Option<[f64; 3]>,
+    axis_sample_time: f64,
+    /// Axis samples per outer sample.
+    outer_period: u32,
+    axis_samples: u32,
+    decision: Option<OuterDecision>,
 }
 
 /// The paper's controller.
@@ -101,20 +124,41 @@ pub type HybridCascade = Cascade<HybridLaw>;
 impl<L: OuterLaw> Cascade<L> {
     pub fn with_law<M: Machine>(m: &M, gains: &ControllerGains, law: L) -> Self {
         let p = m.parameters();
+        let ta = gains.axis_sample_time;
+        let ratio = gains.sample_time / ta;
+        let outer_period = if ratio.is_finite() && ratio >= 1.0 { crate::math::round(ratio) as u32 } else { 1 };
         Cascade {
             law,
-            observers: [0, 1, 2].map(|i| Observer::new(gains.observer, p.cylinders[i].moving_mass, gains.sample_time)),
-            cylinders: [0, 1, 2]
-                .map(|i| CylinderController::new(p.cylinders[i], p.hydraulics, &gains.hydraulic, gains.sample_time)),
+            observers: [0, 1, 2].map(|i| Observer::new(gains.observer, p.cylinders[i].moving_mass, ta)),
+            cylinders: [0, 1, 2].map(|i| CylinderController::new(p.cylinders[i], p.hydraulics, &gains.hydraulic, ta)),
+            // The contact-force estimate is as fast as the cylinders' sliding surfaces
+            // (√c₁, the magnitude of the poles of eq. 37): faster, it reads the observers'
+            // velocity lag as load and feeds the ram forces back on themselves.
+            contact: ContactObserver::new(crate::math::sqrt(gains.hydraulic.c1.abs()), ta),
             sample_time: gains.sample_time,
-            previous_force_reference: None,
+            axis_sample_time: ta,
+            outer_period,
+            axis_samples: 0,
+            decision: None,
         }
+    }
+
+    /// Axis samples per controller sample.
+    pub fn outer_period(&self) -> u32 {
+        self.outer_period
+    }
+
+    /// The axis sample time, s: how often [`Cascade::step`] is to be called.
+    pub fn axis_sample_time(&self) -> f64 {
+        self.axis_sample_time
     }
 
     /// Forgets all state: the next sample starts the observers from its measurements.
     pub fn reset(&mut self) {
         self.law.reset();
-        self.previous_force_reference = None;
+        self.contact.reset();
+        self.decision = None;
+        self.axis_samples = 0;
     }
 
     /// The valves' safe state.
@@ -135,7 +179,7 @@ impl<L: OuterLaw> Cascade<L> {
         }
     }
 
-    /// One sample.
+    /// One axis sample: the outer law runs on every `outer_period`-th call.
     pub fn step<M: Machine>(&mut self, m: &M, reference: &TipReference, sensors: &Sensors) -> Output {
         let p = *m.parameters();
         let mut flags = Flags::default();
@@ -159,12 +203,20 @@ impl<L: OuterLaw> Cascade<L> {
                 c.head_area * sensors.head_pressures[i] - c.annulus_area * sensors.rod_pressures[i]
             }
         });
-        if self.previous_force_reference.is_none() {
+        if self.decision.is_none() {
             for i in 0..3 {
                 self.observers[i].reset(y[i], force[i]);
             }
         }
+        // M of eq. 25 is the arm's inertia reflected through the moment arm, D_ii/(dy/dθ)²,
+        // which changes twentyfold over the bucket's range; the spec's moving mass bounds it.
+        let d = m.inertia_matrix(&q);
         for i in 0..3 {
+            let nominal = p.cylinders[i].moving_mass;
+            let reflected = d[(i, i)] / (arms[i] * arms[i]).max(f64::MIN_POSITIVE);
+            let mass = reflected.clamp(MASS_RANGE.0 * nominal, MASS_RANGE.1 * nominal);
+            self.observers[i].set_mass(mass);
+            self.cylinders[i].set_moving_mass(mass);
             self.observers[i].update(y[i], force[i]);
         }
         let safe_arm = |i: usize, a: f64, flags: &mut Flags| {
@@ -177,13 +229,85 @@ impl<L: OuterLaw> Cascade<L> {
         };
         let arm = [0, 1, 2].map(|i| safe_arm(i, arms[i], &mut flags));
         let qd = Vector3::from_fn(|i, _| self.observers[i].velocity / arm[i]);
-        // F̂_e from the ram forces, quasi-statically: J⁻ᵀ(ÃF − Cθ̇ − G) (eq. 1 without the
-        // inertial term, which needs an acceleration nobody measures; paper-notes).
-        let (j_inv, singular) = guarded_inverse(&m.jacobian(&q));
-        flags.singular_pose |= singular;
+        // T̂_L from the momentum observer on the ram forces' torques ÃF, every axis sample.
         let joint_torque = Vector3::from_fn(|i, _| arm[i] * force[i]);
-        let tip_force = j_inv.transpose() * (joint_torque - m.coriolis_vector(&q, &qd) - m.gravity_vector(&q));
-        let state = ArmState { joint_angles: q, joint_velocities: qd, tip_force };
+        let load_torque = self.contact.update(m, &q, &qd, &joint_torque);
+
+        let outer_due = self.decision.is_none() || self.axis_samples.is_multiple_of(self.outer_period);
+        self.axis_samples = self.axis_samples.wrapping_add(1);
+        let decision = match (outer_due, self.decision) {
+            (false, Some(mut held)) => {
+                // Between outer samples: the references move on at their rates.
+                let ta = self.axis_sample_time;
+                for r in held.references.iter_mut() {
+                    r.position += ta * (r.velocity + 0.5 * ta * r.acceleration);
+                    r.velocity += ta * r.acceleration;
+                    r.force += ta * r.force_rate;
+                }
+                held
+            }
+            _ => self.outer_sample(m, reference, &q, &qd, &load_torque, &arm, flags),
+        };
+        self.decision = Some(decision);
+        flags.singular_pose |= decision.flags.singular_pose;
+        flags.reference_unreachable |= decision.flags.reference_unreachable;
+        flags.force_saturated = decision.flags.force_saturated;
+        flags.in_contact = decision.flags.in_contact;
+        for i in 0..3 {
+            flags.small_moment_arm[i] |= decision.flags.small_moment_arm[i];
+        }
+
+        let mut states = [CylinderState::default(); 3];
+        let mut commands = [CylinderCommand::default(); 3];
+        let mut voltages = [0.0; 3];
+        for i in 0..3 {
+            states[i] = CylinderState {
+                position: y[i],
+                force: force[i],
+                head_pressure: sensors.head_pressures[i],
+                rod_pressure: sensors.rod_pressures[i],
+                velocity: self.observers[i].velocity,
+                load_force: self.observers[i].load_force,
+            };
+            commands[i] = self.cylinders[i].control(&decision.references[i], &states[i]);
+            voltages[i] = commands[i].voltage;
+            flags.valve_saturated[i] = commands[i].saturated;
+        }
+        let saturated = flags.force_saturated.iter().chain(&flags.valve_saturated).any(|s| *s);
+        self.law.saturation_feedback(saturated);
+        Output {
+            valve_voltages: voltages,
+            diagnostics: Diagnostics {
+                tip: m.tip_pose(&q),
+                tip_force: decision.tip_force,
+                joint_velocities: qd,
+                joint_command: decision.command,
+                references: decision.references,
+                states,
+                commands,
+                flags,
+            },
+        }
+    }
+
+    /// The outer law's sample: the joint command and the cylinder references it implies.
+    #[allow(clippy::too_many_arguments)]
+    fn outer_sample<M: Machine>(
+        &mut self,
+        m: &M,
+        reference: &TipReference,
+        q: &Vector3<f64>,
+        qd: &Vector3<f64>,
+        load_torque: &Vector3<f64>,
+        arm: &[f64; 3],
+        mut flags: Flags,
+    ) -> OuterDecision {
+        let p = *m.parameters();
+        // F̂_e = J⁻ᵀT̂_L.
+        let (j_inv, singular) = guarded_inverse(&m.jacobian(q));
+        flags.singular_pose |= singular;
+        let tip_force = j_inv.transpose() * load_torque;
+        let state = ArmState { joint_angles: *q, joint_velocities: *qd, tip_force };
         let command = self.law.command(m, &state, reference, &mut flags);
 
         // Cylinder references: eq. 10 for the force, the cylinder map for the position.
@@ -199,12 +323,14 @@ impl<L: OuterLaw> Cascade<L> {
             force_ref[i] = f.clamp(-pull, push);
             flags.force_saturated[i] = force_ref[i] != f;
         }
-        let previous = self.previous_force_reference.unwrap_or(force_ref);
-        self.previous_force_reference = Some(force_ref);
+        // The force reference ramps from where it stands to the new value over the coming
+        // outer sample (a first-order hold, one sample late): extrapolating the last step
+        // instead would double every alternation of the outer law's output.
+        let previous = match self.decision {
+            Some(d) => d.references.map(|r| r.force),
+            None => force_ref,
+        };
         let mut references = [CylinderReference::default(); 3];
-        let mut states = [CylinderState::default(); 3];
-        let mut commands = [CylinderCommand::default(); 3];
-        let mut voltages = [0.0; 3];
         for i in 0..3 {
             let mut ahead = command.position;
             ahead[i] += ARM_DERIVATIVE_STEP;
@@ -217,36 +343,11 @@ impl<L: OuterLaw> Cascade<L> {
                 // v_r = (dy/dθ)θ̇_c, v̇_r = (dy/dθ)θ̈_c + (d²y/dθ²)θ̇_c².
                 velocity: arms_c[i] * w,
                 acceleration: arms_c[i] * wd + arm_slope * w * w,
-                force: force_ref[i],
+                force: previous[i],
                 force_rate: (force_ref[i] - previous[i]) / self.sample_time,
             };
-            states[i] = CylinderState {
-                position: y[i],
-                force: force[i],
-                head_pressure: sensors.head_pressures[i],
-                rod_pressure: sensors.rod_pressures[i],
-                velocity: self.observers[i].velocity,
-                load_force: self.observers[i].load_force,
-            };
-            commands[i] = self.cylinders[i].control(&references[i], &states[i]);
-            voltages[i] = commands[i].voltage;
-            flags.valve_saturated[i] = commands[i].saturated;
         }
-        let saturated = flags.force_saturated.iter().chain(&flags.valve_saturated).any(|s| *s);
-        self.law.saturation_feedback(saturated);
-        Output {
-            valve_voltages: voltages,
-            diagnostics: Diagnostics {
-                tip: m.tip_pose(&q),
-                tip_force,
-                joint_velocities: qd,
-                joint_command: command,
-                references,
-                states,
-                commands,
-                flags,
-            },
-        }
+        OuterDecision { command, references, tip_force, flags }
     }
 }
 

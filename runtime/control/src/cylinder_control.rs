@@ -16,9 +16,11 @@
 //! At a 10 ms sample time the hydraulic force responds far faster than the controller
 //! samples (b₁T/M is tens of m/s² per volt), so a thin boundary layer makes S jump across
 //! it every sample: the chattering the paper's fuzzy term was meant to remove. Unless the
-//! spec fixes Φ, it is set each sample so that the switching and fuzzy terms together
-//! remove the fraction [`REACHING_FACTOR`] of S per sample (inside the layer):
-//! Φ = (b₁/M)·T·(ρ_sw + u_fm)/REACHING_FACTOR (paper-notes).
+//! spec fixes Φ, it is set each sample so that, inside the layer, the switching and fuzzy
+//! terms together drive S to zero with the time constant τ_r = max(T, 1/(10√c₁)), a tenth
+//! of the surface's own: Φ = (b₁/M)·τ_r·(ρ_sw + u_fm) (paper-notes). A thinner layer would
+//! turn the measurement noise in S into valve chatter; a wider one would make the reaching
+//! phase slow the surface's response down.
 
 use crate::gains::HydraulicGains;
 use crate::hydraulics::force_model;
@@ -74,12 +76,13 @@ pub struct CylinderCommand {
     pub degenerate: bool,
 }
 
-/// The fraction of S the switching and fuzzy terms remove per sample inside the
-/// sampled-data boundary layer: 1 is deadbeat on the nominal model, and the loop stays
-/// stable for a valve gain b₁ up to twice its model value (k < 2). Smaller values slow
-/// the reaching phase: at 0.5 the PC05 arm's 0.1 m step settles 13 % later than the
-/// surface poles predict, at 1.0 within 8 % (tests/cylinder.rs).
-pub const REACHING_FACTOR: f64 = 1.0;
+/// The sampled-data layer is at least this many standard deviations of the sample-to-sample
+/// noise in S, so that measurement noise (the 12-bit encoders' quantisation, differentiated
+/// by the observer) stays inside the layer instead of throwing the switching terms from
+/// one limit to the other.
+pub const NOISE_FLOOR: f64 = 3.0;
+/// The averaging time of the noise estimate, s.
+pub const NOISE_AVERAGING_TIME: f64 = 0.1;
 
 /// The controller of one cylinder.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,6 +95,9 @@ pub struct CylinderController {
     fuzzy_gain: f64,
     boundary_layer: Option<f64>,
     sample_time: f64,
+    /// The last S and the running mean of ½(ΔS)², the variance of its white noise.
+    previous_surface: Option<f64>,
+    surface_noise: f64,
 }
 
 /// sat(x) = x clamped to [−1, 1].
@@ -115,6 +121,16 @@ impl CylinderController {
             fuzzy_gain: gains.fuzzy_gain,
             boundary_layer: gains.boundary_layer,
             sample_time,
+            previous_surface: None,
+            surface_noise: 0.0,
+        }
+    }
+
+    /// Sets M, the equivalent moving mass (the cascade reflects the arm's inertia through
+    /// the moment arm every sample), kg.
+    pub fn set_moving_mass(&mut self, mass: f64) {
+        if mass.is_finite() && mass > 0.0 {
+            self.cylinder.moving_mass = mass;
         }
     }
 
@@ -123,8 +139,9 @@ impl CylinderController {
         match self.boundary_layer {
             Some(phi) => phi,
             None => {
-                b1 / self.cylinder.moving_mass * self.sample_time * (self.switching_gain + self.fuzzy_gain)
-                    / REACHING_FACTOR
+                let deadbeat =
+                    b1 / self.cylinder.moving_mass * self.sample_time * (self.switching_gain + self.fuzzy_gain);
+                deadbeat.max(NOISE_FLOOR * crate::math::sqrt(self.surface_noise))
             }
         }
     }
@@ -138,7 +155,12 @@ impl CylinderController {
     }
 
     /// The valve command for one sample.
-    pub fn control(&self, r: &CylinderReference, s: &CylinderState) -> CylinderCommand {
+    /// The estimated standard deviation of the noise in S, m/s².
+    pub fn surface_noise(&self) -> f64 {
+        crate::math::sqrt(self.surface_noise)
+    }
+
+    pub fn control(&mut self, r: &CylinderReference, s: &CylinderState) -> CylinderCommand {
         let c = &self.cylinder;
         let (lo, hi) = (c.voltage_min, c.voltage_max);
         let inputs = [r.position, r.velocity, r.acceleration, r.force, r.force_rate];
@@ -148,6 +170,12 @@ impl CylinderController {
         }
         let m = c.moving_mass;
         let surface = self.sliding_surface(r, s);
+        if let Some(previous) = self.previous_surface {
+            let d = surface - previous;
+            let weight = (self.sample_time / NOISE_AVERAGING_TIME).min(1.0);
+            self.surface_noise += weight * (0.5 * d * d - self.surface_noise);
+        }
+        self.previous_surface = Some(surface);
         // M·Ṡ = drift + b₁u, from eq. 28: Ḟ = a₁₂v + a₁₃F + a₁₄P₁ + b₁u and
         // v̇ = (F − F̂_L)/M. The a-coefficients do not depend on the flow direction; b₁
         // does (eq. 26), so the direction is found by trying both.

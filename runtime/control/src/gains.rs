@@ -80,8 +80,11 @@ pub struct HybridGains {
 /// Everything a controller needs besides the machine.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ControllerGains {
-    /// s.
+    /// The outer law's sample time (the paper's PC: 10 ms), s.
     pub sample_time: f64,
+    /// The observers' and cylinder controllers' sample time (the paper's digital axis
+    /// controllers), s; a whole fraction of `sample_time`.
+    pub axis_sample_time: f64,
     pub impedance: ImpedanceGains,
     pub hydraulic: HydraulicGains,
     pub observer: ObserverGains,

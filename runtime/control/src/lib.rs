@@ -15,6 +15,7 @@
 
 pub mod arm;
 pub mod cascade;
+pub mod contact_observer;
 pub mod cylinder_control;
 pub mod gains;
 pub mod hybrid;

@@ -35,3 +35,8 @@ pub fn acos(x: f64) -> f64 {
 pub fn ceil(x: f64) -> f64 {
     libm::ceil(x)
 }
+
+#[inline]
+pub fn round(x: f64) -> f64 {
+    libm::round(x)
+}

@@ -49,9 +49,9 @@ impl Observer {
     pub fn new(gains: ObserverGains, mass: f64, sample_time: f64) -> Observer {
         // The fastest rate in the loop: the injection's linear gain μ/γ_e, or the poles.
         let rate = (gains.mu / gains.gamma_e).max(gains.l1.abs()).max(crate::math::sqrt(gains.l2.abs()));
-        // Half a time constant per substep keeps explicit integration well inside its
-        // stability limit; at least one substep.
-        let n = crate::math::ceil(2.0 * rate * sample_time);
+        // A quarter of a time constant per substep keeps explicit integration well inside its
+        // stability limit and its error under a few tenths of a percent; at least one.
+        let n = crate::math::ceil(4.0 * rate * sample_time);
         let substeps = if n.is_finite() && n >= 1.0 { n.min(1000.0) as u32 } else { 1 };
         Observer {
             gains,
@@ -72,6 +72,13 @@ impl Observer {
         self.velocity = 0.0;
         self.load_force = force;
         self.previous = None;
+    }
+
+    /// Sets M, kg (see [`crate::cylinder_control::CylinderController::set_moving_mass`]).
+    pub fn set_mass(&mut self, mass: f64) {
+        if mass.is_finite() && mass > 0.0 {
+            self.mass = mass;
+        }
     }
 
     pub fn substeps(&self) -> u32 {

@@ -1,9 +1,11 @@
 //! Baseline (a): the "pure position controller" the paper compares against (§5.2, after
 //! its Refs. [2, 4]): joint-space computed-torque PD on the joint trajectory that inverse
-//! kinematics makes of the tip reference. It ignores contact forces: the soil is a
-//! disturbance it rejects as stiffly as its gains allow.
+//! kinematics makes of the tip reference. Contact forces are a disturbance to reject: the
+//! estimated load torque T̂_L = JᵀF̂_e is added, so the arm holds its path against the soil
+//! as a hydraulic position servo does, instead of yielding to it with the PD's compliance.
 //!
-//! τ = D(θ)(θ̈_r + K_d(θ̇_r − θ̇) + K_p(θ_r − θ)) + C(θ, θ̇)θ̇ + G(θ), K_p = ω², K_d = 2ζω.
+//! τ = D(θ)(θ̈_r + K_d(θ̇_r − θ̇) + K_p(θ_r − θ)) + C(θ, θ̇)θ̇ + G(θ) + T̂_L,
+//! K_p = ω², K_d = 2ζω.
 
 use nalgebra::Vector3;
 
@@ -56,7 +58,8 @@ impl OuterLaw for PositionLaw {
         let (q, qd) = (&state.joint_angles, &state.joint_velocities);
         let (q_r, qd_r, qdd_r) = joint_reference(m, r, &mut self.last_joint_reference, q, flags);
         let a = qdd_r + (qd_r - qd) * self.kd + (q_r - q) * self.kp;
-        let torque = m.inertia_matrix(q) * a + m.coriolis_vector(q, qd) + m.gravity_vector(q);
+        let load = m.load_torques(q, &state.tip_force);
+        let torque = m.inertia_matrix(q) * a + m.coriolis_vector(q, qd) + m.gravity_vector(q) + load;
         JointCommand { torque, position: q_r, velocity: qd_r, acceleration: qdd_r }
     }
 }

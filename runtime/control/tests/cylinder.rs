@@ -27,12 +27,13 @@ struct Response {
 fn step_response(from: f64, to: f64, load: f64) -> Response {
     let (_, p, gains) = pc05();
     let arm = p.cylinders[1];
-    let t = gains.sample_time;
+    // The cylinder loop runs at the axis sample time (the paper's digital axis controllers).
+    let t = gains.axis_sample_time;
     let mut plant = CylinderPlant::at_rest(arm, p.hydraulics, arm.moving_mass, load, from);
-    let controller = CylinderController::new(arm, p.hydraulics, &gains.hydraulic, t);
+    let mut controller = CylinderController::new(arm, p.hydraulics, &gains.hydraulic, t);
     let mut observer = Observer::new(gains.observer, arm.moving_mass, t);
     observer.reset(plant.y, plant.force());
-    let substeps = 100;
+    let substeps = 10;
     let (mut last_outside, mut extreme, mut saturated) = (0.0f64, 0.0f64, 0);
     let mut previous_force_ref = None;
     let step_at = 0.5;

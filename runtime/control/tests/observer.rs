@@ -14,7 +14,8 @@ type Log = Vec<(f64, f64, f64, f64, f64)>;
 fn run(trajectory: impl Fn(f64) -> (f64, f64, f64), load: impl Fn(f64) -> f64, seconds: f64) -> (f64, Log) {
     let (_, p, gains) = pc05();
     let mass = p.cylinders[1].moving_mass;
-    let t = gains.sample_time;
+    // The observer runs at the axis sample time, as in the cascade.
+    let t = gains.axis_sample_time;
     let mut o = Observer::new(gains.observer, mass, t);
     // Start knowing nothing: at the first measured position, at rest, with no load.
     let (y0, _, _) = trajectory(0.0);

@@ -52,6 +52,8 @@ linkage:
     centre_of_mass: [0.260 m, 0.149 m]  # DER: (0.289, 0.166) m × λ
     pitch_inertia: 1.78 kg m^2          # DER: 3.021 kg m² × λ⁵
   tip: [0.5103 m, 0 m]                  # DER: bucket tip M at (0.567, 0) m in the bucket frame × λ
+  bucket_width: 0.30 m                  # EST: the parameter notes' 0.30-0.35 m for the PC05 bucket (§6.1)
+  bucket_capacity: 0.025 m^3            # EST: heaped capacity of a 1.5 t machine's standard bucket (0.02-0.03 m³)
 
 cylinders:
   boom:
@@ -119,7 +121,8 @@ hydraulics:
     spool_time_constant: 4 ms           # EST: direct-drive valve class (§1.2); the paper neglects it
 
 controller:
-  sample_time: 10 ms                    # PUB: paper §5.3
+  sample_time: 10 ms                    # PUB: paper §5.3 (the PC's impedance loop)
+  axis_sample_time: 1 ms                # EST: the digital axis controllers close the cylinder loops (paper §5.1); 1 kHz keeps the oil-column resonance (√(|a12|/M) up to ~250 rad/s) well below the sample rate
   impedance:
     mass: 100                           # PUB: M_t = 100 I3 (paper §5.2)
     damping: 5000                       # PUB: B_t = 5000 I3

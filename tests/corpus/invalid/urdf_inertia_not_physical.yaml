@@ -78,7 +78,8 @@ hydraulics:
     spool_time_constant: 4 ms           # EST: direct-drive valve class (§1.2); the paper neglects it
 
 controller:
-  sample_time: 10 ms                    # PUB: paper §5.3
+  sample_time: 10 ms                    # PUB: paper §5.3 (the PC's impedance loop)
+  axis_sample_time: 1 ms                # EST: the digital axis controllers close the cylinder loops (paper §5.1); 1 kHz keeps the oil-column resonance (√(|a12|/M) up to ~250 rad/s) well below the sample rate
   impedance:
     mass: 100                           # PUB: M_t = 100 I3 (paper §5.2)
     damping: 5000                       # PUB: B_t = 5000 I3

@@ -17,6 +17,21 @@ pub const OBSERVER_SPEED_BAND: (f64, f64) = (3.0, 5.0);
 
 pub fn controller(cx: &mut Context, raw: &RawController, path: &str, valves: &[&Valve]) -> Option<Controller> {
     let sample_time = cx.positive(&join(path, "sample_time"), raw.sample_time.as_ref(), Dimension::TIME);
+    let ap = join(path, "axis_sample_time");
+    let axis = cx.positive(&ap, raw.axis_sample_time.as_ref(), Dimension::TIME);
+    if let (Some(t), Some(a)) = (sample_time, axis) {
+        let ratio = t / a;
+        if ratio < 1.0 - 1e-9 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
+            cx.error(
+                &ap,
+                format!(
+                    "the axis sample time must divide the controller's sample time a whole number of times (got {} ms into {} ms)",
+                    num(a * 1e3),
+                    num(t * 1e3)
+                ),
+            );
+        }
+    }
     let ip = join(path, "impedance");
     let impedance = cx
         .required(&ip, raw.impedance.as_ref(), "the target impedance and sliding gains")
@@ -37,6 +52,10 @@ pub fn controller(cx: &mut Context, raw: &RawController, path: &str, valves: &[&
     let yp = join(path, "hybrid");
     let hybrid = cx.required(&yp, raw.hybrid.as_ref(), "the hybrid baseline's gains").and_then(|r| hybrid(cx, r, &yp));
     Some(Controller {
+        axis_sample_time: axis.filter(|a| {
+            let r = sample_time.unwrap_or(*a) / a;
+            r >= 1.0 - 1e-9 && (r - r.round()).abs() <= 1e-6 * r
+        })?,
         sample_time: sample_time?,
         impedance: impedance?,
         hydraulic: hydraulic?,

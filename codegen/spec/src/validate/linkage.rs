@@ -4,7 +4,7 @@ use serde_yaml::Value;
 
 use super::context::{Context, join, written};
 use super::matrix;
-use crate::ir::{Joint, JointGeometry, LinkInertia, Linkage, LinkageSource, Mat3};
+use crate::ir::{Bucket, Joint, JointGeometry, LinkInertia, Linkage, LinkageSource, Mat3};
 use crate::raw::{RawBody, RawJoint, RawLinkage};
 use crate::units::Dimension;
 
@@ -33,6 +33,7 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str) -> Option<Linkage
     {
         cx.error(&tip_path, "the bucket tip coincides with the bucket joint (expected a point away from it)");
     }
+    let bucket = bucket(cx, raw, path);
     let joints: [JointGeometry; 3] = joints.try_into().ok()?;
     let links: [LinkInertia; 3] = links.try_into().ok()?;
     Some(Linkage {
@@ -42,7 +43,25 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str) -> Option<Linkage
         joints,
         links,
         tip: tip?,
+        bucket: bucket?,
     })
+}
+
+/// The optional bucket width and capacity: both or neither. `None` when invalid
+/// (reported), `Some(None)` when absent.
+pub fn bucket(cx: &mut Context, raw: &RawLinkage, path: &str) -> Option<Option<Bucket>> {
+    match (&raw.bucket_width, &raw.bucket_capacity) {
+        (None, None) => Some(None),
+        (w, c) if w.is_some() && c.is_some() => {
+            let width = cx.positive(&join(path, "bucket_width"), w.as_ref(), Dimension::LENGTH);
+            let capacity = cx.positive(&join(path, "bucket_capacity"), c.as_ref(), Dimension::VOLUME);
+            Some(Some(Bucket { width: width?, capacity: capacity? }))
+        }
+        _ => {
+            cx.error(path, "give both bucket_width and bucket_capacity, or neither");
+            None
+        }
+    }
 }
 
 fn joint_geometry(cx: &mut Context, raw: Option<&RawJoint>, path: &str, joint: Joint) -> Option<JointGeometry> {

@@ -1,0 +1,546 @@
+//! The plant: the arm's rigid-body dynamics (eq. 1), three electrohydraulic cylinders
+//! (eq. 25, corrected, with the flow switching of eq. 26 and the valve of eq. 24), friction,
+//! end stops, soil and payload.
+//!
+//! Integration: symplectic (semi-implicit) Euler with a fixed step chosen from the stiffest
+//! mode, the oil column at the end of the stroke (see [`Plant::stable_step`]): velocities
+//! are advanced with the forces of the current state, then pressures and angles with the
+//! new velocities, which keeps the oil-spring oscillation stable and non-dissipative. The
+//! rigid-body terms (D, Cθ̇, G, J, the moment arms) change with the pose, slowly next to
+//! the hydraulics; they are re-evaluated every `rigid_body_refresh` steps and held in
+//! between, with the cylinder positions and the tip pose updated to first order.
+//!
+//! The soil is rigid-plastic with an elastic start (a Prandtl element): the tip drags an
+//! anchor through the soil by a spring, and the anchor moves (the soil is cut) only when
+//! the spring force reaches the resistance F_t of eq. 2 (or of the FEE). The reaction thus
+//! points against the cutting motion while cutting, holds the bucket when it stops, and
+//! never flips sign with a velocity that crosses zero, which a resistance opposing the
+//! instantaneous velocity would do (a Coulomb-like relay the controllers then fight).
+
+use excavator_control::{Machine, Matrix3, Parameters, Vector3};
+
+use crate::soil::{Ground, Soil};
+
+/// Integration and contact settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlantConfig {
+    /// The integration step, s.
+    pub step: f64,
+    /// Steps that share one evaluation of the rigid-body terms.
+    pub rigid_body_refresh: usize,
+    /// Below this pressure drop the valve's orifice flow is laminar (linear in Δp), Pa:
+    /// the turbulent √Δp of eq. 25 has an infinite slope at zero, which no fixed step
+    /// survives.
+    pub orifice_transition: f64,
+    /// The smoothing velocity of the Coulomb friction's sign, m/s.
+    pub friction_smoothing: f64,
+    /// How far the soil deforms elastically before it fails and flows at the full
+    /// resistance F_t, m.
+    pub soil_elastic_displacement: f64,
+    /// The soil's elastic range dissipates as a damper in parallel with its spring, with
+    /// this time constant (damping / stiffness), s.
+    pub soil_damping_time: f64,
+}
+
+impl Default for PlantConfig {
+    fn default() -> Self {
+        PlantConfig {
+            step: 2.5e-4,
+            rigid_body_refresh: 4,
+            orifice_transition: 1e5,
+            friction_smoothing: 1e-3,
+            soil_elastic_displacement: 1e-2,
+            soil_damping_time: 2e-2,
+        }
+    }
+}
+
+/// The bucket as the soil sees it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BucketGeometry {
+    /// m.
+    pub width: f64,
+    /// m³.
+    pub capacity: f64,
+    /// The payload's centre of mass in the bucket frame relative to the tip, m.
+    pub payload_offset: [f64; 2],
+}
+
+/// The state the integrator advances.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlantState {
+    pub time: f64,
+    pub q: Vector3<f64>,
+    pub qd: Vector3<f64>,
+    /// P₁, P₂, Pa.
+    pub p1: [f64; 3],
+    pub p2: [f64; 3],
+    /// The spool positions as equivalent valve voltages, V (eq. 24, with the spool lag).
+    pub spool: [f64; 3],
+    /// Soil in the bucket, kg.
+    pub payload: f64,
+    /// Where the soil's elastic spring is anchored, (x, z), m; `None` out of the soil.
+    pub soil_anchor: Option<[f64; 2]>,
+}
+
+/// What the soil does at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Contact {
+    /// Depth of cut h, m (0 out of the soil).
+    pub depth: f64,
+    /// F_t, F_n, N.
+    pub tangential: f64,
+    pub normal: f64,
+    /// F_e, the generalised force the tip exerts on the soil.
+    pub load: [f64; 3],
+}
+
+/// Energy flows, J, integrated over the run (for the bookkeeping test and the summary).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EnergyLedger {
+    /// Drawn from the supply, ∫P_S·Q_S dt.
+    pub supply: f64,
+    /// Returned to the tank, ∫P_T·Q_T dt.
+    pub tank: f64,
+    /// Lost across the valve lands, ∫Δp·Q dt.
+    pub throttling: f64,
+    /// Lost to internal leakage, ∫C_ip(P₁ − P₂)² dt.
+    pub leakage: f64,
+    /// Work of the oil on the pistons, ∫(A₁P₁ − A₂P₂)v dt.
+    pub piston: f64,
+    /// The compressibility term of eq. 25 with a moving piston, ∫V̇P²/(2β) dt.
+    pub compressibility: f64,
+    /// Removed by the relief valve and added by the tank-pressure floor (pressure clamps).
+    pub clamps: f64,
+    /// Lost to cylinder friction.
+    pub friction: f64,
+    /// Absorbed by the end stops' dampers.
+    pub end_stops: f64,
+    /// Done on the soil.
+    pub soil: f64,
+    /// The potential energy gained, ∫G·θ̇ dt.
+    pub potential: f64,
+}
+
+/// The rigid-body terms held between refreshes.
+#[derive(Clone, Copy, Debug)]
+struct Frozen {
+    q: Vector3<f64>,
+    d_inv: Matrix3<f64>,
+    bias: Vector3<f64>,
+    j: Matrix3<f64>,
+    tip: Vector3<f64>,
+    y: Vector3<f64>,
+    arms: Vector3<f64>,
+    /// Σ Gᵢθ̇ᵢ integrates to the potential energy; G without the Coriolis part.
+    gravity: Vector3<f64>,
+    d: Matrix3<f64>,
+}
+
+/// Why the plant cannot continue.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PlantError {
+    /// The inertia matrix lost positive definiteness (a broken model).
+    SingularInertia { time: f64 },
+    /// A state became non-finite.
+    Diverged { time: f64 },
+}
+
+impl std::fmt::Display for PlantError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PlantError::SingularInertia { time } => write!(f, "the inertia matrix is singular at t = {time:.4} s"),
+            PlantError::Diverged { time } => write!(f, "the plant diverged at t = {time:.4} s"),
+        }
+    }
+}
+
+impl std::error::Error for PlantError {}
+
+/// The laminar–turbulent orifice root: sgn(Δp)√|Δp| above the transition, linear below.
+fn orifice_root(dp: f64, transition: f64) -> f64 {
+    if dp.abs() >= transition { dp.signum() * dp.abs().sqrt() } else { dp / transition.sqrt() }
+}
+
+/// The plant over a machine model `M` (the reference model of the plant's own, possibly
+/// perturbed, spec).
+#[derive(Clone, Debug)]
+pub struct Plant<M> {
+    pub machine: M,
+    pub parameters: Parameters,
+    pub config: PlantConfig,
+    pub state: PlantState,
+    pub ground: Ground,
+    pub soil: Option<Soil>,
+    pub bucket: Option<BucketGeometry>,
+    pub energy: EnergyLedger,
+    /// The supply pressure now (it may drop), Pa.
+    pub supply_pressure: f64,
+    /// End-stop spring and damper per cylinder.
+    stops: [(f64, f64); 3],
+    frozen: Frozen,
+    steps_since_refresh: usize,
+    last_contact: Contact,
+}
+
+impl<M: Machine> Plant<M> {
+    /// At rest at joint angles `q`, each cylinder's pressures holding it against gravity
+    /// (rod side at a quarter of the supply pressure).
+    pub fn at_rest(machine: M, config: PlantConfig, q: Vector3<f64>) -> Result<Plant<M>, PlantError> {
+        let parameters = *machine.parameters();
+        let h = parameters.hydraulics;
+        let stops = parameters.cylinders.map(|c| {
+            // As stiff as the oil column at the end of the stroke, critically damped for
+            // the cylinder's equivalent mass: no faster mode than the hydraulics already has.
+            let k = h.bulk_modulus * c.head_area * c.head_area / c.hose_volume;
+            (k, 2.0 * (k * c.moving_mass).sqrt())
+        });
+        let g = machine.gravity_vector(&q);
+        let arms = machine.moment_arms(&q);
+        let mut p1 = [0.0; 3];
+        let mut p2 = [0.0; 3];
+        for i in 0..3 {
+            let c = &parameters.cylinders[i];
+            p2[i] = 0.25 * h.supply_pressure;
+            let force = if arms[i] == 0.0 { 0.0 } else { g[i] / arms[i] };
+            p1[i] = ((force + c.annulus_area * p2[i]) / c.head_area).clamp(h.tank_pressure, h.relief_pressure);
+        }
+        let state =
+            PlantState { time: 0.0, q, qd: Vector3::zeros(), p1, p2, spool: [0.0; 3], payload: 0.0, soil_anchor: None };
+        let frozen = Frozen {
+            q,
+            d_inv: Matrix3::identity(),
+            bias: Vector3::zeros(),
+            j: Matrix3::identity(),
+            tip: Vector3::zeros(),
+            y: Vector3::zeros(),
+            arms,
+            gravity: Vector3::zeros(),
+            d: Matrix3::identity(),
+        };
+        let mut plant = Plant {
+            machine,
+            parameters,
+            config,
+            state,
+            ground: Ground::flat(0.0),
+            soil: None,
+            bucket: None,
+            energy: EnergyLedger::default(),
+            supply_pressure: h.supply_pressure,
+            stops,
+            frozen,
+            steps_since_refresh: 0,
+            last_contact: Contact::default(),
+        };
+        plant.refresh()?;
+        Ok(plant)
+    }
+
+    /// A step for the oil column at the end of the stroke: a tenth of its period over 2π,
+    /// with the smallest inertia the cylinder sees over `poses`.
+    pub fn stable_step(machine: &M, poses: &[Vector3<f64>]) -> f64 {
+        let p = machine.parameters();
+        let h = &p.hydraulics;
+        let mut fastest = 0.0f64;
+        for q in poses {
+            let d = machine.inertia_matrix(q);
+            let arms = machine.moment_arms(q);
+            for (i, c) in p.cylinders.iter().enumerate() {
+                let stiffness = h.bulk_modulus
+                    * (c.head_area * c.head_area / c.hose_volume
+                        + c.annulus_area * c.annulus_area / (c.annulus_area * c.stroke + c.hose_volume));
+                let mass = d[(i, i)] / (arms[i] * arms[i]).max(1e-12);
+                fastest = fastest.max((stiffness / mass).sqrt());
+            }
+        }
+        if fastest > 0.0 { (0.1 / fastest).clamp(1e-5, 1e-3) } else { 1e-3 }
+    }
+
+    /// The tip pose now (first order from the last refresh).
+    pub fn tip(&self) -> Vector3<f64> {
+        self.frozen.tip + self.frozen.j * (self.state.q - self.frozen.q)
+    }
+
+    /// The cylinder positions now.
+    pub fn cylinder_positions(&self) -> Vector3<f64> {
+        self.frozen.y + self.frozen.arms.component_mul(&(self.state.q - self.frozen.q))
+    }
+
+    pub fn cylinder_velocities(&self) -> Vector3<f64> {
+        self.frozen.arms.component_mul(&self.state.qd)
+    }
+
+    pub fn contact(&self) -> Contact {
+        self.last_contact
+    }
+
+    /// The force each rod transmits to its pin (what a load pin measures): the oil's force
+    /// less the piston's friction, plus an end stop's.
+    pub fn rod_forces(&self) -> [f64; 3] {
+        let y = self.cylinder_positions();
+        let v = self.cylinder_velocities();
+        [0, 1, 2].map(|i| {
+            let c = &self.parameters.cylinders[i];
+            c.head_area * self.state.p1[i] - c.annulus_area * self.state.p2[i] - self.friction(i, v[i])
+                + self.end_stop(i, y[i], v[i])
+        })
+    }
+
+    /// Mechanical energy: ½θ̇ᵀDθ̇ plus the potential, J (potential up to a constant: the
+    /// integral of G·dθ since the start, kept in `potential`).
+    pub fn kinetic_energy(&self) -> f64 {
+        0.5 * self.state.qd.dot(&(self.frozen.d * self.state.qd))
+    }
+
+    fn refresh(&mut self) -> Result<(), PlantError> {
+        let m = &self.machine;
+        let (q, qd) = (self.state.q, self.state.qd);
+        let terms = m.dynamics_terms(&q, &qd);
+        let mut d = terms.inertia;
+        let mut bias = terms.coriolis + terms.gravity;
+        let mut gravity = terms.gravity;
+        if let (Some(b), true) = (self.bucket, self.state.payload > 0.0) {
+            // The payload as a point mass fixed in the bucket: p = tip + R(ψ)r, so
+            // J_p = J_tip + perp(R(ψ)r)·j_ψ and J̇_pθ̇ = J̇_tipθ̇ − R(ψ)r·ψ̇².
+            let mass = self.state.payload;
+            let psi = terms.tip[2];
+            let (s, c) = psi.sin_cos();
+            let r =
+                [c * b.payload_offset[0] - s * b.payload_offset[1], s * b.payload_offset[0] + c * b.payload_offset[1]];
+            let j = &terms.jacobian;
+            let jp = Matrix3::from_fn(|row, col| match row {
+                0 => j[(0, col)] - r[1] * j[(2, col)],
+                1 => j[(1, col)] + r[0] * j[(2, col)],
+                _ => 0.0,
+            });
+            let psi_dot = (j.row(2) * qd)[0];
+            let drift = Vector3::new(
+                terms.jacobian_derivative_times_velocity[0] - r[0] * psi_dot * psi_dot,
+                terms.jacobian_derivative_times_velocity[1] - r[1] * psi_dot * psi_dot,
+                0.0,
+            );
+            let g = self.parameters.gravity;
+            let weight = Vector3::new(g[0], g[1], 0.0) * mass;
+            d += jp.transpose() * jp * mass;
+            let gp = -(jp.transpose() * weight);
+            gravity += gp;
+            bias += jp.transpose() * drift * mass + gp;
+        }
+        let d_inv = d.cholesky().ok_or(PlantError::SingularInertia { time: self.state.time })?.inverse();
+        self.frozen = Frozen {
+            q,
+            d_inv,
+            bias,
+            j: terms.jacobian,
+            tip: terms.tip,
+            y: m.cylinder_positions(&q),
+            arms: m.moment_arms(&q),
+            gravity,
+            d,
+        };
+        self.steps_since_refresh = 0;
+        Ok(())
+    }
+
+    /// Coulomb friction with a Stribeck peak at breakaway, and viscous friction, N.
+    fn friction(&self, i: usize, v: f64) -> f64 {
+        let c = &self.parameters.cylinders[i];
+        let stribeck = (c.breakaway_friction - c.coulomb_friction) * (-v.abs() / c.breakaway_velocity).exp();
+        let sign = v / (v * v + self.config.friction_smoothing * self.config.friction_smoothing).sqrt();
+        (c.coulomb_friction + stribeck) * sign + c.viscous_friction * v
+    }
+
+    /// The end stop's force on the piston, N (pushing back into the stroke, never pulling).
+    fn end_stop(&self, i: usize, y: f64, v: f64) -> f64 {
+        let (k, damping) = self.stops[i];
+        let stroke = self.parameters.cylinders[i].stroke;
+        if y < 0.0 {
+            (-k * y - damping * v).max(0.0)
+        } else if y > stroke {
+            (-k * (y - stroke) - damping * v).min(0.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// The soil's action at tip pose `x` moving at `xd`, the new anchor, and the soil cut
+    /// this step, m (the anchor's travel).
+    fn soil_contact(&self, x: &Vector3<f64>, xd: &Vector3<f64>) -> (Contact, Option<[f64; 2]>, f64) {
+        let (Some(soil), Some(bucket)) = (self.soil, self.bucket) else { return (Contact::default(), None, 0.0) };
+        let depth = self.ground.height(x[0]) - x[1];
+        if depth <= 0.0 {
+            return (Contact::default(), None, 0.0);
+        }
+        let tip = [x[0], x[1]];
+        let anchor = self.state.soil_anchor.unwrap_or(tip);
+        let stretch = [tip[0] - anchor[0], tip[1] - anchor[1]];
+        let length = stretch[0].hypot(stretch[1]);
+        // The resistance is the same in every direction of cut; the rake angle (for the
+        // FEE) is that of the bucket's pin-to-tip line against the cut.
+        let direction = if length > 0.0 { stretch[1].atan2(stretch[0]) } else { x[2] };
+        let back = (-x[2].cos(), -x[2].sin());
+        let rake = if length > 0.0 {
+            (-(back.0 * stretch[0] + back.1 * stretch[1]) / length).clamp(-1.0, 1.0).acos()
+        } else {
+            0.8
+        };
+        let limit = soil.tangential_force(depth, bucket.width, rake);
+        let elastic = self.config.soil_elastic_displacement;
+        let stiffness = limit / elastic;
+        // Plastic flow: the anchor follows the tip once the spring would exceed the limit.
+        let (anchor, cut) = if length > elastic {
+            let k = (length - elastic) / length;
+            ([anchor[0] + k * stretch[0], anchor[1] + k * stretch[1]], length - elastic)
+        } else {
+            (anchor, 0.0)
+        };
+        let elastic_stretch = [tip[0] - anchor[0], tip[1] - anchor[1]];
+        let stretched = elastic_stretch[0].hypot(elastic_stretch[1]);
+        // The damper acts on the stretching rate while the soil is elastic; in plastic flow
+        // the spring is at its limit and the flow itself dissipates.
+        let rate = if cut == 0.0 && stretched > 0.0 {
+            (xd[0] * elastic_stretch[0] + xd[1] * elastic_stretch[1]) / stretched
+        } else {
+            0.0
+        };
+        let tangential = (stiffness * (stretched + self.config.soil_damping_time * rate)).clamp(0.0, limit);
+        let normal = soil.psi * tangential;
+        let load = excavator_control::machine::soil_load(tangential, normal, direction);
+        (Contact { depth, tangential, normal, load: [load[0], load[1], load[2]] }, Some(anchor), cut)
+    }
+
+    /// Advances by `duration` with the valve commands `u` (V) held.
+    pub fn advance(&mut self, u: &[f64; 3], duration: f64) -> Result<(), PlantError> {
+        let n = (duration / self.config.step).round().max(1.0) as usize;
+        let h = duration / n as f64;
+        for _ in 0..n {
+            self.step(u, h)?;
+        }
+        Ok(())
+    }
+
+    fn step(&mut self, u: &[f64; 3], h: f64) -> Result<(), PlantError> {
+        if self.steps_since_refresh >= self.config.rigid_body_refresh {
+            self.refresh()?;
+        }
+        self.steps_since_refresh += 1;
+        let p = self.parameters;
+        let hy = p.hydraulics;
+        let supply = self.supply_pressure;
+        let transition = self.config.orifice_transition;
+        let fz = self.frozen;
+        let dq = self.state.q - fz.q;
+        let y = fz.y + fz.arms.component_mul(&dq);
+        let tip = fz.tip + fz.j * dq;
+        let (contact, anchor, cut) = self.soil_contact(&tip, &(fz.j * self.state.qd));
+        self.state.soil_anchor = anchor;
+        self.last_contact = contact;
+
+        // Valves (eq. 24 with a first-order spool lag).
+        for i in 0..3 {
+            let c = &p.cylinders[i];
+            let command = u[i].clamp(c.voltage_min, c.voltage_max);
+            self.state.spool[i] = if c.spool_time_constant > 0.0 {
+                self.state.spool[i] + (command - self.state.spool[i]) * (1.0 - (-h / c.spool_time_constant).exp())
+            } else {
+                command
+            };
+        }
+
+        // Forces on the pistons, then the joints (eq. 1).
+        let v_old = fz.arms.component_mul(&self.state.qd);
+        let mut piston = [0.0; 3];
+        let mut friction = [0.0; 3];
+        let mut stop = [0.0; 3];
+        let mut tau = Vector3::zeros();
+        for i in 0..3 {
+            let c = &p.cylinders[i];
+            piston[i] = c.head_area * self.state.p1[i] - c.annulus_area * self.state.p2[i];
+            friction[i] = self.friction(i, v_old[i]);
+            stop[i] = self.end_stop(i, y[i], v_old[i]);
+            tau[i] = fz.arms[i] * (piston[i] - friction[i] + stop[i]);
+        }
+        let load = Vector3::from(contact.load);
+        let qdd = fz.d_inv * (tau - fz.bias - fz.j.transpose() * load);
+        let qd_new = self.state.qd + qdd * h;
+        let v = fz.arms.component_mul(&qd_new);
+
+        // Chamber pressures (eq. 25, corrected) with the new velocity.
+        for i in 0..3 {
+            let c = &p.cylinders[i];
+            let (p1, p2) = (self.state.p1[i], self.state.p2[i]);
+            let x = self.state.spool[i];
+            let k = c.flow_gain * x;
+            let (q1, q2, throttle, from_supply, to_tank) = if x >= 0.0 {
+                let q1 = k * orifice_root(supply - p1, transition);
+                let q2 = k * orifice_root(p2 - hy.tank_pressure, transition);
+                (q1, q2, (supply - p1) * q1 + (p2 - hy.tank_pressure) * q2, q1, q2)
+            } else {
+                let q1 = k * orifice_root(p1 - hy.tank_pressure, transition);
+                let q2 = k * orifice_root(supply - p2, transition);
+                (q1, q2, (p1 - hy.tank_pressure) * -q1 + (supply - p2) * -q2, -q2, -q1)
+            };
+            let leak = hy.internal_leakage * (p1 - p2);
+            let yi = y[i].clamp(0.0, c.stroke);
+            let (v1, v2) = (c.head_area * yi + c.hose_volume, c.annulus_area * (c.stroke - yi) + c.hose_volume);
+            let p1_new = p1 + h * hy.bulk_modulus / v1 * (q1 - leak - c.head_area * v[i]);
+            let p2_new = p2 - h * hy.bulk_modulus / v2 * (q2 - leak - c.annulus_area * v[i]);
+            let (c1, c2) = (
+                p1_new.clamp(hy.tank_pressure, hy.relief_pressure),
+                p2_new.clamp(hy.tank_pressure, hy.relief_pressure),
+            );
+            let e = &mut self.energy;
+            e.supply += h * supply * from_supply;
+            e.tank += h * hy.tank_pressure * to_tank;
+            e.throttling += h * throttle;
+            e.leakage += h * leak * (p1 - p2);
+            e.piston += h * piston[i] * v[i];
+            // d/dt(VP²/2β) = P(Q − leak − V̇) + V̇P²/(2β) on each chamber.
+            e.compressibility +=
+                h * (c.head_area * v[i] * p1 * p1 - c.annulus_area * v[i] * p2 * p2) / (2.0 * hy.bulk_modulus);
+            e.clamps += (v1 * (p1_new * p1_new - c1 * c1) + v2 * (p2_new * p2_new - c2 * c2)) / (2.0 * hy.bulk_modulus);
+            e.friction += h * friction[i] * v[i];
+            e.end_stops -= h * stop[i] * v[i];
+            self.state.p1[i] = c1;
+            self.state.p2[i] = c2;
+        }
+        self.energy.soil += h * load.dot(&(fz.j * qd_new));
+        self.energy.potential += h * fz.gravity.dot(&qd_new);
+        self.state.qd = qd_new;
+        self.state.q += qd_new * h;
+        self.state.time += h;
+        if let (Some(b), Some(soil)) = (self.bucket, self.soil) {
+            // The soil cut this step fills the bucket: width × depth × length of cut.
+            let fill = soil.density * b.width * contact.depth * cut;
+            self.state.payload = (self.state.payload + fill).min(b.capacity * soil.density);
+        }
+        let finite = self.state.q.iter().chain(self.state.qd.iter()).all(|x| x.is_finite())
+            && self.state.p1.iter().chain(&self.state.p2).all(|x| x.is_finite());
+        if finite { Ok(()) } else { Err(PlantError::Diverged { time: self.state.time }) }
+    }
+
+    /// The oil's stored compression energy Σ VP²/(2β), J.
+    pub fn oil_energy(&self) -> f64 {
+        let p = &self.parameters;
+        let y = self.cylinder_positions();
+        (0..3)
+            .map(|i| {
+                let c = &p.cylinders[i];
+                let yi = y[i].clamp(0.0, c.stroke);
+                let (v1, v2) = (c.head_area * yi + c.hose_volume, c.annulus_area * (c.stroke - yi) + c.hose_volume);
+                (v1 * self.state.p1[i].powi(2) + v2 * self.state.p2[i].powi(2)) / (2.0 * p.hydraulics.bulk_modulus)
+            })
+            .sum()
+    }
+
+    /// The gravity torque now (for the potential-energy integral).
+    pub fn gravity_torque(&self) -> Vector3<f64> {
+        self.frozen.gravity
+    }
+
+    /// Dumps the payload (the task's dump phase): it flows out at `rate` kg/s.
+    pub fn dump(&mut self, rate: f64, dt: f64) {
+        self.state.payload = (self.state.payload - rate * dt).max(0.0);
+    }
+}

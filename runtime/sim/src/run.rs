@@ -1,0 +1,184 @@
+//! A closed-loop run: every sample, the sensors are read, the controller computes three
+//! valve voltages, and the plant advances one sample time with them held.
+
+use excavator_control::cascade::Output;
+use excavator_control::{
+    Cascade, ControllerGains, HybridCascade, ImpedanceCascade, Machine, PositionCascade, TipReference, Vector3,
+};
+
+use crate::plant::{Contact, Plant, PlantError};
+use crate::rng::Rng;
+use crate::sensors::SensorModel;
+use crate::tasks::{Phase, Task};
+
+/// Which outer law runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ControllerKind {
+    Impedance,
+    Position,
+    Hybrid,
+}
+
+impl ControllerKind {
+    pub const ALL: [ControllerKind; 3] = [ControllerKind::Impedance, ControllerKind::Position, ControllerKind::Hybrid];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::Impedance => "impedance",
+            ControllerKind::Position => "position",
+            ControllerKind::Hybrid => "hybrid",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<ControllerKind> {
+        ControllerKind::ALL.into_iter().find(|k| k.name() == s)
+    }
+}
+
+/// One of the three cascades (each a few kilobytes of fixed-size state, kept inline so that
+/// a run allocates nothing per step).
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)]
+pub enum Controller {
+    Impedance(ImpedanceCascade),
+    Position(PositionCascade),
+    Hybrid(HybridCascade),
+}
+
+impl Controller {
+    pub fn new<M: Machine>(kind: ControllerKind, m: &M, gains: &ControllerGains) -> Option<Controller> {
+        Some(match kind {
+            ControllerKind::Impedance => Controller::Impedance(Cascade::impedance(m, gains)?),
+            ControllerKind::Position => Controller::Position(Cascade::position(m, gains)),
+            ControllerKind::Hybrid => Controller::Hybrid(Cascade::hybrid(m, gains)),
+        })
+    }
+
+    pub fn step<M: Machine>(&mut self, m: &M, r: &TipReference, s: &excavator_control::Sensors) -> Output {
+        match self {
+            Controller::Impedance(c) => c.step(m, r, s),
+            Controller::Position(c) => c.step(m, r, s),
+            Controller::Hybrid(c) => c.step(m, r, s),
+        }
+    }
+
+    /// The impedance law's sliding variables s (eq. 14), zero for the baselines.
+    pub fn impedance_sliding(&self) -> Vector3<f64> {
+        match self {
+            Controller::Impedance(c) => c.law.sliding,
+            _ => Vector3::zeros(),
+        }
+    }
+
+    pub fn kind(&self) -> ControllerKind {
+        match self {
+            Controller::Impedance(_) => ControllerKind::Impedance,
+            Controller::Position(_) => ControllerKind::Position,
+            Controller::Hybrid(_) => ControllerKind::Hybrid,
+        }
+    }
+}
+
+/// One recorded sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub time: f64,
+    pub phase: Phase,
+    pub reference: TipReference,
+    /// The tip's true pose.
+    pub tip: Vector3<f64>,
+    pub joint_angles: Vector3<f64>,
+    pub joint_velocities: Vector3<f64>,
+    /// The controller's joint reference θ_c.
+    pub joint_reference: Vector3<f64>,
+    pub cylinder_positions: Vector3<f64>,
+    pub cylinder_velocities: Vector3<f64>,
+    /// The rod forces (what the load pins measure, before noise), N.
+    pub ram_forces: [f64; 3],
+    pub output: Output,
+    pub sliding: Vector3<f64>,
+    pub head_pressures: [f64; 3],
+    pub rod_pressures: [f64; 3],
+    pub contact: Contact,
+    pub payload: f64,
+    pub supply_energy: f64,
+}
+
+/// Everything a run produced.
+#[derive(Clone, Debug)]
+pub struct Recording {
+    pub controller: ControllerKind,
+    pub task: &'static str,
+    /// One sample per axis sample.
+    pub samples: Vec<Sample>,
+    /// The axis sample time (the recording's step), s.
+    pub sample_time: f64,
+    /// The controller's (outer law's) sample time, s.
+    pub controller_sample_time: f64,
+    pub plant_step: f64,
+}
+
+/// Runs `task` for `duration` seconds. The sensors are read and the controller stepped
+/// every axis sample; the outer law runs inside the controller at its own sample time.
+#[allow(clippy::too_many_arguments)]
+pub fn run<C: Machine, P: Machine>(
+    controller_machine: &C,
+    controller: &mut Controller,
+    plant: &mut Plant<P>,
+    task: &Task,
+    sensors: &SensorModel,
+    gains: &ControllerGains,
+    duration: f64,
+    seed: u64,
+    mut progress: impl FnMut(f64),
+) -> Result<Recording, PlantError> {
+    let mut rng = Rng::new(seed);
+    let sample_time = gains.axis_sample_time;
+    let n = (duration / sample_time).round() as usize;
+    let mut samples = Vec::with_capacity(n);
+    for k in 0..n {
+        let time = k as f64 * sample_time;
+        let (mut reference, phase) = task.reference(time);
+        if controller.kind() == ControllerKind::Hybrid && phase == Phase::Digging {
+            reference.force = task.contact_force;
+        }
+        let readings = sensors.read(plant, &mut rng);
+        let output = controller.step(controller_machine, &reference, &readings);
+        samples.push(Sample {
+            time,
+            phase,
+            reference,
+            tip: plant.tip(),
+            joint_angles: plant.state.q,
+            joint_velocities: plant.state.qd,
+            joint_reference: output.diagnostics.joint_command.position,
+            cylinder_positions: plant.cylinder_positions(),
+            cylinder_velocities: plant.cylinder_velocities(),
+            ram_forces: plant.rod_forces(),
+            output,
+            sliding: controller.impedance_sliding(),
+            head_pressures: plant.state.p1,
+            rod_pressures: plant.state.p2,
+            contact: plant.contact(),
+            payload: plant.state.payload,
+            supply_energy: plant.energy.supply - plant.energy.tank,
+        });
+        plant.advance(&output.valve_voltages, sample_time)?;
+        if phase == Phase::Dumping {
+            // The bucket empties over a second once it is turned over.
+            let full = plant.bucket.map_or(0.0, |b| b.capacity * plant.soil.map_or(0.0, |s| s.density));
+            plant.dump(full, sample_time);
+        }
+        if k % 1000 == 0 {
+            progress(time / duration);
+        }
+    }
+    Ok(Recording {
+        controller: controller.kind(),
+        task: task.name,
+        samples,
+        sample_time,
+        controller_sample_time: gains.sample_time,
+        plant_step: plant.config.step,
+    })
+}

@@ -1,0 +1,57 @@
+//! The PC05's sensors (paper §5.1): 12-bit joint encoders, load pins at the rod eyes,
+//! chamber pressure transducers, sampled at the controller's sample time. Noise is drawn
+//! from a seeded generator, so a run is reproducible bit for bit.
+
+use excavator_control::{Machine, Sensors};
+
+use crate::plant::Plant;
+use crate::rng::Rng;
+
+/// Sensor resolution and noise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorModel {
+    /// Encoder resolution, bits (paper §5.1: 12), over each joint's range of motion.
+    pub encoder_bits: u32,
+    /// Whether the encoder's counts span the joint's range (a 12-bit converter on the
+    /// angle sensor) rather than a full turn (a 4096-count rotary encoder).
+    pub encoder_spans_joint_range: bool,
+    /// Standard deviation of the load-pin noise, N.
+    pub load_pin_noise: f64,
+    /// Standard deviation of the pressure-transducer noise, Pa.
+    pub pressure_noise: f64,
+}
+
+impl Default for SensorModel {
+    /// 12 bits (PUB, paper §5.1) over the joint's range (EST: the paper does not say; a
+    /// full turn makes the boom's quantisation 4× coarser, see docs/results.md); 50 N and
+    /// 0.2 bar of noise (EST: a few tenths of a percent of full scale for a 60 kN load pin and
+    /// a 250 bar transducer).
+    fn default() -> Self {
+        SensorModel { encoder_bits: 12, encoder_spans_joint_range: true, load_pin_noise: 50.0, pressure_noise: 2e4 }
+    }
+}
+
+impl SensorModel {
+    /// The encoder's angle quantum for a joint of range `span` (rad), rad.
+    pub fn encoder_step(&self, span: f64) -> f64 {
+        let counts = f64::from(1u32 << self.encoder_bits.min(31));
+        if self.encoder_spans_joint_range { span / counts } else { std::f64::consts::TAU / counts }
+    }
+
+    /// One sample of every sensor.
+    pub fn read<M: Machine>(&self, plant: &Plant<M>, rng: &mut Rng) -> Sensors {
+        let q = plant.state.q;
+        let p = &plant.parameters;
+        let forces = plant.rod_forces();
+        let mut s =
+            Sensors { joint_angles: [0.0; 3], ram_forces: [0.0; 3], head_pressures: [0.0; 3], rod_pressures: [0.0; 3] };
+        for i in 0..3 {
+            let step = self.encoder_step(p.joint_upper[i] - p.joint_lower[i]);
+            s.joint_angles[i] = (q[i] / step).round() * step;
+            s.ram_forces[i] = forces[i] + self.load_pin_noise * rng.gaussian();
+            s.head_pressures[i] = plant.state.p1[i] + self.pressure_noise * rng.gaussian();
+            s.rod_pressures[i] = plant.state.p2[i] + self.pressure_noise * rng.gaussian();
+        }
+        s
+    }
+}

@@ -14,6 +14,8 @@
 #![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 
 pub mod arm;
+pub mod arm_controller;
+pub mod axis;
 pub mod cascade;
 pub mod contact_observer;
 pub mod cylinder_control;

@@ -65,7 +65,7 @@ impl Controller {
     /// The impedance law's sliding variables s (eq. 14), zero for the baselines.
     pub fn impedance_sliding(&self) -> Vector3<f64> {
         match self {
-            Controller::Impedance(c) => c.law.sliding,
+            Controller::Impedance(c) => c.arm.law.sliding,
             _ => Vector3::zeros(),
         }
     }

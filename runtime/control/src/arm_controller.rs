@@ -1,0 +1,142 @@
+//! The PC's half of the cascade (paper §5.1, §5.3): every controller sample, from the joint
+//! angles, the ram forces and the axis controllers' piston velocities, the outer law
+//! (impedance, position or hybrid) computes the joint torques and joint trajectory, and they
+//! become one set-point per cylinder: F_r = (J⁻ᵀÃ)⁻¹u (eq. 10), y_r = f(θ_c), v_r = (dy/dθ)θ̇_c.
+
+use nalgebra::Vector3;
+
+use crate::arm::{ArmState, Flags, JointCommand, TipReference, guarded_inverse};
+use crate::axis::Setpoint;
+use crate::contact_observer::ContactObserver;
+use crate::gains::ControllerGains;
+use crate::machine::Machine;
+
+/// Moment arms smaller than this (m/rad) are not divided by.
+pub const MIN_MOMENT_ARM: f64 = 1e-4;
+/// The step for d(dy/dθ)/dθ by central differences, rad.
+const ARM_DERIVATIVE_STEP: f64 = 1e-5;
+
+/// d²y/dθ² of each cylinder at `q`, by central differences of the moment arms.
+fn moment_arm_slopes<M: Machine>(m: &M, q: &Vector3<f64>) -> [f64; 3] {
+    [0, 1, 2].map(|i| {
+        let (mut ahead, mut behind) = (*q, *q);
+        ahead[i] += ARM_DERIVATIVE_STEP;
+        behind[i] -= ARM_DERIVATIVE_STEP;
+        (m.moment_arms(&ahead)[i] - m.moment_arms(&behind)[i]) / (2.0 * ARM_DERIVATIVE_STEP)
+    })
+}
+
+/// What the PC reads each controller sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmMeasurement {
+    /// θ, rad.
+    pub joint_angles: [f64; 3],
+    /// F, N (load pins, or A₁P₁ − A₂P₂), averaged over the last controller sample.
+    pub ram_forces: [f64; 3],
+    /// v̂ from the axis controllers' observers, m/s.
+    pub piston_velocities: [f64; 3],
+}
+
+/// One controller sample's decision.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmDecision {
+    pub setpoints: [Setpoint; 3],
+    pub command: JointCommand,
+    /// θ̇ as estimated.
+    pub joint_velocities: Vector3<f64>,
+    /// F̂_e.
+    pub tip_force: Vector3<f64>,
+    pub flags: Flags,
+}
+
+/// The outer law and the contact-force estimate.
+#[derive(Clone, Copy, Debug)]
+pub struct ArmController<L> {
+    pub law: L,
+    pub contact: ContactObserver,
+}
+
+/// An arm-level control law: from the tip reference and the arm's state, the joint torque
+/// the cylinders should produce and the joint trajectory they should follow.
+pub trait OuterLaw {
+    fn reset(&mut self);
+    fn command<M: Machine>(
+        &mut self,
+        m: &M,
+        state: &ArmState,
+        reference: &TipReference,
+        flags: &mut Flags,
+    ) -> JointCommand;
+    /// Told after each sample whether the cylinders saturated (for anti-windup).
+    fn saturation_feedback(&mut self, _saturated: bool) {}
+}
+
+impl<L: OuterLaw> ArmController<L> {
+    pub fn new(law: L, gains: &ControllerGains) -> ArmController<L> {
+        ArmController {
+            law,
+            // The contact-force estimate is as fast as the cylinders' sliding surfaces
+            // (√c₁, the magnitude of the poles of eq. 37): faster, it reads the observers'
+            // velocity lag as load and feeds the ram forces back on themselves.
+            contact: ContactObserver::new(crate::math::sqrt(gains.hydraulic.c1.abs()), gains.sample_time),
+        }
+    }
+
+    pub fn reset(&mut self) {
+        self.law.reset();
+        self.contact.reset();
+    }
+
+    /// θ̇ = v̂/(dy/dθ), with small moment arms flagged and bounded.
+    fn joint_velocities(arms: &Vector3<f64>, v: &[f64; 3], flags: &mut Flags) -> ([f64; 3], Vector3<f64>) {
+        let arm = [0, 1, 2].map(|i| {
+            let a = arms[i];
+            if a.abs() < MIN_MOMENT_ARM {
+                flags.small_moment_arm[i] = true;
+                MIN_MOMENT_ARM.copysign(if a == 0.0 { 1.0 } else { a })
+            } else {
+                a
+            }
+        });
+        (arm, Vector3::from_fn(|i, _| v[i] / arm[i]))
+    }
+
+    /// One controller sample.
+    pub fn step<M: Machine>(&mut self, m: &M, reference: &TipReference, measured: &ArmMeasurement) -> ArmDecision {
+        let p = *m.parameters();
+        let mut flags = Flags::default();
+        let q = Vector3::from(measured.joint_angles);
+        let (arm, qd) = Self::joint_velocities(&m.moment_arms(&q), &measured.piston_velocities, &mut flags);
+        // T̂_L from the momentum observer on the ram forces' torques ÃF; F̂_e = J⁻ᵀT̂_L.
+        let joint_torque = Vector3::from_fn(|i, _| arm[i] * measured.ram_forces[i]);
+        let load_torque = self.contact.update(m, &q, &qd, &joint_torque);
+        let (j_inv, singular) = guarded_inverse(&m.jacobian(&q));
+        flags.singular_pose |= singular;
+        let tip_force = j_inv.transpose() * load_torque;
+        let state = ArmState { joint_angles: q, joint_velocities: qd, tip_force };
+        let command = self.law.command(m, &state, reference, &mut flags);
+
+        // eq. 10 for the force, the cylinder map for the position.
+        let y_c = m.cylinder_positions(&command.position);
+        let arms_c = m.moment_arms(&command.position);
+        let slopes = moment_arm_slopes(m, &command.position);
+        let h = &p.hydraulics;
+        let setpoints = [0, 1, 2].map(|i| {
+            let c = &p.cylinders[i];
+            let push = c.head_area * h.supply_pressure - c.annulus_area * h.tank_pressure;
+            let pull = c.annulus_area * h.supply_pressure - c.head_area * h.tank_pressure;
+            let f = command.torque[i] / arm[i];
+            let force = f.clamp(-pull, push);
+            flags.force_saturated[i] = force != f;
+            // v_r = (dy/dθ)θ̇_c, v̇_r = (dy/dθ)θ̈_c + (d²y/dθ²)θ̇_c².
+            let (w, wd) = (command.velocity[i], command.acceleration[i]);
+            Setpoint {
+                position: y_c[i],
+                velocity: arms_c[i] * w,
+                acceleration: arms_c[i] * wd + slopes[i] * w * w,
+                force,
+            }
+        });
+        ArmDecision { setpoints, command, joint_velocities: qd, tip_force, flags }
+    }
+}

@@ -1,0 +1,200 @@
+//! The three digital axis controllers of the paper's machine (§5.1): on each cylinder the
+//! discontinuous observer (eqs. 29–31) and the electrohydraulic sliding controller
+//! (eqs. 32–41), every axis sample, following the set-points the PC sends every controller
+//! sample.
+//!
+//! A set-point is a piston position y_r, velocity v_r, acceleration v̇_r and ram force F_r.
+//! Between set-points the position moves on at v_r and v̇_r, and the force
+//! ramps from where it stands to the new F_r over one controller sample: a first-order hold
+//! one sample late, which never overshoots (extrapolating the force instead doubled every
+//! alternation of the outer law).
+
+use crate::Sensors;
+use crate::cylinder_control::{CylinderCommand, CylinderController, CylinderReference, CylinderState};
+use crate::gains::ControllerGains;
+use crate::machine::Machine;
+use crate::observer::Observer;
+
+/// The reflected equivalent mass is kept within this factor range of the spec's moving mass.
+pub const MASS_RANGE: (f64, f64) = (0.05, 50.0);
+
+/// What the PC asks of one cylinder.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Setpoint {
+    /// y_r, m.
+    pub position: f64,
+    /// v_r, m/s.
+    pub velocity: f64,
+    /// v̇_r, m/s² (from the joint trajectory's acceleration: differencing v_r instead
+    /// amplifies the outer law's noise a hundredfold at 10 ms).
+    pub acceleration: f64,
+    /// F_r, N.
+    pub force: f64,
+}
+
+/// One axis sample's result.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AxisOutput {
+    /// u_v, V, finite and inside each valve's range.
+    pub voltages: [f64; 3],
+    pub references: [CylinderReference; 3],
+    pub states: [CylinderState; 3],
+    pub commands: [CylinderCommand; 3],
+}
+
+/// The observers and cylinder controllers of the three axes.
+#[derive(Clone, Copy, Debug)]
+pub struct AxisControllers {
+    pub observers: [Observer; 3],
+    pub cylinders: [CylinderController; 3],
+    sample_time: f64,
+    controller_sample_time: f64,
+    references: Option<[CylinderReference; 3]>,
+    started: bool,
+    /// Σ F over the axis samples since the last set-points, and their count: the PC gets the
+    /// interval's mean ram force, not a snapshot that aliases the axis loops' fast forces.
+    force_sum: [f64; 3],
+    force_samples: u32,
+}
+
+impl AxisControllers {
+    pub fn new<M: Machine>(m: &M, gains: &ControllerGains) -> AxisControllers {
+        let p = m.parameters();
+        let ta = gains.axis_sample_time;
+        AxisControllers {
+            observers: [0, 1, 2].map(|i| Observer::new(gains.observer, p.cylinders[i].moving_mass, ta)),
+            cylinders: [0, 1, 2].map(|i| CylinderController::new(p.cylinders[i], p.hydraulics, &gains.hydraulic, ta)),
+            sample_time: ta,
+            controller_sample_time: gains.sample_time,
+            references: None,
+            started: false,
+            force_sum: [0.0; 3],
+            force_samples: 0,
+        }
+    }
+
+    pub fn reset(&mut self) {
+        self.references = None;
+        self.started = false;
+        self.force_sum = [0.0; 3];
+        self.force_samples = 0;
+    }
+
+    /// The mean ram force since the last call (or, before any sample, zero), N; starts the
+    /// next average.
+    pub fn take_mean_forces(&mut self) -> [f64; 3] {
+        let n = f64::from(self.force_samples.max(1));
+        let mean = self.force_sum.map(|f| f / n);
+        self.force_sum = [0.0; 3];
+        self.force_samples = 0;
+        mean
+    }
+
+    pub fn sample_time(&self) -> f64 {
+        self.sample_time
+    }
+
+    /// The observers' piston velocities v̂, m/s.
+    pub fn velocities(&self) -> [f64; 3] {
+        self.observers.map(|o| o.velocity)
+    }
+
+    /// New set-points from the PC.
+    pub fn set_setpoints(&mut self, setpoints: &[Setpoint; 3]) {
+        let t = self.controller_sample_time;
+        let previous = self.references;
+        self.references = Some([0, 1, 2].map(|i| {
+            let s = setpoints[i];
+            match previous {
+                Some(p) => CylinderReference {
+                    position: s.position,
+                    velocity: s.velocity,
+                    acceleration: s.acceleration,
+                    force: p[i].force,
+                    force_rate: (s.force - p[i].force) / t,
+                },
+                None => CylinderReference {
+                    position: s.position,
+                    velocity: s.velocity,
+                    acceleration: s.acceleration,
+                    force: s.force,
+                    force_rate: 0.0,
+                },
+            }
+        }));
+    }
+
+    /// The measured piston positions and ram forces: y = f(θ), F from the load pin or the
+    /// chamber pressures (eq. 27).
+    pub fn measure<M: Machine>(m: &M, sensors: &Sensors) -> ([f64; 3], [f64; 3]) {
+        let p = m.parameters();
+        let q = nalgebra::Vector3::from(sensors.joint_angles);
+        let y = m.cylinder_positions(&q);
+        let force = [0, 1, 2].map(|i| {
+            let c = &p.cylinders[i];
+            if c.load_pin {
+                sensors.ram_forces[i]
+            } else {
+                c.head_area * sensors.head_pressures[i] - c.annulus_area * sensors.rod_pressures[i]
+            }
+        });
+        ([y[0], y[1], y[2]], force)
+    }
+
+    /// The observers' half of a sample: the equivalent masses from the pose, and one update
+    /// with the measurements.
+    pub fn observe<M: Machine>(&mut self, m: &M, sensors: &Sensors) {
+        let p = m.parameters();
+        let (y, force) = Self::measure(m, sensors);
+        if !self.started {
+            for i in 0..3 {
+                self.observers[i].reset(y[i], force[i]);
+            }
+            self.started = true;
+        }
+        // M of eq. 25 is the arm's inertia reflected through the moment arm, D_ii/(dy/dθ)²,
+        // which changes twentyfold over the bucket's range; the spec's moving mass bounds it.
+        let q = nalgebra::Vector3::from(sensors.joint_angles);
+        let d = m.inertia_matrix(&q);
+        let arms = m.moment_arms(&q);
+        for i in 0..3 {
+            let nominal = p.cylinders[i].moving_mass;
+            let reflected = d[(i, i)] / (arms[i] * arms[i]).max(f64::MIN_POSITIVE);
+            let mass = reflected.clamp(MASS_RANGE.0 * nominal, MASS_RANGE.1 * nominal);
+            self.observers[i].set_mass(mass);
+            self.cylinders[i].set_moving_mass(mass);
+            self.observers[i].update(y[i], force[i]);
+            self.force_sum[i] += force[i];
+        }
+        self.force_samples += 1;
+    }
+
+    /// The controllers' half of a sample: the valve commands for the current set-points
+    /// (moved on since they arrived). Without set-points yet, the valves stay closed.
+    pub fn control<M: Machine>(&mut self, m: &M, sensors: &Sensors) -> AxisOutput {
+        let (y, force) = Self::measure(m, sensors);
+        let Some(mut references) = self.references else { return AxisOutput::default() };
+        let mut out = AxisOutput { references, ..AxisOutput::default() };
+        for i in 0..3 {
+            out.states[i] = CylinderState {
+                position: y[i],
+                force: force[i],
+                head_pressure: sensors.head_pressures[i],
+                rod_pressure: sensors.rod_pressures[i],
+                velocity: self.observers[i].velocity,
+                load_force: self.observers[i].load_force,
+            };
+            out.commands[i] = self.cylinders[i].control(&references[i], &out.states[i]);
+            out.voltages[i] = out.commands[i].voltage;
+        }
+        // The references move on until the next set-points.
+        let ta = self.sample_time;
+        for r in references.iter_mut() {
+            r.position += ta * (r.velocity + 0.5 * ta * r.acceleration);
+            r.velocity += ta * r.acceleration;
+            r.force += ta * r.force_rate;
+        }
+        self.references = Some(references);
+        out
+    }
+}

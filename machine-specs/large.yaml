@@ -109,6 +109,8 @@ linkage:
     centre_of_mass: [1.005 m, 0.577 m]  # EST: the eXact bucket's CoM (0.510, 0.293) × its length (§2.2), here × 1.972 m; the sheet's bucket CG D3 is a placeholder (§3.1)
     pitch_inertia: 3257.0 kg m^2        # PUB: I_xx (§3.2)
   tip: [1.9723 m, 0 m]                  # DER: D2 (cutting edge) in the bucket frame; bucket length C4-D2 1.972 m (§3.1)
+  bucket_width: 1.5 m                   # EST: a 30 t class general-purpose bucket (1.2-1.8 m)
+  bucket_capacity: 1.6 m^3              # EST: its heaped capacity (the notes' 5.1 t bucket mass suggests a heavy-duty 1.5-2 m³ bucket)
 
 cylinders:
   boom:
@@ -224,11 +226,14 @@ controller:
 
 can:
   bitrate: 250 kbit/s                   # EST: the paper's 250 kbit/s (PUB §5.3); also the usual J1939 rate of large mobile machines
-  # EST: the same messages, IDs, cycle times and bit positions as pc05.yaml. With pressure
-  # sensing instead of load pins the axis frames carry no ram force: bits 16-31 stay
-  # reserved, and the pressures keep their pc05 places (bits 32 and 48).
-  # pressures: 0-500 bar covers the 400 bar function relief with room for load-induced
-  # peaks; 0.01 bar steps (a 16-bit unsigned signal spans 0-655 bar).
+  # EST: the large machine's CAN layout is not published. As on the paper's machine (§5.1) the axis
+  # controllers close the cylinder loops (observers and sliding controllers at the axis sample
+  # time) and the PC closes the impedance loop: each 10 ms the axis controllers report joint
+  # angle, ram force (mean over the sample), observer velocity and pressures, and the PC
+  # sends each cylinder's position, velocity, acceleration and force set-points and the enable
+  # its watchdog clears.
+  # Ranges: ±3 MN covers the boom's 2.66 MN at supply pressure; 0-500 bar the 400 bar relief with room
+  # for load peaks; positions 0-3 m the 1.5 m strokes. The ram force is A1P1 - A2P2 here (no load pins).
   messages:
     - name: boom_status
       id: 0x181
@@ -237,8 +242,9 @@ can:
       direction: sensor
       signals:
         - { name: boom_angle, carries: joint_angle.boom, start_bit: 0, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 rad, range: [-3 rad, 3 rad] }
-        - { name: boom_head_pressure, carries: head_pressure.boom, start_bit: 32, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 500 bar] }
-        - { name: boom_rod_pressure, carries: rod_pressure.boom, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 500 bar] }
+        - { name: boom_ram_force, carries: ram_force.boom, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 100 N, range: [-3 MN, 3 MN] }
+        - { name: boom_piston_velocity, carries: piston_velocity.boom, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 m/s, range: [-3 m/s, 3 m/s] }
+        - { name: boom_head_pressure, carries: head_pressure.boom, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 500 bar] }
     - name: arm_status
       id: 0x182
       length: 8
@@ -246,8 +252,9 @@ can:
       direction: sensor
       signals:
         - { name: arm_angle, carries: joint_angle.arm, start_bit: 0, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 rad, range: [-3 rad, 3 rad] }
-        - { name: arm_head_pressure, carries: head_pressure.arm, start_bit: 32, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 500 bar] }
-        - { name: arm_rod_pressure, carries: rod_pressure.arm, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 500 bar] }
+        - { name: arm_ram_force, carries: ram_force.arm, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 100 N, range: [-3 MN, 3 MN] }
+        - { name: arm_piston_velocity, carries: piston_velocity.arm, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 m/s, range: [-3 m/s, 3 m/s] }
+        - { name: arm_head_pressure, carries: head_pressure.arm, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 500 bar] }
     - name: bucket_status
       id: 0x183
       length: 8
@@ -255,27 +262,56 @@ can:
       direction: sensor
       signals:
         - { name: bucket_angle, carries: joint_angle.bucket, start_bit: 0, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 rad, range: [-3 rad, 3 rad] }
-        - { name: bucket_head_pressure, carries: head_pressure.bucket, start_bit: 32, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 500 bar] }
-        - { name: bucket_rod_pressure, carries: rod_pressure.bucket, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 500 bar] }
-    - name: spool_positions
+        - { name: bucket_ram_force, carries: ram_force.bucket, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 100 N, range: [-3 MN, 3 MN] }
+        - { name: bucket_piston_velocity, carries: piston_velocity.bucket, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 m/s, range: [-3 m/s, 3 m/s] }
+        - { name: bucket_head_pressure, carries: head_pressure.bucket, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 500 bar] }
+    - name: rod_pressures
       id: 0x184
       length: 8
       cycle_time: 10 ms
       direction: sensor
       signals:
-        - { name: boom_spool, carries: spool_position.boom, start_bit: 0, length: 16, byte_order: little_endian, signed: true, scale: 0.0001, range: [-1, 1] }
-        - { name: arm_spool, carries: spool_position.arm, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 0.0001, range: [-1, 1] }
-        - { name: bucket_spool, carries: spool_position.bucket, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.0001, range: [-1, 1] }
+        - { name: boom_rod_pressure, carries: rod_pressure.boom, start_bit: 0, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 500 bar] }
+        - { name: arm_rod_pressure, carries: rod_pressure.arm, start_bit: 16, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 500 bar] }
+        - { name: bucket_rod_pressure, carries: rod_pressure.bucket, start_bit: 32, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 500 bar] }
         - { name: supply, carries: supply_pressure, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 500 bar] }
-    - name: valve_commands
-      id: 0x201
-      length: 6
+    - name: axis_command
+      id: 0x200
+      length: 1
       cycle_time: 10 ms
       direction: command
       signals:
-        - { name: boom_valve, carries: valve_voltage.boom, start_bit: 0, length: 16, byte_order: little_endian, signed: true, scale: 0.001 V, range: [-10 V, 10 V] }
-        - { name: arm_valve, carries: valve_voltage.arm, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 0.001 V, range: [-10 V, 10 V] }
-        - { name: bucket_valve, carries: valve_voltage.bucket, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.001 V, range: [-10 V, 10 V] }
+        - { name: enable, carries: axis_enable, start_bit: 0, length: 1, byte_order: little_endian, signed: false, scale: 1, range: [0, 1] }
+    - name: boom_setpoint
+      id: 0x201
+      length: 8
+      cycle_time: 10 ms
+      direction: command
+      signals:
+        - { name: boom_position_setpoint, carries: position_setpoint.boom, start_bit: 0, length: 16, byte_order: little_endian, signed: false, scale: 0.00005 m, range: [0 m, 3 m] }
+        - { name: boom_velocity_setpoint, carries: velocity_setpoint.boom, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 m/s, range: [-3 m/s, 3 m/s] }
+        - { name: boom_acceleration_setpoint, carries: acceleration_setpoint.boom, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.001 m/s^2, range: [-30 m/s^2, 30 m/s^2] }
+        - { name: boom_force_setpoint, carries: force_setpoint.boom, start_bit: 48, length: 16, byte_order: little_endian, signed: true, scale: 100 N, range: [-3 MN, 3 MN] }
+    - name: arm_setpoint
+      id: 0x202
+      length: 8
+      cycle_time: 10 ms
+      direction: command
+      signals:
+        - { name: arm_position_setpoint, carries: position_setpoint.arm, start_bit: 0, length: 16, byte_order: little_endian, signed: false, scale: 0.00005 m, range: [0 m, 3 m] }
+        - { name: arm_velocity_setpoint, carries: velocity_setpoint.arm, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 m/s, range: [-3 m/s, 3 m/s] }
+        - { name: arm_acceleration_setpoint, carries: acceleration_setpoint.arm, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.001 m/s^2, range: [-30 m/s^2, 30 m/s^2] }
+        - { name: arm_force_setpoint, carries: force_setpoint.arm, start_bit: 48, length: 16, byte_order: little_endian, signed: true, scale: 100 N, range: [-3 MN, 3 MN] }
+    - name: bucket_setpoint
+      id: 0x203
+      length: 8
+      cycle_time: 10 ms
+      direction: command
+      signals:
+        - { name: bucket_position_setpoint, carries: position_setpoint.bucket, start_bit: 0, length: 16, byte_order: little_endian, signed: false, scale: 0.00005 m, range: [0 m, 3 m] }
+        - { name: bucket_velocity_setpoint, carries: velocity_setpoint.bucket, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 m/s, range: [-3 m/s, 3 m/s] }
+        - { name: bucket_acceleration_setpoint, carries: acceleration_setpoint.bucket, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.001 m/s^2, range: [-30 m/s^2, 30 m/s^2] }
+        - { name: bucket_force_setpoint, carries: force_setpoint.bucket, start_bit: 48, length: 16, byte_order: little_endian, signed: true, scale: 100 N, range: [-3 MN, 3 MN] }
     - name: emergency_stop
       id: 0x080
       length: 1

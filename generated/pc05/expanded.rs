@@ -1081,10 +1081,10 @@ pub mod can {
         pub boom_angle: f64,
         /// boom_ram_force: ram_force.boom, in N in [-60000, 60000] N; bits 16|16 little-endian, signed, × 2 + 0.
         pub boom_ram_force: f64,
-        /// boom_head_pressure: head_pressure.boom, in Pa in [0, 25000000] Pa; bits 32|16 little-endian, unsigned, × 1000 + 0.
+        /// boom_piston_velocity: piston_velocity.boom, in m/s in [-3, 3] m/s; bits 32|16 little-endian, signed, × 0.0001 + 0.
+        pub boom_piston_velocity: f64,
+        /// boom_head_pressure: head_pressure.boom, in Pa in [0, 25000000] Pa; bits 48|16 little-endian, unsigned, × 1000 + 0.
         pub boom_head_pressure: f64,
-        /// boom_rod_pressure: rod_pressure.boom, in Pa in [0, 25000000] Pa; bits 48|16 little-endian, unsigned, × 1000 + 0.
-        pub boom_rod_pressure: f64,
     }
     impl BoomStatus {
         pub const NAME: &'static str = "boom_status";
@@ -1132,8 +1132,22 @@ pub mod can {
                 }
                 2.0 * raw as f64
             };
+            let boom_piston_velocity = {
+                let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
+                    >> 48;
+                if !(-30000..=30000).contains(&raw) {
+                    return Err(CanError::OutOfRange {
+                        message: "boom_status",
+                        signal: "boom_piston_velocity",
+                        value: 0.0001 * raw as f64,
+                        min: -3.0,
+                        max: 3.0,
+                    });
+                }
+                0.0001 * raw as f64
+            };
             let boom_head_pressure = {
-                let raw = (u64::from(data[4]) | (u64::from(data[5]) << 8)) as i64;
+                let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
                 if !(0..=25000).contains(&raw) {
                     return Err(CanError::OutOfRange {
                         message: "boom_status",
@@ -1145,24 +1159,11 @@ pub mod can {
                 }
                 1000.0 * raw as f64
             };
-            let boom_rod_pressure = {
-                let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
-                if !(0..=25000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "boom_status",
-                        signal: "boom_rod_pressure",
-                        value: 1000.0 * raw as f64,
-                        min: 0.0,
-                        max: 25000000.0,
-                    });
-                }
-                1000.0 * raw as f64
-            };
             Ok(Self {
                 boom_angle,
                 boom_ram_force,
+                boom_piston_velocity,
                 boom_head_pressure,
-                boom_rod_pressure,
             })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
@@ -1195,24 +1196,24 @@ pub mod can {
             let raw = round(value / 2.0) as i64;
             data[2] |= raw as u8;
             data[3] |= (raw >> 8) as u8;
+            let value = self.boom_piston_velocity;
+            if !(-3.0..=3.0).contains(&value) {
+                return Err(CanError::OutOfRange {
+                    message: "boom_status",
+                    signal: "boom_piston_velocity",
+                    value,
+                    min: -3.0,
+                    max: 3.0,
+                });
+            }
+            let raw = round(value / 0.0001) as i64;
+            data[4] |= raw as u8;
+            data[5] |= (raw >> 8) as u8;
             let value = self.boom_head_pressure;
             if !(0.0..=25000000.0).contains(&value) {
                 return Err(CanError::OutOfRange {
                     message: "boom_status",
                     signal: "boom_head_pressure",
-                    value,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            let raw = round(value / 1000.0) as i64;
-            data[4] |= raw as u8;
-            data[5] |= (raw >> 8) as u8;
-            let value = self.boom_rod_pressure;
-            if !(0.0..=25000000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "boom_status",
-                    signal: "boom_rod_pressure",
                     value,
                     min: 0.0,
                     max: 25000000.0,
@@ -1231,10 +1232,10 @@ pub mod can {
         pub arm_angle: f64,
         /// arm_ram_force: ram_force.arm, in N in [-60000, 60000] N; bits 16|16 little-endian, signed, × 2 + 0.
         pub arm_ram_force: f64,
-        /// arm_head_pressure: head_pressure.arm, in Pa in [0, 25000000] Pa; bits 32|16 little-endian, unsigned, × 1000 + 0.
+        /// arm_piston_velocity: piston_velocity.arm, in m/s in [-3, 3] m/s; bits 32|16 little-endian, signed, × 0.0001 + 0.
+        pub arm_piston_velocity: f64,
+        /// arm_head_pressure: head_pressure.arm, in Pa in [0, 25000000] Pa; bits 48|16 little-endian, unsigned, × 1000 + 0.
         pub arm_head_pressure: f64,
-        /// arm_rod_pressure: rod_pressure.arm, in Pa in [0, 25000000] Pa; bits 48|16 little-endian, unsigned, × 1000 + 0.
-        pub arm_rod_pressure: f64,
     }
     impl ArmStatus {
         pub const NAME: &'static str = "arm_status";
@@ -1282,8 +1283,22 @@ pub mod can {
                 }
                 2.0 * raw as f64
             };
+            let arm_piston_velocity = {
+                let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
+                    >> 48;
+                if !(-30000..=30000).contains(&raw) {
+                    return Err(CanError::OutOfRange {
+                        message: "arm_status",
+                        signal: "arm_piston_velocity",
+                        value: 0.0001 * raw as f64,
+                        min: -3.0,
+                        max: 3.0,
+                    });
+                }
+                0.0001 * raw as f64
+            };
             let arm_head_pressure = {
-                let raw = (u64::from(data[4]) | (u64::from(data[5]) << 8)) as i64;
+                let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
                 if !(0..=25000).contains(&raw) {
                     return Err(CanError::OutOfRange {
                         message: "arm_status",
@@ -1295,24 +1310,11 @@ pub mod can {
                 }
                 1000.0 * raw as f64
             };
-            let arm_rod_pressure = {
-                let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
-                if !(0..=25000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "arm_status",
-                        signal: "arm_rod_pressure",
-                        value: 1000.0 * raw as f64,
-                        min: 0.0,
-                        max: 25000000.0,
-                    });
-                }
-                1000.0 * raw as f64
-            };
             Ok(Self {
                 arm_angle,
                 arm_ram_force,
+                arm_piston_velocity,
                 arm_head_pressure,
-                arm_rod_pressure,
             })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
@@ -1345,24 +1347,24 @@ pub mod can {
             let raw = round(value / 2.0) as i64;
             data[2] |= raw as u8;
             data[3] |= (raw >> 8) as u8;
+            let value = self.arm_piston_velocity;
+            if !(-3.0..=3.0).contains(&value) {
+                return Err(CanError::OutOfRange {
+                    message: "arm_status",
+                    signal: "arm_piston_velocity",
+                    value,
+                    min: -3.0,
+                    max: 3.0,
+                });
+            }
+            let raw = round(value / 0.0001) as i64;
+            data[4] |= raw as u8;
+            data[5] |= (raw >> 8) as u8;
             let value = self.arm_head_pressure;
             if !(0.0..=25000000.0).contains(&value) {
                 return Err(CanError::OutOfRange {
                     message: "arm_status",
                     signal: "arm_head_pressure",
-                    value,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            let raw = round(value / 1000.0) as i64;
-            data[4] |= raw as u8;
-            data[5] |= (raw >> 8) as u8;
-            let value = self.arm_rod_pressure;
-            if !(0.0..=25000000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "arm_status",
-                    signal: "arm_rod_pressure",
                     value,
                     min: 0.0,
                     max: 25000000.0,
@@ -1381,10 +1383,10 @@ pub mod can {
         pub bucket_angle: f64,
         /// bucket_ram_force: ram_force.bucket, in N in [-60000, 60000] N; bits 16|16 little-endian, signed, × 2 + 0.
         pub bucket_ram_force: f64,
-        /// bucket_head_pressure: head_pressure.bucket, in Pa in [0, 25000000] Pa; bits 32|16 little-endian, unsigned, × 1000 + 0.
+        /// bucket_piston_velocity: piston_velocity.bucket, in m/s in [-3, 3] m/s; bits 32|16 little-endian, signed, × 0.0001 + 0.
+        pub bucket_piston_velocity: f64,
+        /// bucket_head_pressure: head_pressure.bucket, in Pa in [0, 25000000] Pa; bits 48|16 little-endian, unsigned, × 1000 + 0.
         pub bucket_head_pressure: f64,
-        /// bucket_rod_pressure: rod_pressure.bucket, in Pa in [0, 25000000] Pa; bits 48|16 little-endian, unsigned, × 1000 + 0.
-        pub bucket_rod_pressure: f64,
     }
     impl BucketStatus {
         pub const NAME: &'static str = "bucket_status";
@@ -1432,8 +1434,22 @@ pub mod can {
                 }
                 2.0 * raw as f64
             };
+            let bucket_piston_velocity = {
+                let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
+                    >> 48;
+                if !(-30000..=30000).contains(&raw) {
+                    return Err(CanError::OutOfRange {
+                        message: "bucket_status",
+                        signal: "bucket_piston_velocity",
+                        value: 0.0001 * raw as f64,
+                        min: -3.0,
+                        max: 3.0,
+                    });
+                }
+                0.0001 * raw as f64
+            };
             let bucket_head_pressure = {
-                let raw = (u64::from(data[4]) | (u64::from(data[5]) << 8)) as i64;
+                let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
                 if !(0..=25000).contains(&raw) {
                     return Err(CanError::OutOfRange {
                         message: "bucket_status",
@@ -1445,24 +1461,11 @@ pub mod can {
                 }
                 1000.0 * raw as f64
             };
-            let bucket_rod_pressure = {
-                let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
-                if !(0..=25000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "bucket_status",
-                        signal: "bucket_rod_pressure",
-                        value: 1000.0 * raw as f64,
-                        min: 0.0,
-                        max: 25000000.0,
-                    });
-                }
-                1000.0 * raw as f64
-            };
             Ok(Self {
                 bucket_angle,
                 bucket_ram_force,
+                bucket_piston_velocity,
                 bucket_head_pressure,
-                bucket_rod_pressure,
             })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
@@ -1495,6 +1498,19 @@ pub mod can {
             let raw = round(value / 2.0) as i64;
             data[2] |= raw as u8;
             data[3] |= (raw >> 8) as u8;
+            let value = self.bucket_piston_velocity;
+            if !(-3.0..=3.0).contains(&value) {
+                return Err(CanError::OutOfRange {
+                    message: "bucket_status",
+                    signal: "bucket_piston_velocity",
+                    value,
+                    min: -3.0,
+                    max: 3.0,
+                });
+            }
+            let raw = round(value / 0.0001) as i64;
+            data[4] |= raw as u8;
+            data[5] |= (raw >> 8) as u8;
             let value = self.bucket_head_pressure;
             if !(0.0..=25000000.0).contains(&value) {
                 return Err(CanError::OutOfRange {
@@ -1506,38 +1522,25 @@ pub mod can {
                 });
             }
             let raw = round(value / 1000.0) as i64;
-            data[4] |= raw as u8;
-            data[5] |= (raw >> 8) as u8;
-            let value = self.bucket_rod_pressure;
-            if !(0.0..=25000000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "bucket_status",
-                    signal: "bucket_rod_pressure",
-                    value,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            let raw = round(value / 1000.0) as i64;
             data[6] |= raw as u8;
             data[7] |= (raw >> 8) as u8;
             Ok(data)
         }
     }
-    /// `spool_positions`: ID 0x184, 8 bytes, every 0.01 s, from the machine to the controller.
+    /// `rod_pressures`: ID 0x184, 8 bytes, every 0.01 s, from the machine to the controller.
     #[derive(Clone, Copy, Debug, Default, PartialEq)]
-    pub struct SpoolPositions {
-        /// boom_spool: spool_position.boom, a plain number in [-1, 1]; bits 0|16 little-endian, signed, × 0.0001 + 0.
-        pub boom_spool: f64,
-        /// arm_spool: spool_position.arm, a plain number in [-1, 1]; bits 16|16 little-endian, signed, × 0.0001 + 0.
-        pub arm_spool: f64,
-        /// bucket_spool: spool_position.bucket, a plain number in [-1, 1]; bits 32|16 little-endian, signed, × 0.0001 + 0.
-        pub bucket_spool: f64,
+    pub struct RodPressures {
+        /// boom_rod_pressure: rod_pressure.boom, in Pa in [0, 25000000] Pa; bits 0|16 little-endian, unsigned, × 1000 + 0.
+        pub boom_rod_pressure: f64,
+        /// arm_rod_pressure: rod_pressure.arm, in Pa in [0, 25000000] Pa; bits 16|16 little-endian, unsigned, × 1000 + 0.
+        pub arm_rod_pressure: f64,
+        /// bucket_rod_pressure: rod_pressure.bucket, in Pa in [0, 25000000] Pa; bits 32|16 little-endian, unsigned, × 1000 + 0.
+        pub bucket_rod_pressure: f64,
         /// supply: supply_pressure, in Pa in [0, 25000000] Pa; bits 48|16 little-endian, unsigned, × 1000 + 0.
         pub supply: f64,
     }
-    impl SpoolPositions {
-        pub const NAME: &'static str = "spool_positions";
+    impl RodPressures {
+        pub const NAME: &'static str = "rod_pressures";
         pub const ID: u32 = 0x184;
         pub const EXTENDED: bool = false;
         /// Data bytes.
@@ -1549,58 +1552,55 @@ pub mod can {
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
             if data.len() != 8 {
                 return Err(CanError::WrongLength {
-                    message: "spool_positions",
+                    message: "rod_pressures",
                     expected: 8,
                     got: data.len(),
                 });
             }
-            let boom_spool = {
-                let raw = ((u64::from(data[0]) | (u64::from(data[1]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-10000..=10000).contains(&raw) {
+            let boom_rod_pressure = {
+                let raw = (u64::from(data[0]) | (u64::from(data[1]) << 8)) as i64;
+                if !(0..=25000).contains(&raw) {
                     return Err(CanError::OutOfRange {
-                        message: "spool_positions",
-                        signal: "boom_spool",
-                        value: 0.0001 * raw as f64,
-                        min: -1.0,
-                        max: 1.0,
+                        message: "rod_pressures",
+                        signal: "boom_rod_pressure",
+                        value: 1000.0 * raw as f64,
+                        min: 0.0,
+                        max: 25000000.0,
                     });
                 }
-                0.0001 * raw as f64
+                1000.0 * raw as f64
             };
-            let arm_spool = {
-                let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-10000..=10000).contains(&raw) {
+            let arm_rod_pressure = {
+                let raw = (u64::from(data[2]) | (u64::from(data[3]) << 8)) as i64;
+                if !(0..=25000).contains(&raw) {
                     return Err(CanError::OutOfRange {
-                        message: "spool_positions",
-                        signal: "arm_spool",
-                        value: 0.0001 * raw as f64,
-                        min: -1.0,
-                        max: 1.0,
+                        message: "rod_pressures",
+                        signal: "arm_rod_pressure",
+                        value: 1000.0 * raw as f64,
+                        min: 0.0,
+                        max: 25000000.0,
                     });
                 }
-                0.0001 * raw as f64
+                1000.0 * raw as f64
             };
-            let bucket_spool = {
-                let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-10000..=10000).contains(&raw) {
+            let bucket_rod_pressure = {
+                let raw = (u64::from(data[4]) | (u64::from(data[5]) << 8)) as i64;
+                if !(0..=25000).contains(&raw) {
                     return Err(CanError::OutOfRange {
-                        message: "spool_positions",
-                        signal: "bucket_spool",
-                        value: 0.0001 * raw as f64,
-                        min: -1.0,
-                        max: 1.0,
+                        message: "rod_pressures",
+                        signal: "bucket_rod_pressure",
+                        value: 1000.0 * raw as f64,
+                        min: 0.0,
+                        max: 25000000.0,
                     });
                 }
-                0.0001 * raw as f64
+                1000.0 * raw as f64
             };
             let supply = {
                 let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
                 if !(0..=25000).contains(&raw) {
                     return Err(CanError::OutOfRange {
-                        message: "spool_positions",
+                        message: "rod_pressures",
                         signal: "supply",
                         value: 1000.0 * raw as f64,
                         min: 0.0,
@@ -1610,9 +1610,9 @@ pub mod can {
                 1000.0 * raw as f64
             };
             Ok(Self {
-                boom_spool,
-                arm_spool,
-                bucket_spool,
+                boom_rod_pressure,
+                arm_rod_pressure,
+                bucket_rod_pressure,
                 supply,
             })
         }
@@ -1620,49 +1620,49 @@ pub mod can {
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
             let mut data = [0u8; 8];
-            let value = self.boom_spool;
-            if !(-1.0..=1.0).contains(&value) {
+            let value = self.boom_rod_pressure;
+            if !(0.0..=25000000.0).contains(&value) {
                 return Err(CanError::OutOfRange {
-                    message: "spool_positions",
-                    signal: "boom_spool",
+                    message: "rod_pressures",
+                    signal: "boom_rod_pressure",
                     value,
-                    min: -1.0,
-                    max: 1.0,
+                    min: 0.0,
+                    max: 25000000.0,
                 });
             }
-            let raw = round(value / 0.0001) as i64;
+            let raw = round(value / 1000.0) as i64;
             data[0] |= raw as u8;
             data[1] |= (raw >> 8) as u8;
-            let value = self.arm_spool;
-            if !(-1.0..=1.0).contains(&value) {
+            let value = self.arm_rod_pressure;
+            if !(0.0..=25000000.0).contains(&value) {
                 return Err(CanError::OutOfRange {
-                    message: "spool_positions",
-                    signal: "arm_spool",
+                    message: "rod_pressures",
+                    signal: "arm_rod_pressure",
                     value,
-                    min: -1.0,
-                    max: 1.0,
+                    min: 0.0,
+                    max: 25000000.0,
                 });
             }
-            let raw = round(value / 0.0001) as i64;
+            let raw = round(value / 1000.0) as i64;
             data[2] |= raw as u8;
             data[3] |= (raw >> 8) as u8;
-            let value = self.bucket_spool;
-            if !(-1.0..=1.0).contains(&value) {
+            let value = self.bucket_rod_pressure;
+            if !(0.0..=25000000.0).contains(&value) {
                 return Err(CanError::OutOfRange {
-                    message: "spool_positions",
-                    signal: "bucket_spool",
+                    message: "rod_pressures",
+                    signal: "bucket_rod_pressure",
                     value,
-                    min: -1.0,
-                    max: 1.0,
+                    min: 0.0,
+                    max: 25000000.0,
                 });
             }
-            let raw = round(value / 0.0001) as i64;
+            let raw = round(value / 1000.0) as i64;
             data[4] |= raw as u8;
             data[5] |= (raw >> 8) as u8;
             let value = self.supply;
             if !(0.0..=25000000.0).contains(&value) {
                 return Err(CanError::OutOfRange {
-                    message: "spool_positions",
+                    message: "rod_pressures",
                     signal: "supply",
                     value,
                     min: 0.0,
@@ -1675,125 +1675,514 @@ pub mod can {
             Ok(data)
         }
     }
-    /// `valve_commands`: ID 0x201, 6 bytes, every 0.01 s, from the controller to the machine.
+    /// `axis_command`: ID 0x200, 1 bytes, every 0.01 s, from the controller to the machine.
     #[derive(Clone, Copy, Debug, Default, PartialEq)]
-    pub struct ValveCommands {
-        /// boom_valve: valve_voltage.boom, in V in [-10, 10] V; bits 0|16 little-endian, signed, × 0.001 + 0.
-        pub boom_valve: f64,
-        /// arm_valve: valve_voltage.arm, in V in [-10, 10] V; bits 16|16 little-endian, signed, × 0.001 + 0.
-        pub arm_valve: f64,
-        /// bucket_valve: valve_voltage.bucket, in V in [-10, 10] V; bits 32|16 little-endian, signed, × 0.001 + 0.
-        pub bucket_valve: f64,
+    pub struct AxisCommand {
+        /// enable: axis_enable, a plain number in [0, 1]; bits 0|1 little-endian, unsigned, × 1 + 0.
+        pub enable: f64,
     }
-    impl ValveCommands {
-        pub const NAME: &'static str = "valve_commands";
-        pub const ID: u32 = 0x201;
+    impl AxisCommand {
+        pub const NAME: &'static str = "axis_command";
+        pub const ID: u32 = 0x200;
         pub const EXTENDED: bool = false;
         /// Data bytes.
-        pub const LENGTH: usize = 6;
+        pub const LENGTH: usize = 1;
         /// s.
         pub const CYCLE_TIME: f64 = 0.01;
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            if data.len() != 6 {
+            if data.len() != 1 {
                 return Err(CanError::WrongLength {
-                    message: "valve_commands",
-                    expected: 6,
+                    message: "axis_command",
+                    expected: 1,
                     got: data.len(),
                 });
             }
-            let boom_valve = {
-                let raw = ((u64::from(data[0]) | (u64::from(data[1]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-10000..=10000).contains(&raw) {
+            let enable = {
+                let raw = ((u64::from(data[0]) & 1)) as i64;
+                if !(0..=1).contains(&raw) {
                     return Err(CanError::OutOfRange {
-                        message: "valve_commands",
-                        signal: "boom_valve",
-                        value: 0.001 * raw as f64,
-                        min: -10.0,
-                        max: 10.0,
+                        message: "axis_command",
+                        signal: "enable",
+                        value: 1.0 * raw as f64,
+                        min: 0.0,
+                        max: 1.0,
                     });
                 }
-                0.001 * raw as f64
+                1.0 * raw as f64
             };
-            let arm_valve = {
+            Ok(Self { enable })
+        }
+        /// The data bytes of the message; a signal outside its declared range (or not a
+        /// number) is an error, never a wrapped or saturated value.
+        pub fn encode(&self) -> Result<[u8; 1], CanError> {
+            let mut data = [0u8; 1];
+            let value = self.enable;
+            if !(0.0..=1.0).contains(&value) {
+                return Err(CanError::OutOfRange {
+                    message: "axis_command",
+                    signal: "enable",
+                    value,
+                    min: 0.0,
+                    max: 1.0,
+                });
+            }
+            let raw = round(value / 1.0) as i64;
+            data[0] |= (raw as u8 & 1);
+            Ok(data)
+        }
+    }
+    /// `boom_setpoint`: ID 0x201, 8 bytes, every 0.01 s, from the controller to the machine.
+    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    pub struct BoomSetpoint {
+        /// boom_position_setpoint: position_setpoint.boom, in m in [0, 0.6] m; bits 0|16 little-endian, unsigned, × 0.00001 + 0.
+        pub boom_position_setpoint: f64,
+        /// boom_velocity_setpoint: velocity_setpoint.boom, in m/s in [-3, 3] m/s; bits 16|16 little-endian, signed, × 0.0001 + 0.
+        pub boom_velocity_setpoint: f64,
+        /// boom_acceleration_setpoint: acceleration_setpoint.boom, in m/s^2 in [-30, 30] m/s^2; bits 32|16 little-endian, signed, × 0.001 + 0.
+        pub boom_acceleration_setpoint: f64,
+        /// boom_force_setpoint: force_setpoint.boom, in N in [-60000, 60000] N; bits 48|16 little-endian, signed, × 2 + 0.
+        pub boom_force_setpoint: f64,
+    }
+    impl BoomSetpoint {
+        pub const NAME: &'static str = "boom_setpoint";
+        pub const ID: u32 = 0x201;
+        pub const EXTENDED: bool = false;
+        /// Data bytes.
+        pub const LENGTH: usize = 8;
+        /// s.
+        pub const CYCLE_TIME: f64 = 0.01;
+        /// The message from its data bytes: every signal scaled to SI and checked against
+        /// its declared range.
+        pub fn decode(data: &[u8]) -> Result<Self, CanError> {
+            if data.len() != 8 {
+                return Err(CanError::WrongLength {
+                    message: "boom_setpoint",
+                    expected: 8,
+                    got: data.len(),
+                });
+            }
+            let boom_position_setpoint = {
+                let raw = (u64::from(data[0]) | (u64::from(data[1]) << 8)) as i64;
+                if !(0..=60000).contains(&raw) {
+                    return Err(CanError::OutOfRange {
+                        message: "boom_setpoint",
+                        signal: "boom_position_setpoint",
+                        value: 1e-5 * raw as f64,
+                        min: 0.0,
+                        max: 0.6,
+                    });
+                }
+                1e-5 * raw as f64
+            };
+            let boom_velocity_setpoint = {
                 let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
                     >> 48;
-                if !(-10000..=10000).contains(&raw) {
+                if !(-30000..=30000).contains(&raw) {
                     return Err(CanError::OutOfRange {
-                        message: "valve_commands",
-                        signal: "arm_valve",
-                        value: 0.001 * raw as f64,
-                        min: -10.0,
-                        max: 10.0,
+                        message: "boom_setpoint",
+                        signal: "boom_velocity_setpoint",
+                        value: 0.0001 * raw as f64,
+                        min: -3.0,
+                        max: 3.0,
                     });
                 }
-                0.001 * raw as f64
+                0.0001 * raw as f64
             };
-            let bucket_valve = {
+            let boom_acceleration_setpoint = {
                 let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
                     >> 48;
-                if !(-10000..=10000).contains(&raw) {
+                if !(-30000..=30000).contains(&raw) {
                     return Err(CanError::OutOfRange {
-                        message: "valve_commands",
-                        signal: "bucket_valve",
+                        message: "boom_setpoint",
+                        signal: "boom_acceleration_setpoint",
                         value: 0.001 * raw as f64,
-                        min: -10.0,
-                        max: 10.0,
+                        min: -30.0,
+                        max: 30.0,
                     });
                 }
                 0.001 * raw as f64
             };
+            let boom_force_setpoint = {
+                let raw = ((u64::from(data[6]) | (u64::from(data[7]) << 8)) << 48) as i64
+                    >> 48;
+                if !(-30000..=30000).contains(&raw) {
+                    return Err(CanError::OutOfRange {
+                        message: "boom_setpoint",
+                        signal: "boom_force_setpoint",
+                        value: 2.0 * raw as f64,
+                        min: -60000.0,
+                        max: 60000.0,
+                    });
+                }
+                2.0 * raw as f64
+            };
             Ok(Self {
-                boom_valve,
-                arm_valve,
-                bucket_valve,
+                boom_position_setpoint,
+                boom_velocity_setpoint,
+                boom_acceleration_setpoint,
+                boom_force_setpoint,
             })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
-        pub fn encode(&self) -> Result<[u8; 6], CanError> {
-            let mut data = [0u8; 6];
-            let value = self.boom_valve;
-            if !(-10.0..=10.0).contains(&value) {
+        pub fn encode(&self) -> Result<[u8; 8], CanError> {
+            let mut data = [0u8; 8];
+            let value = self.boom_position_setpoint;
+            if !(0.0..=0.6).contains(&value) {
                 return Err(CanError::OutOfRange {
-                    message: "valve_commands",
-                    signal: "boom_valve",
+                    message: "boom_setpoint",
+                    signal: "boom_position_setpoint",
                     value,
-                    min: -10.0,
-                    max: 10.0,
+                    min: 0.0,
+                    max: 0.6,
                 });
             }
-            let raw = round(value / 0.001) as i64;
+            let raw = round(value / 1e-5) as i64;
             data[0] |= raw as u8;
             data[1] |= (raw >> 8) as u8;
-            let value = self.arm_valve;
-            if !(-10.0..=10.0).contains(&value) {
+            let value = self.boom_velocity_setpoint;
+            if !(-3.0..=3.0).contains(&value) {
                 return Err(CanError::OutOfRange {
-                    message: "valve_commands",
-                    signal: "arm_valve",
+                    message: "boom_setpoint",
+                    signal: "boom_velocity_setpoint",
                     value,
-                    min: -10.0,
-                    max: 10.0,
+                    min: -3.0,
+                    max: 3.0,
                 });
             }
-            let raw = round(value / 0.001) as i64;
+            let raw = round(value / 0.0001) as i64;
             data[2] |= raw as u8;
             data[3] |= (raw >> 8) as u8;
-            let value = self.bucket_valve;
-            if !(-10.0..=10.0).contains(&value) {
+            let value = self.boom_acceleration_setpoint;
+            if !(-30.0..=30.0).contains(&value) {
                 return Err(CanError::OutOfRange {
-                    message: "valve_commands",
-                    signal: "bucket_valve",
+                    message: "boom_setpoint",
+                    signal: "boom_acceleration_setpoint",
                     value,
-                    min: -10.0,
-                    max: 10.0,
+                    min: -30.0,
+                    max: 30.0,
                 });
             }
             let raw = round(value / 0.001) as i64;
             data[4] |= raw as u8;
             data[5] |= (raw >> 8) as u8;
+            let value = self.boom_force_setpoint;
+            if !(-60000.0..=60000.0).contains(&value) {
+                return Err(CanError::OutOfRange {
+                    message: "boom_setpoint",
+                    signal: "boom_force_setpoint",
+                    value,
+                    min: -60000.0,
+                    max: 60000.0,
+                });
+            }
+            let raw = round(value / 2.0) as i64;
+            data[6] |= raw as u8;
+            data[7] |= (raw >> 8) as u8;
+            Ok(data)
+        }
+    }
+    /// `arm_setpoint`: ID 0x202, 8 bytes, every 0.01 s, from the controller to the machine.
+    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    pub struct ArmSetpoint {
+        /// arm_position_setpoint: position_setpoint.arm, in m in [0, 0.6] m; bits 0|16 little-endian, unsigned, × 0.00001 + 0.
+        pub arm_position_setpoint: f64,
+        /// arm_velocity_setpoint: velocity_setpoint.arm, in m/s in [-3, 3] m/s; bits 16|16 little-endian, signed, × 0.0001 + 0.
+        pub arm_velocity_setpoint: f64,
+        /// arm_acceleration_setpoint: acceleration_setpoint.arm, in m/s^2 in [-30, 30] m/s^2; bits 32|16 little-endian, signed, × 0.001 + 0.
+        pub arm_acceleration_setpoint: f64,
+        /// arm_force_setpoint: force_setpoint.arm, in N in [-60000, 60000] N; bits 48|16 little-endian, signed, × 2 + 0.
+        pub arm_force_setpoint: f64,
+    }
+    impl ArmSetpoint {
+        pub const NAME: &'static str = "arm_setpoint";
+        pub const ID: u32 = 0x202;
+        pub const EXTENDED: bool = false;
+        /// Data bytes.
+        pub const LENGTH: usize = 8;
+        /// s.
+        pub const CYCLE_TIME: f64 = 0.01;
+        /// The message from its data bytes: every signal scaled to SI and checked against
+        /// its declared range.
+        pub fn decode(data: &[u8]) -> Result<Self, CanError> {
+            if data.len() != 8 {
+                return Err(CanError::WrongLength {
+                    message: "arm_setpoint",
+                    expected: 8,
+                    got: data.len(),
+                });
+            }
+            let arm_position_setpoint = {
+                let raw = (u64::from(data[0]) | (u64::from(data[1]) << 8)) as i64;
+                if !(0..=60000).contains(&raw) {
+                    return Err(CanError::OutOfRange {
+                        message: "arm_setpoint",
+                        signal: "arm_position_setpoint",
+                        value: 1e-5 * raw as f64,
+                        min: 0.0,
+                        max: 0.6,
+                    });
+                }
+                1e-5 * raw as f64
+            };
+            let arm_velocity_setpoint = {
+                let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
+                    >> 48;
+                if !(-30000..=30000).contains(&raw) {
+                    return Err(CanError::OutOfRange {
+                        message: "arm_setpoint",
+                        signal: "arm_velocity_setpoint",
+                        value: 0.0001 * raw as f64,
+                        min: -3.0,
+                        max: 3.0,
+                    });
+                }
+                0.0001 * raw as f64
+            };
+            let arm_acceleration_setpoint = {
+                let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
+                    >> 48;
+                if !(-30000..=30000).contains(&raw) {
+                    return Err(CanError::OutOfRange {
+                        message: "arm_setpoint",
+                        signal: "arm_acceleration_setpoint",
+                        value: 0.001 * raw as f64,
+                        min: -30.0,
+                        max: 30.0,
+                    });
+                }
+                0.001 * raw as f64
+            };
+            let arm_force_setpoint = {
+                let raw = ((u64::from(data[6]) | (u64::from(data[7]) << 8)) << 48) as i64
+                    >> 48;
+                if !(-30000..=30000).contains(&raw) {
+                    return Err(CanError::OutOfRange {
+                        message: "arm_setpoint",
+                        signal: "arm_force_setpoint",
+                        value: 2.0 * raw as f64,
+                        min: -60000.0,
+                        max: 60000.0,
+                    });
+                }
+                2.0 * raw as f64
+            };
+            Ok(Self {
+                arm_position_setpoint,
+                arm_velocity_setpoint,
+                arm_acceleration_setpoint,
+                arm_force_setpoint,
+            })
+        }
+        /// The data bytes of the message; a signal outside its declared range (or not a
+        /// number) is an error, never a wrapped or saturated value.
+        pub fn encode(&self) -> Result<[u8; 8], CanError> {
+            let mut data = [0u8; 8];
+            let value = self.arm_position_setpoint;
+            if !(0.0..=0.6).contains(&value) {
+                return Err(CanError::OutOfRange {
+                    message: "arm_setpoint",
+                    signal: "arm_position_setpoint",
+                    value,
+                    min: 0.0,
+                    max: 0.6,
+                });
+            }
+            let raw = round(value / 1e-5) as i64;
+            data[0] |= raw as u8;
+            data[1] |= (raw >> 8) as u8;
+            let value = self.arm_velocity_setpoint;
+            if !(-3.0..=3.0).contains(&value) {
+                return Err(CanError::OutOfRange {
+                    message: "arm_setpoint",
+                    signal: "arm_velocity_setpoint",
+                    value,
+                    min: -3.0,
+                    max: 3.0,
+                });
+            }
+            let raw = round(value / 0.0001) as i64;
+            data[2] |= raw as u8;
+            data[3] |= (raw >> 8) as u8;
+            let value = self.arm_acceleration_setpoint;
+            if !(-30.0..=30.0).contains(&value) {
+                return Err(CanError::OutOfRange {
+                    message: "arm_setpoint",
+                    signal: "arm_acceleration_setpoint",
+                    value,
+                    min: -30.0,
+                    max: 30.0,
+                });
+            }
+            let raw = round(value / 0.001) as i64;
+            data[4] |= raw as u8;
+            data[5] |= (raw >> 8) as u8;
+            let value = self.arm_force_setpoint;
+            if !(-60000.0..=60000.0).contains(&value) {
+                return Err(CanError::OutOfRange {
+                    message: "arm_setpoint",
+                    signal: "arm_force_setpoint",
+                    value,
+                    min: -60000.0,
+                    max: 60000.0,
+                });
+            }
+            let raw = round(value / 2.0) as i64;
+            data[6] |= raw as u8;
+            data[7] |= (raw >> 8) as u8;
+            Ok(data)
+        }
+    }
+    /// `bucket_setpoint`: ID 0x203, 8 bytes, every 0.01 s, from the controller to the machine.
+    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    pub struct BucketSetpoint {
+        /// bucket_position_setpoint: position_setpoint.bucket, in m in [0, 0.6] m; bits 0|16 little-endian, unsigned, × 0.00001 + 0.
+        pub bucket_position_setpoint: f64,
+        /// bucket_velocity_setpoint: velocity_setpoint.bucket, in m/s in [-3, 3] m/s; bits 16|16 little-endian, signed, × 0.0001 + 0.
+        pub bucket_velocity_setpoint: f64,
+        /// bucket_acceleration_setpoint: acceleration_setpoint.bucket, in m/s^2 in [-30, 30] m/s^2; bits 32|16 little-endian, signed, × 0.001 + 0.
+        pub bucket_acceleration_setpoint: f64,
+        /// bucket_force_setpoint: force_setpoint.bucket, in N in [-60000, 60000] N; bits 48|16 little-endian, signed, × 2 + 0.
+        pub bucket_force_setpoint: f64,
+    }
+    impl BucketSetpoint {
+        pub const NAME: &'static str = "bucket_setpoint";
+        pub const ID: u32 = 0x203;
+        pub const EXTENDED: bool = false;
+        /// Data bytes.
+        pub const LENGTH: usize = 8;
+        /// s.
+        pub const CYCLE_TIME: f64 = 0.01;
+        /// The message from its data bytes: every signal scaled to SI and checked against
+        /// its declared range.
+        pub fn decode(data: &[u8]) -> Result<Self, CanError> {
+            if data.len() != 8 {
+                return Err(CanError::WrongLength {
+                    message: "bucket_setpoint",
+                    expected: 8,
+                    got: data.len(),
+                });
+            }
+            let bucket_position_setpoint = {
+                let raw = (u64::from(data[0]) | (u64::from(data[1]) << 8)) as i64;
+                if !(0..=60000).contains(&raw) {
+                    return Err(CanError::OutOfRange {
+                        message: "bucket_setpoint",
+                        signal: "bucket_position_setpoint",
+                        value: 1e-5 * raw as f64,
+                        min: 0.0,
+                        max: 0.6,
+                    });
+                }
+                1e-5 * raw as f64
+            };
+            let bucket_velocity_setpoint = {
+                let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
+                    >> 48;
+                if !(-30000..=30000).contains(&raw) {
+                    return Err(CanError::OutOfRange {
+                        message: "bucket_setpoint",
+                        signal: "bucket_velocity_setpoint",
+                        value: 0.0001 * raw as f64,
+                        min: -3.0,
+                        max: 3.0,
+                    });
+                }
+                0.0001 * raw as f64
+            };
+            let bucket_acceleration_setpoint = {
+                let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
+                    >> 48;
+                if !(-30000..=30000).contains(&raw) {
+                    return Err(CanError::OutOfRange {
+                        message: "bucket_setpoint",
+                        signal: "bucket_acceleration_setpoint",
+                        value: 0.001 * raw as f64,
+                        min: -30.0,
+                        max: 30.0,
+                    });
+                }
+                0.001 * raw as f64
+            };
+            let bucket_force_setpoint = {
+                let raw = ((u64::from(data[6]) | (u64::from(data[7]) << 8)) << 48) as i64
+                    >> 48;
+                if !(-30000..=30000).contains(&raw) {
+                    return Err(CanError::OutOfRange {
+                        message: "bucket_setpoint",
+                        signal: "bucket_force_setpoint",
+                        value: 2.0 * raw as f64,
+                        min: -60000.0,
+                        max: 60000.0,
+                    });
+                }
+                2.0 * raw as f64
+            };
+            Ok(Self {
+                bucket_position_setpoint,
+                bucket_velocity_setpoint,
+                bucket_acceleration_setpoint,
+                bucket_force_setpoint,
+            })
+        }
+        /// The data bytes of the message; a signal outside its declared range (or not a
+        /// number) is an error, never a wrapped or saturated value.
+        pub fn encode(&self) -> Result<[u8; 8], CanError> {
+            let mut data = [0u8; 8];
+            let value = self.bucket_position_setpoint;
+            if !(0.0..=0.6).contains(&value) {
+                return Err(CanError::OutOfRange {
+                    message: "bucket_setpoint",
+                    signal: "bucket_position_setpoint",
+                    value,
+                    min: 0.0,
+                    max: 0.6,
+                });
+            }
+            let raw = round(value / 1e-5) as i64;
+            data[0] |= raw as u8;
+            data[1] |= (raw >> 8) as u8;
+            let value = self.bucket_velocity_setpoint;
+            if !(-3.0..=3.0).contains(&value) {
+                return Err(CanError::OutOfRange {
+                    message: "bucket_setpoint",
+                    signal: "bucket_velocity_setpoint",
+                    value,
+                    min: -3.0,
+                    max: 3.0,
+                });
+            }
+            let raw = round(value / 0.0001) as i64;
+            data[2] |= raw as u8;
+            data[3] |= (raw >> 8) as u8;
+            let value = self.bucket_acceleration_setpoint;
+            if !(-30.0..=30.0).contains(&value) {
+                return Err(CanError::OutOfRange {
+                    message: "bucket_setpoint",
+                    signal: "bucket_acceleration_setpoint",
+                    value,
+                    min: -30.0,
+                    max: 30.0,
+                });
+            }
+            let raw = round(value / 0.001) as i64;
+            data[4] |= raw as u8;
+            data[5] |= (raw >> 8) as u8;
+            let value = self.bucket_force_setpoint;
+            if !(-60000.0..=60000.0).contains(&value) {
+                return Err(CanError::OutOfRange {
+                    message: "bucket_setpoint",
+                    signal: "bucket_force_setpoint",
+                    value,
+                    min: -60000.0,
+                    max: 60000.0,
+                });
+            }
+            let raw = round(value / 2.0) as i64;
+            data[6] |= raw as u8;
+            data[7] |= (raw >> 8) as u8;
             Ok(data)
         }
     }
@@ -1861,8 +2250,11 @@ pub mod can {
         BoomStatus(BoomStatus),
         ArmStatus(ArmStatus),
         BucketStatus(BucketStatus),
-        SpoolPositions(SpoolPositions),
-        ValveCommands(ValveCommands),
+        RodPressures(RodPressures),
+        AxisCommand(AxisCommand),
+        BoomSetpoint(BoomSetpoint),
+        ArmSetpoint(ArmSetpoint),
+        BucketSetpoint(BucketSetpoint),
         EmergencyStop(EmergencyStop),
     }
     /// The message with this identifier, decoded.
@@ -1873,11 +2265,20 @@ pub mod can {
             (BucketStatus::ID, false) => {
                 BucketStatus::decode(data).map(Message::BucketStatus)
             }
-            (SpoolPositions::ID, false) => {
-                SpoolPositions::decode(data).map(Message::SpoolPositions)
+            (RodPressures::ID, false) => {
+                RodPressures::decode(data).map(Message::RodPressures)
             }
-            (ValveCommands::ID, false) => {
-                ValveCommands::decode(data).map(Message::ValveCommands)
+            (AxisCommand::ID, false) => {
+                AxisCommand::decode(data).map(Message::AxisCommand)
+            }
+            (BoomSetpoint::ID, false) => {
+                BoomSetpoint::decode(data).map(Message::BoomSetpoint)
+            }
+            (ArmSetpoint::ID, false) => {
+                ArmSetpoint::decode(data).map(Message::ArmSetpoint)
+            }
+            (BucketSetpoint::ID, false) => {
+                BucketSetpoint::decode(data).map(Message::BucketSetpoint)
             }
             (EmergencyStop::ID, false) => {
                 EmergencyStop::decode(data).map(Message::EmergencyStop)
@@ -1910,15 +2311,30 @@ pub mod can {
                     frame[..data.len()].copy_from_slice(&data);
                     (BucketStatus::ID, BucketStatus::EXTENDED, data.len())
                 }
-                Message::SpoolPositions(m) => {
+                Message::RodPressures(m) => {
                     let data = m.encode()?;
                     frame[..data.len()].copy_from_slice(&data);
-                    (SpoolPositions::ID, SpoolPositions::EXTENDED, data.len())
+                    (RodPressures::ID, RodPressures::EXTENDED, data.len())
                 }
-                Message::ValveCommands(m) => {
+                Message::AxisCommand(m) => {
                     let data = m.encode()?;
                     frame[..data.len()].copy_from_slice(&data);
-                    (ValveCommands::ID, ValveCommands::EXTENDED, data.len())
+                    (AxisCommand::ID, AxisCommand::EXTENDED, data.len())
+                }
+                Message::BoomSetpoint(m) => {
+                    let data = m.encode()?;
+                    frame[..data.len()].copy_from_slice(&data);
+                    (BoomSetpoint::ID, BoomSetpoint::EXTENDED, data.len())
+                }
+                Message::ArmSetpoint(m) => {
+                    let data = m.encode()?;
+                    frame[..data.len()].copy_from_slice(&data);
+                    (ArmSetpoint::ID, ArmSetpoint::EXTENDED, data.len())
+                }
+                Message::BucketSetpoint(m) => {
+                    let data = m.encode()?;
+                    frame[..data.len()].copy_from_slice(&data);
+                    (BucketSetpoint::ID, BucketSetpoint::EXTENDED, data.len())
                 }
                 Message::EmergencyStop(m) => {
                     let data = m.encode()?;
@@ -2307,8 +2723,8 @@ mod generated_tests {
             let build = |values: &[f64]| BoomStatus {
                 boom_angle: values[0],
                 boom_ram_force: values[1],
-                boom_head_pressure: values[2],
-                boom_rod_pressure: values[3],
+                boom_piston_velocity: values[2],
+                boom_head_pressure: values[3],
             };
             for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
                 let values: std::vec::Vec<f64> = m
@@ -2324,8 +2740,8 @@ mod generated_tests {
                 let back = [
                     decoded.boom_angle,
                     decoded.boom_ram_force,
+                    decoded.boom_piston_velocity,
                     decoded.boom_head_pressure,
-                    decoded.boom_rod_pressure,
                 ];
                 for (k, s) in m.signals.iter().enumerate() {
                     let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
@@ -2394,8 +2810,8 @@ mod generated_tests {
             let build = |values: &[f64]| ArmStatus {
                 arm_angle: values[0],
                 arm_ram_force: values[1],
-                arm_head_pressure: values[2],
-                arm_rod_pressure: values[3],
+                arm_piston_velocity: values[2],
+                arm_head_pressure: values[3],
             };
             for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
                 let values: std::vec::Vec<f64> = m
@@ -2410,8 +2826,8 @@ mod generated_tests {
                 let back = [
                     decoded.arm_angle,
                     decoded.arm_ram_force,
+                    decoded.arm_piston_velocity,
                     decoded.arm_head_pressure,
-                    decoded.arm_rod_pressure,
                 ];
                 for (k, s) in m.signals.iter().enumerate() {
                     let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
@@ -2480,8 +2896,8 @@ mod generated_tests {
             let build = |values: &[f64]| BucketStatus {
                 bucket_angle: values[0],
                 bucket_ram_force: values[1],
-                bucket_head_pressure: values[2],
-                bucket_rod_pressure: values[3],
+                bucket_piston_velocity: values[2],
+                bucket_head_pressure: values[3],
             };
             for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
                 let values: std::vec::Vec<f64> = m
@@ -2497,8 +2913,8 @@ mod generated_tests {
                 let back = [
                     decoded.bucket_angle,
                     decoded.bucket_ram_force,
+                    decoded.bucket_piston_velocity,
                     decoded.bucket_head_pressure,
-                    decoded.bucket_rod_pressure,
                 ];
                 for (k, s) in m.signals.iter().enumerate() {
                     let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
@@ -2564,10 +2980,10 @@ mod generated_tests {
         }
         {
             let m = &spec.can.messages[3];
-            let build = |values: &[f64]| SpoolPositions {
-                boom_spool: values[0],
-                arm_spool: values[1],
-                bucket_spool: values[2],
+            let build = |values: &[f64]| RodPressures {
+                boom_rod_pressure: values[0],
+                arm_rod_pressure: values[1],
+                bucket_rod_pressure: values[2],
                 supply: values[3],
             };
             for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
@@ -2579,12 +2995,12 @@ mod generated_tests {
                 let message = build(&values);
                 let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
                 assert_eq!(data.len(), usize::from(m.length));
-                let decoded = SpoolPositions::decode(&data)
+                let decoded = RodPressures::decode(&data)
                     .unwrap_or_else(|e| panic!("{e}"));
                 let back = [
-                    decoded.boom_spool,
-                    decoded.arm_spool,
-                    decoded.bucket_spool,
+                    decoded.boom_rod_pressure,
+                    decoded.arm_rod_pressure,
+                    decoded.bucket_rod_pressure,
                     decoded.supply,
                 ];
                 for (k, s) in m.signals.iter().enumerate() {
@@ -2601,14 +3017,14 @@ mod generated_tests {
                     );
                 }
                 assert_eq!(
-                    can::decode(SpoolPositions::ID, SpoolPositions::EXTENDED, & data),
-                    Ok(can::Message::SpoolPositions(decoded))
+                    can::decode(RodPressures::ID, RodPressures::EXTENDED, & data),
+                    Ok(can::Message::RodPressures(decoded))
                 );
             }
             let wrong = [0u8; 8 + 1];
             assert_eq!(
-                SpoolPositions::decode(& wrong), Err(CanError::WrongLength { message :
-                SpoolPositions::NAME, expected : 8, got : 8 + 1 })
+                RodPressures::decode(& wrong), Err(CanError::WrongLength { message :
+                RodPressures::NAME, expected : 8, got : 8 + 1 })
             );
             let middle: std::vec::Vec<f64> = m
                 .signals
@@ -2638,7 +3054,7 @@ mod generated_tests {
                         m.length,
                         if s.scale > 0.0 { hi + 1 } else { lo - 1 },
                     );
-                    match SpoolPositions::decode(&data) {
+                    match RodPressures::decode(&data) {
                         Err(CanError::OutOfRange { signal, .. }) => {
                             assert_eq!(signal, s.name)
                         }
@@ -2651,11 +3067,7 @@ mod generated_tests {
         }
         {
             let m = &spec.can.messages[4];
-            let build = |values: &[f64]| ValveCommands {
-                boom_valve: values[0],
-                arm_valve: values[1],
-                bucket_valve: values[2],
-            };
+            let build = |values: &[f64]| AxisCommand { enable: values[0] };
             for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
                 let values: std::vec::Vec<f64> = m
                     .signals
@@ -2665,9 +3077,9 @@ mod generated_tests {
                 let message = build(&values);
                 let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
                 assert_eq!(data.len(), usize::from(m.length));
-                let decoded = ValveCommands::decode(&data)
+                let decoded = AxisCommand::decode(&data)
                     .unwrap_or_else(|e| panic!("{e}"));
-                let back = [decoded.boom_valve, decoded.arm_valve, decoded.bucket_valve];
+                let back = [decoded.enable];
                 for (k, s) in m.signals.iter().enumerate() {
                     let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
                     let on_the_wire = s.offset
@@ -2682,14 +3094,14 @@ mod generated_tests {
                     );
                 }
                 assert_eq!(
-                    can::decode(ValveCommands::ID, ValveCommands::EXTENDED, & data),
-                    Ok(can::Message::ValveCommands(decoded))
+                    can::decode(AxisCommand::ID, AxisCommand::EXTENDED, & data),
+                    Ok(can::Message::AxisCommand(decoded))
                 );
             }
-            let wrong = [0u8; 6 + 1];
+            let wrong = [0u8; 1 + 1];
             assert_eq!(
-                ValveCommands::decode(& wrong), Err(CanError::WrongLength { message :
-                ValveCommands::NAME, expected : 6, got : 6 + 1 })
+                AxisCommand::decode(& wrong), Err(CanError::WrongLength { message :
+                AxisCommand::NAME, expected : 1, got : 1 + 1 })
             );
             let middle: std::vec::Vec<f64> = m
                 .signals
@@ -2719,7 +3131,7 @@ mod generated_tests {
                         m.length,
                         if s.scale > 0.0 { hi + 1 } else { lo - 1 },
                     );
-                    match ValveCommands::decode(&data) {
+                    match AxisCommand::decode(&data) {
                         Err(CanError::OutOfRange { signal, .. }) => {
                             assert_eq!(signal, s.name)
                         }
@@ -2732,6 +3144,267 @@ mod generated_tests {
         }
         {
             let m = &spec.can.messages[5];
+            let build = |values: &[f64]| BoomSetpoint {
+                boom_position_setpoint: values[0],
+                boom_velocity_setpoint: values[1],
+                boom_acceleration_setpoint: values[2],
+                boom_force_setpoint: values[3],
+            };
+            for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
+                let values: std::vec::Vec<f64> = m
+                    .signals
+                    .iter()
+                    .map(|s| s.min + t * (s.max - s.min))
+                    .collect();
+                let message = build(&values);
+                let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
+                assert_eq!(data.len(), usize::from(m.length));
+                let decoded = BoomSetpoint::decode(&data)
+                    .unwrap_or_else(|e| panic!("{e}"));
+                let back = [
+                    decoded.boom_position_setpoint,
+                    decoded.boom_velocity_setpoint,
+                    decoded.boom_acceleration_setpoint,
+                    decoded.boom_force_setpoint,
+                ];
+                for (k, s) in m.signals.iter().enumerate() {
+                    let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
+                    let on_the_wire = s.offset
+                        + s.scale * read_raw(&data, s, m.length) as f64;
+                    assert!(
+                        (on_the_wire - values[k]).abs() <= half_count,
+                        "{}: {on_the_wire} on the wire for {}", s.name, values[k]
+                    );
+                    assert!(
+                        (back[k] - values[k]).abs() <= half_count,
+                        "{}: decoded {} for {}", s.name, back[k], values[k]
+                    );
+                }
+                assert_eq!(
+                    can::decode(BoomSetpoint::ID, BoomSetpoint::EXTENDED, & data),
+                    Ok(can::Message::BoomSetpoint(decoded))
+                );
+            }
+            let wrong = [0u8; 8 + 1];
+            assert_eq!(
+                BoomSetpoint::decode(& wrong), Err(CanError::WrongLength { message :
+                BoomSetpoint::NAME, expected : 8, got : 8 + 1 })
+            );
+            let middle: std::vec::Vec<f64> = m
+                .signals
+                .iter()
+                .map(|s| 0.5 * (s.min + s.max))
+                .collect();
+            for (k, s) in m.signals.iter().enumerate() {
+                for bad in [s.max + (s.max - s.min) + 1.0, f64::NAN] {
+                    let mut values = middle.clone();
+                    values[k] = bad;
+                    match build(&values).encode() {
+                        Err(CanError::OutOfRange { signal, .. }) => {
+                            assert_eq!(signal, s.name)
+                        }
+                        other => panic!("{}: encoding {bad} gave {other:?}", s.name),
+                    }
+                }
+                let (lo, hi) = raw_range(s);
+                let (_, max_raw) = excavator_spec::can::raw_range(s.length, s.signed);
+                if (hi as f64) < max_raw {
+                    let mut data = build(&middle)
+                        .encode()
+                        .unwrap_or_else(|e| panic!("{e}"));
+                    write_raw(
+                        &mut data,
+                        s,
+                        m.length,
+                        if s.scale > 0.0 { hi + 1 } else { lo - 1 },
+                    );
+                    match BoomSetpoint::decode(&data) {
+                        Err(CanError::OutOfRange { signal, .. }) => {
+                            assert_eq!(signal, s.name)
+                        }
+                        other => {
+                            panic!("{}: decoding past the range gave {other:?}", s.name)
+                        }
+                    }
+                }
+            }
+        }
+        {
+            let m = &spec.can.messages[6];
+            let build = |values: &[f64]| ArmSetpoint {
+                arm_position_setpoint: values[0],
+                arm_velocity_setpoint: values[1],
+                arm_acceleration_setpoint: values[2],
+                arm_force_setpoint: values[3],
+            };
+            for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
+                let values: std::vec::Vec<f64> = m
+                    .signals
+                    .iter()
+                    .map(|s| s.min + t * (s.max - s.min))
+                    .collect();
+                let message = build(&values);
+                let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
+                assert_eq!(data.len(), usize::from(m.length));
+                let decoded = ArmSetpoint::decode(&data)
+                    .unwrap_or_else(|e| panic!("{e}"));
+                let back = [
+                    decoded.arm_position_setpoint,
+                    decoded.arm_velocity_setpoint,
+                    decoded.arm_acceleration_setpoint,
+                    decoded.arm_force_setpoint,
+                ];
+                for (k, s) in m.signals.iter().enumerate() {
+                    let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
+                    let on_the_wire = s.offset
+                        + s.scale * read_raw(&data, s, m.length) as f64;
+                    assert!(
+                        (on_the_wire - values[k]).abs() <= half_count,
+                        "{}: {on_the_wire} on the wire for {}", s.name, values[k]
+                    );
+                    assert!(
+                        (back[k] - values[k]).abs() <= half_count,
+                        "{}: decoded {} for {}", s.name, back[k], values[k]
+                    );
+                }
+                assert_eq!(
+                    can::decode(ArmSetpoint::ID, ArmSetpoint::EXTENDED, & data),
+                    Ok(can::Message::ArmSetpoint(decoded))
+                );
+            }
+            let wrong = [0u8; 8 + 1];
+            assert_eq!(
+                ArmSetpoint::decode(& wrong), Err(CanError::WrongLength { message :
+                ArmSetpoint::NAME, expected : 8, got : 8 + 1 })
+            );
+            let middle: std::vec::Vec<f64> = m
+                .signals
+                .iter()
+                .map(|s| 0.5 * (s.min + s.max))
+                .collect();
+            for (k, s) in m.signals.iter().enumerate() {
+                for bad in [s.max + (s.max - s.min) + 1.0, f64::NAN] {
+                    let mut values = middle.clone();
+                    values[k] = bad;
+                    match build(&values).encode() {
+                        Err(CanError::OutOfRange { signal, .. }) => {
+                            assert_eq!(signal, s.name)
+                        }
+                        other => panic!("{}: encoding {bad} gave {other:?}", s.name),
+                    }
+                }
+                let (lo, hi) = raw_range(s);
+                let (_, max_raw) = excavator_spec::can::raw_range(s.length, s.signed);
+                if (hi as f64) < max_raw {
+                    let mut data = build(&middle)
+                        .encode()
+                        .unwrap_or_else(|e| panic!("{e}"));
+                    write_raw(
+                        &mut data,
+                        s,
+                        m.length,
+                        if s.scale > 0.0 { hi + 1 } else { lo - 1 },
+                    );
+                    match ArmSetpoint::decode(&data) {
+                        Err(CanError::OutOfRange { signal, .. }) => {
+                            assert_eq!(signal, s.name)
+                        }
+                        other => {
+                            panic!("{}: decoding past the range gave {other:?}", s.name)
+                        }
+                    }
+                }
+            }
+        }
+        {
+            let m = &spec.can.messages[7];
+            let build = |values: &[f64]| BucketSetpoint {
+                bucket_position_setpoint: values[0],
+                bucket_velocity_setpoint: values[1],
+                bucket_acceleration_setpoint: values[2],
+                bucket_force_setpoint: values[3],
+            };
+            for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
+                let values: std::vec::Vec<f64> = m
+                    .signals
+                    .iter()
+                    .map(|s| s.min + t * (s.max - s.min))
+                    .collect();
+                let message = build(&values);
+                let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
+                assert_eq!(data.len(), usize::from(m.length));
+                let decoded = BucketSetpoint::decode(&data)
+                    .unwrap_or_else(|e| panic!("{e}"));
+                let back = [
+                    decoded.bucket_position_setpoint,
+                    decoded.bucket_velocity_setpoint,
+                    decoded.bucket_acceleration_setpoint,
+                    decoded.bucket_force_setpoint,
+                ];
+                for (k, s) in m.signals.iter().enumerate() {
+                    let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
+                    let on_the_wire = s.offset
+                        + s.scale * read_raw(&data, s, m.length) as f64;
+                    assert!(
+                        (on_the_wire - values[k]).abs() <= half_count,
+                        "{}: {on_the_wire} on the wire for {}", s.name, values[k]
+                    );
+                    assert!(
+                        (back[k] - values[k]).abs() <= half_count,
+                        "{}: decoded {} for {}", s.name, back[k], values[k]
+                    );
+                }
+                assert_eq!(
+                    can::decode(BucketSetpoint::ID, BucketSetpoint::EXTENDED, & data),
+                    Ok(can::Message::BucketSetpoint(decoded))
+                );
+            }
+            let wrong = [0u8; 8 + 1];
+            assert_eq!(
+                BucketSetpoint::decode(& wrong), Err(CanError::WrongLength { message :
+                BucketSetpoint::NAME, expected : 8, got : 8 + 1 })
+            );
+            let middle: std::vec::Vec<f64> = m
+                .signals
+                .iter()
+                .map(|s| 0.5 * (s.min + s.max))
+                .collect();
+            for (k, s) in m.signals.iter().enumerate() {
+                for bad in [s.max + (s.max - s.min) + 1.0, f64::NAN] {
+                    let mut values = middle.clone();
+                    values[k] = bad;
+                    match build(&values).encode() {
+                        Err(CanError::OutOfRange { signal, .. }) => {
+                            assert_eq!(signal, s.name)
+                        }
+                        other => panic!("{}: encoding {bad} gave {other:?}", s.name),
+                    }
+                }
+                let (lo, hi) = raw_range(s);
+                let (_, max_raw) = excavator_spec::can::raw_range(s.length, s.signed);
+                if (hi as f64) < max_raw {
+                    let mut data = build(&middle)
+                        .encode()
+                        .unwrap_or_else(|e| panic!("{e}"));
+                    write_raw(
+                        &mut data,
+                        s,
+                        m.length,
+                        if s.scale > 0.0 { hi + 1 } else { lo - 1 },
+                    );
+                    match BucketSetpoint::decode(&data) {
+                        Err(CanError::OutOfRange { signal, .. }) => {
+                            assert_eq!(signal, s.name)
+                        }
+                        other => {
+                            panic!("{}: decoding past the range gave {other:?}", s.name)
+                        }
+                    }
+                }
+            }
+        }
+        {
+            let m = &spec.can.messages[8];
             let build = |values: &[f64]| EmergencyStop { stop: values[0] };
             for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
                 let values: std::vec::Vec<f64> = m

@@ -111,8 +111,8 @@ const CASES: &[Case] = &[
     yaml(
         "can_signal_outside_frame",
         &[(
-            "- { name: bucket_valve, carries: valve_voltage.bucket, start_bit: 32,",
-            "- { name: bucket_valve, carries: valve_voltage.bucket, start_bit: 40,",
+            "- { name: enable, carries: axis_enable, start_bit: 0,",
+            "- { name: enable, carries: axis_enable, start_bit: 8,",
         )],
     ),
     yaml(
@@ -124,9 +124,9 @@ const CASES: &[Case] = &[
     ),
     yaml("can_bus_overloaded", &[("bitrate: 250 kbit/s", "bitrate: 50 kbit/s")]),
     yaml(
-        "can_missing_valve_command",
+        "can_missing_setpoint",
         &[(
-            "        - { name: bucket_valve, carries: valve_voltage.bucket, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.001 V, range: [-10 V, 10 V] }\n",
+            "        - { name: bucket_force_setpoint, carries: force_setpoint.bucket, start_bit: 48, length: 16, byte_order: little_endian, signed: true, scale: 2 N, range: [-60 kN, 60 kN] }\n",
             "",
         )],
     ),

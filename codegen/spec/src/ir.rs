@@ -445,6 +445,21 @@ pub struct CanLayout {
     pub messages: Vec<CanMessage>,
 }
 
+impl CanLayout {
+    /// Whether any signal carries `kind`.
+    pub fn carries(&self, kind: SignalKind) -> bool {
+        self.messages.iter().any(|m| m.signals.iter().any(|s| s.kind == kind))
+    }
+
+    /// Where the cylinder loops run: set-points on the bus mean on the machine.
+    pub fn axis_loops(&self) -> AxisLoops {
+        let setpoints = self.messages.iter().flat_map(|m| &m.signals).any(|s| {
+            matches!(s.kind, SignalKind::PositionSetpoint(_) | SignalKind::ForceSetpoint(_) | SignalKind::AxisEnable)
+        });
+        if setpoints { AxisLoops::OnTheMachine } else { AxisLoops::OnThePc }
+    }
+}
+
 /// Who sends a message.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Direction {
@@ -480,7 +495,9 @@ pub enum ByteOrder {
 pub enum SignalKind {
     /// θ of a joint, rad.
     JointAngle(Joint),
-    /// F of eq. 27 from a load pin, N.
+    /// F of eq. 27, N: from a load pin where there is one. Sent by axis controllers that
+    /// close the cylinder loops on the machine, it is their measured force (load pin or
+    /// A₁P₁ − A₂P₂) averaged over the controller sample.
     RamForce(Joint),
     /// P₁, Pa.
     HeadPressure(Joint),
@@ -494,6 +511,27 @@ pub enum SignalKind {
     SupplyPressure,
     /// Emergency stop: nonzero = stop.
     EmergencyStop,
+    /// v̂ of the axis controller's observer (eqs. 29–31), m/s.
+    PistonVelocity(Joint),
+    /// The set-points the PC sends to axis controllers that close the cylinder loops on the
+    /// machine: y_r (m), v_r (m/s), v̇_r (m/s²), F_r (N).
+    PositionSetpoint(Joint),
+    VelocitySetpoint(Joint),
+    AccelerationSetpoint(Joint),
+    ForceSetpoint(Joint),
+    /// Whether the axis controllers may drive the valves (nonzero = enabled); the PC's
+    /// watchdog clears it to put the machine in its safe state.
+    AxisEnable,
+}
+
+/// Where the cylinder loops (observers and cylinder controllers, eqs. 29–41) run, as the
+/// CAN layout implies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AxisLoops {
+    /// On the machine's axis controllers: the PC sends set-points (the paper's §5.1).
+    OnTheMachine,
+    /// On the PC: it sends valve voltages.
+    OnThePc,
 }
 
 impl SignalKind {
@@ -508,6 +546,12 @@ impl SignalKind {
             SignalKind::ValveVoltage(j) => ("valve_voltage", Some(j)),
             SignalKind::SupplyPressure => ("supply_pressure", None),
             SignalKind::EmergencyStop => ("emergency_stop", None),
+            SignalKind::PistonVelocity(j) => ("piston_velocity", Some(j)),
+            SignalKind::PositionSetpoint(j) => ("position_setpoint", Some(j)),
+            SignalKind::VelocitySetpoint(j) => ("velocity_setpoint", Some(j)),
+            SignalKind::AccelerationSetpoint(j) => ("acceleration_setpoint", Some(j)),
+            SignalKind::ForceSetpoint(j) => ("force_setpoint", Some(j)),
+            SignalKind::AxisEnable => ("axis_enable", None),
         };
         match j {
             Some(j) => format!("{q}.{}", j.key()),
@@ -521,15 +565,24 @@ impl SignalKind {
             SignalKind::JointAngle(_) => "rad",
             SignalKind::RamForce(_) => "N",
             SignalKind::HeadPressure(_) | SignalKind::RodPressure(_) | SignalKind::SupplyPressure => "Pa",
-            SignalKind::SpoolPosition(_) | SignalKind::EmergencyStop => "",
+            SignalKind::SpoolPosition(_) | SignalKind::EmergencyStop | SignalKind::AxisEnable => "",
             SignalKind::ValveVoltage(_) => "V",
+            SignalKind::PistonVelocity(_) | SignalKind::VelocitySetpoint(_) => "m/s",
+            SignalKind::PositionSetpoint(_) => "m",
+            SignalKind::AccelerationSetpoint(_) => "m/s^2",
+            SignalKind::ForceSetpoint(_) => "N",
         }
     }
 
     /// Which way it travels.
     pub fn direction(self) -> Direction {
         match self {
-            SignalKind::ValveVoltage(_) => Direction::Command,
+            SignalKind::ValveVoltage(_)
+            | SignalKind::PositionSetpoint(_)
+            | SignalKind::VelocitySetpoint(_)
+            | SignalKind::AccelerationSetpoint(_)
+            | SignalKind::ForceSetpoint(_)
+            | SignalKind::AxisEnable => Direction::Command,
             _ => Direction::Sensor,
         }
     }

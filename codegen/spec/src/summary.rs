@@ -104,7 +104,13 @@ fn write_summary(s: &mut String, m: &MachineSpec) -> std::fmt::Result {
     }
     let surface = c.hydraulic.surface_poles();
     let observer = c.observer.poles();
-    writeln!(s, "  sliding surface poles {} (c1 = {}, c2 = {})", poles(&surface), c.hydraulic.c1, c.hydraulic.c2)?;
+    writeln!(
+        s,
+        "  sliding surface poles {} (c1 = {}, c2 = {})",
+        poles(&surface),
+        round_sig(c.hydraulic.c1),
+        round_sig(c.hydraulic.c2)
+    )?;
     match c.hydraulic.boundary_layer {
         BoundaryLayer::Sampled => writeln!(
             s,
@@ -146,7 +152,16 @@ fn write_summary(s: &mut String, m: &MachineSpec) -> std::fmt::Result {
     )?;
 
     let can = &m.can;
-    writeln!(s, "CAN: {} kbit/s, {} messages", round_sig(can.bitrate / 1e3), can.messages.len())?;
+    writeln!(
+        s,
+        "CAN: {} kbit/s, {} messages; the cylinder loops run {}",
+        round_sig(can.bitrate / 1e3),
+        can.messages.len(),
+        match can.axis_loops() {
+            crate::ir::AxisLoops::OnTheMachine => "on the machine's axis controllers (the PC sends set-points)",
+            crate::ir::AxisLoops::OnThePc => "on the PC (it sends valve voltages)",
+        }
+    )?;
     for msg in &can.messages {
         writeln!(
             s,

@@ -5,7 +5,7 @@
 use excavator::{Machine, Vector3};
 use excavator_tests::allocations::{Counting, allocations};
 use pc05::Pc05;
-use pc05::can::{self, ArmStatus, BoomStatus, BucketStatus, EmergencyStop, SpoolPositions, ValveCommands};
+use pc05::can::{self, ArmStatus, AxisCommand, BoomSetpoint, BoomStatus, BucketStatus, EmergencyStop, RodPressures};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -53,19 +53,31 @@ fn the_can_codec_does_not_allocate() {
     let (n, ok) = allocations(|| {
         let mut ok = 0;
         for _ in 0..100 {
-            let commands = ValveCommands { boom_valve: 1.5, arm_valve: -2.0, bucket_valve: 0.25 };
+            let commands = BoomSetpoint {
+                boom_position_setpoint: 0.15,
+                boom_velocity_setpoint: -0.2,
+                boom_acceleration_setpoint: 0.5,
+                boom_force_setpoint: 12_000.0,
+            };
             let data = commands.encode();
             ok += usize::from(data.is_ok());
-            ok += usize::from(data.and_then(|d| ValveCommands::decode(&d)) == Ok(commands));
-            ok += usize::from(ValveCommands { boom_valve: f64::NAN, ..commands }.encode().is_err());
+            // The round trip is exact up to the scaling's quantum.
+            ok += usize::from(data.and_then(|d| BoomSetpoint::decode(&d)).is_ok_and(|back| {
+                (back.boom_position_setpoint - commands.boom_position_setpoint).abs() <= 1e-5
+                    && (back.boom_velocity_setpoint - commands.boom_velocity_setpoint).abs() <= 1e-4
+                    && (back.boom_acceleration_setpoint - commands.boom_acceleration_setpoint).abs() <= 1e-3
+                    && (back.boom_force_setpoint - commands.boom_force_setpoint).abs() <= 2.0
+            }));
+            ok += usize::from(BoomSetpoint { boom_force_setpoint: f64::NAN, ..commands }.encode().is_err());
             ok += usize::from(BoomStatus::decode(&[0; 3]).is_err());
             ok += usize::from(ArmStatus::decode(&[0; 8]).is_ok() && BucketStatus::decode(&[0; 8]).is_ok());
-            ok += usize::from(SpoolPositions::decode(&[0; 8]).is_ok() && EmergencyStop::decode(&[1]).is_ok());
+            ok += usize::from(RodPressures::decode(&[0; 8]).is_ok() && EmergencyStop::decode(&[1]).is_ok());
+            ok += usize::from(AxisCommand { enable: 1.0 }.encode().is_ok());
             ok += usize::from(can::decode(0x7ff, false, &[]).is_err());
             ok += usize::from(can::Message::EmergencyStop(EmergencyStop { stop: 1.0 }).encode().is_ok());
         }
         ok
     });
     assert_eq!(n, 0, "the generated CAN codec allocated {n} times");
-    assert_eq!(ok, 800);
+    assert_eq!(ok, 900);
 }

@@ -8,7 +8,7 @@ use serde_yaml::Value;
 
 use super::context::{Context, item, join, num, written};
 use crate::can::{MAX_BUS_LOAD, bus_load, representable_range, signal_bits};
-use crate::ir::{ByteOrder, CanLayout, CanMessage, Cylinder, Direction, Joint, Signal, SignalKind};
+use crate::ir::{AxisLoops, ByteOrder, CanLayout, CanMessage, Cylinder, Direction, Joint, Signal, SignalKind};
 use crate::raw::{RawCan, RawCanMessage, RawSignal};
 use crate::units::Dimension;
 
@@ -125,12 +125,18 @@ fn signal_kind(cx: &mut Context, path: &str, leaf: Option<&Value>) -> Option<Sig
         ("rod_pressure", SignalKind::RodPressure),
         ("spool_position", SignalKind::SpoolPosition),
         ("valve_voltage", SignalKind::ValveVoltage),
+        ("piston_velocity", SignalKind::PistonVelocity),
+        ("position_setpoint", SignalKind::PositionSetpoint),
+        ("velocity_setpoint", SignalKind::VelocitySetpoint),
+        ("acceleration_setpoint", SignalKind::AccelerationSetpoint),
+        ("force_setpoint", SignalKind::ForceSetpoint),
     ];
-    let expected = "joint_angle, ram_force, head_pressure, rod_pressure, spool_position or valve_voltage followed by .boom, .arm or .bucket; supply_pressure; or emergency_stop";
+    let expected = "joint_angle, ram_force, head_pressure, rod_pressure, spool_position, valve_voltage, piston_velocity, position_setpoint, velocity_setpoint, acceleration_setpoint or force_setpoint followed by .boom, .arm or .bucket; supply_pressure; emergency_stop; or axis_enable";
     let s = cx.string(path, leaf, expected)?;
     let kind = match s.as_str() {
         "supply_pressure" => Some(SignalKind::SupplyPressure),
         "emergency_stop" => Some(SignalKind::EmergencyStop),
+        "axis_enable" => Some(SignalKind::AxisEnable),
         _ => s.split_once('.').and_then(|(q, j)| {
             let joint = Joint::ALL.into_iter().find(|x| x.key() == j)?;
             PER_JOINT.iter().find(|(n, _)| *n == q).map(|(_, f)| f(joint))
@@ -147,8 +153,12 @@ fn dimension_of(kind: SignalKind) -> Dimension {
         SignalKind::JointAngle(_) => Dimension::ANGLE,
         SignalKind::RamForce(_) => Dimension::FORCE,
         SignalKind::HeadPressure(_) | SignalKind::RodPressure(_) | SignalKind::SupplyPressure => Dimension::PRESSURE,
-        SignalKind::SpoolPosition(_) | SignalKind::EmergencyStop => Dimension::NONE,
+        SignalKind::SpoolPosition(_) | SignalKind::EmergencyStop | SignalKind::AxisEnable => Dimension::NONE,
         SignalKind::ValveVoltage(_) => Dimension::VOLTAGE,
+        SignalKind::PistonVelocity(_) | SignalKind::VelocitySetpoint(_) => Dimension::VELOCITY,
+        SignalKind::PositionSetpoint(_) => Dimension::LENGTH,
+        SignalKind::AccelerationSetpoint(_) => Dimension::ACCELERATION,
+        SignalKind::ForceSetpoint(_) => Dimension::FORCE,
     }
 }
 
@@ -196,7 +206,8 @@ fn signal(
         cx.error(
             path,
             format!(
-                "the signal (start bit {start}, {length} bits, {}) does not fit in the {frame_bytes}-byte frame",
+                "the signal (start bit {start}, {length} bit{}, {}) does not fit in the {frame_bytes}-byte frame",
+                if length == 1 { "" } else { "s" },
                 match order {
                     ByteOrder::LittleEndian => "little-endian",
                     ByteOrder::BigEndian => "big-endian",
@@ -285,28 +296,54 @@ fn uniqueness(cx: &mut Context, messages: &[CanMessage], path: &str) {
     }
 }
 
-/// The controller needs every joint angle, each cylinder's force (a load pin, or both
-/// chamber pressures), and a valve command per cylinder.
+/// What the bus must carry depends on where the cylinder loops run. On the PC it reads
+/// every joint angle, both chamber pressures of each cylinder (eq. 28 needs them) and the
+/// load pins where there are some, and sends every valve voltage. With the loops on the
+/// machine's axis controllers (the paper's §5.1) it reads every joint angle, ram force and
+/// piston velocity, and sends each cylinder's four set-points and the axis enable.
 fn coverage(cx: &mut Context, layout: &CanLayout, path: &str, cylinders: &[Cylinder; 3]) {
-    let carried: Vec<SignalKind> = layout.messages.iter().flat_map(|m| m.signals.iter().map(|s| s.kind)).collect();
+    use SignalKind as K;
+    let valves = Joint::ALL.iter().any(|j| layout.carries(K::ValveVoltage(*j)));
+    let on_machine = layout.axis_loops() == AxisLoops::OnTheMachine;
+    let mp = join(path, "messages");
+    if valves && on_machine {
+        cx.error(
+            &mp,
+            "the layout carries both valve voltages (the PC closes the cylinder loops) and set-points (the machine's axis controllers do); choose one",
+        );
+        return;
+    }
     let mut missing = Vec::new();
     for c in cylinders {
         let j = c.joint;
-        let mut need = vec![SignalKind::JointAngle(j), SignalKind::ValveVoltage(j)];
-        if c.load_pin {
-            need.push(SignalKind::RamForce(j));
+        let need = if on_machine {
+            vec![
+                K::JointAngle(j),
+                K::RamForce(j),
+                K::PistonVelocity(j),
+                K::PositionSetpoint(j),
+                K::VelocitySetpoint(j),
+                K::AccelerationSetpoint(j),
+                K::ForceSetpoint(j),
+            ]
         } else {
-            need.extend([SignalKind::HeadPressure(j), SignalKind::RodPressure(j)]);
-        }
-        missing.extend(need.into_iter().filter(|k| !carried.contains(k)).map(SignalKind::spec_name));
+            let mut need = vec![K::JointAngle(j), K::HeadPressure(j), K::RodPressure(j), K::ValveVoltage(j)];
+            if c.load_pin {
+                need.push(K::RamForce(j));
+            }
+            need
+        };
+        missing.extend(need.into_iter().filter(|k| !layout.carries(*k)).map(SignalKind::spec_name));
+    }
+    if on_machine && !layout.carries(K::AxisEnable) {
+        missing.push(K::AxisEnable.spec_name());
     }
     if !missing.is_empty() {
-        cx.error(
-            &join(path, "messages"),
-            format!(
-                "no signal carries {} (the controller needs every joint angle, each cylinder's ram force from its load pin or both chamber pressures, and every valve voltage)",
-                missing.join(", ")
-            ),
-        );
+        let rule = if on_machine {
+            "with the cylinder loops on the machine the PC needs every joint angle, ram force and piston velocity, and sends each cylinder's position, velocity, acceleration and force set-points and the axis enable"
+        } else {
+            "with the cylinder loops on the PC it needs every joint angle, both chamber pressures of each cylinder, the load pins it has, and every valve voltage"
+        };
+        cx.error(&mp, format!("no signal carries {} ({rule})", missing.join(", ")));
     }
 }

@@ -10,5 +10,5 @@ fn main() {
     let q = Vector3::new(0.5, -1.5, -1.0);
     let x = Pc05.tip_pose(&q);
     assert!(Pc05.inverse_kinematics(&x).is_ok());
-    assert!(can::ValveCommands::decode(&[0; 6]).is_ok());
+    assert!(can::BoomSetpoint::decode(&[0; 8]).is_ok());
 }

@@ -153,8 +153,13 @@ controller:
 
 can:
   bitrate: 250 kbit/s                   # PUB: paper §5.3
-  # EST: the layout of the PC05's four axis controllers is not published; this one gives
-  # each axis a status frame at the sample time, as the paper's 10 ms loop needs.
+  # EST: the PC05's CAN layout is not published. As on the paper's machine (§5.1) the axis
+  # controllers close the cylinder loops (observers and sliding controllers at the axis sample
+  # time) and the PC closes the impedance loop: each 10 ms the axis controllers report joint
+  # angle, ram force (mean over the sample), observer velocity and pressures, and the PC
+  # sends each cylinder's position, velocity, acceleration and force set-points and the enable
+  # its watchdog clears.
+  # Ranges: ±60 kN covers A1·P_S = 45 kN of the boom cylinder; positions 0-0.6 m the 0.46 m arm stroke.
   messages:
     - name: boom_status
       id: 0x181
@@ -164,8 +169,8 @@ can:
       signals:
         - { name: boom_angle, carries: joint_angle.boom, start_bit: 0, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 rad, range: [-3 rad, 3 rad] }
         - { name: boom_ram_force, carries: ram_force.boom, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 2 N, range: [-60 kN, 60 kN] }
-        - { name: boom_head_pressure, carries: head_pressure.boom, start_bit: 32, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 250 bar] }
-        - { name: boom_rod_pressure, carries: rod_pressure.boom, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 250 bar] }
+        - { name: boom_piston_velocity, carries: piston_velocity.boom, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 m/s, range: [-3 m/s, 3 m/s] }
+        - { name: boom_head_pressure, carries: head_pressure.boom, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 250 bar] }
     - name: arm_status
       id: 0x182
       length: 8
@@ -174,8 +179,8 @@ can:
       signals:
         - { name: arm_angle, carries: joint_angle.arm, start_bit: 0, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 rad, range: [-3 rad, 3 rad] }
         - { name: arm_ram_force, carries: ram_force.arm, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 2 N, range: [-60 kN, 60 kN] }
-        - { name: arm_head_pressure, carries: head_pressure.arm, start_bit: 32, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 250 bar] }
-        - { name: arm_rod_pressure, carries: rod_pressure.arm, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 250 bar] }
+        - { name: arm_piston_velocity, carries: piston_velocity.arm, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 m/s, range: [-3 m/s, 3 m/s] }
+        - { name: arm_head_pressure, carries: head_pressure.arm, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 250 bar] }
     - name: bucket_status
       id: 0x183
       length: 8
@@ -184,26 +189,54 @@ can:
       signals:
         - { name: bucket_angle, carries: joint_angle.bucket, start_bit: 0, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 rad, range: [-3 rad, 3 rad] }
         - { name: bucket_ram_force, carries: ram_force.bucket, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 2 N, range: [-60 kN, 60 kN] }
-        - { name: bucket_head_pressure, carries: head_pressure.bucket, start_bit: 32, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 250 bar] }
-        - { name: bucket_rod_pressure, carries: rod_pressure.bucket, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 250 bar] }
-    - name: spool_positions
+        - { name: bucket_piston_velocity, carries: piston_velocity.bucket, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 m/s, range: [-3 m/s, 3 m/s] }
+        - { name: bucket_head_pressure, carries: head_pressure.bucket, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 250 bar] }
+    - name: rod_pressures
       id: 0x184
       length: 8
       cycle_time: 10 ms
       direction: sensor
       signals:
-        - { name: boom_spool, carries: spool_position.boom, start_bit: 0, length: 16, byte_order: little_endian, signed: true, scale: 0.0001, range: [-1, 1] }
-        - { name: arm_spool, carries: spool_position.arm, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 0.0001, range: [-1, 1] }
-        - { name: bucket_spool, carries: spool_position.bucket, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.0001, range: [-1, 1] }
+        - { name: boom_rod_pressure, carries: rod_pressure.boom, start_bit: 0, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 250 bar] }
+        - { name: arm_rod_pressure, carries: rod_pressure.arm, start_bit: 16, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 250 bar] }
+        - { name: bucket_rod_pressure, carries: rod_pressure.bucket, start_bit: 32, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 250 bar] }
         - { name: supply, carries: supply_pressure, start_bit: 48, length: 16, byte_order: little_endian, signed: false, scale: 0.01 bar, range: [0 bar, 250 bar] }
-    - name: valve_commands
-      id: 0x201
-      length: 6
+    - name: axis_command
+      id: 0x200
+      length: 1
       cycle_time: 10 ms
       direction: command
       signals:
-        - { name: boom_valve, carries: valve_voltage.boom, start_bit: 0, length: 16, byte_order: little_endian, signed: true, scale: 0.001 V, range: [-10 V, 10 V] }
-        - { name: arm_valve, carries: valve_voltage.arm, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 0.001 V, range: [-10 V, 10 V] }
+        - { name: enable, carries: axis_enable, start_bit: 0, length: 1, byte_order: little_endian, signed: false, scale: 1, range: [0, 1] }
+    - name: boom_setpoint
+      id: 0x201
+      length: 8
+      cycle_time: 10 ms
+      direction: command
+      signals:
+        - { name: boom_position_setpoint, carries: position_setpoint.boom, start_bit: 0, length: 16, byte_order: little_endian, signed: false, scale: 0.00001 m, range: [0 m, 0.6 m] }
+        - { name: boom_velocity_setpoint, carries: velocity_setpoint.boom, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 m/s, range: [-3 m/s, 3 m/s] }
+        - { name: boom_acceleration_setpoint, carries: acceleration_setpoint.boom, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.001 m/s^2, range: [-30 m/s^2, 30 m/s^2] }
+        - { name: boom_force_setpoint, carries: force_setpoint.boom, start_bit: 48, length: 16, byte_order: little_endian, signed: true, scale: 2 N, range: [-60 kN, 60 kN] }
+    - name: arm_setpoint
+      id: 0x202
+      length: 8
+      cycle_time: 10 ms
+      direction: command
+      signals:
+        - { name: arm_position_setpoint, carries: position_setpoint.arm, start_bit: 0, length: 16, byte_order: little_endian, signed: false, scale: 0.00001 m, range: [0 m, 0.6 m] }
+        - { name: arm_velocity_setpoint, carries: velocity_setpoint.arm, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 m/s, range: [-3 m/s, 3 m/s] }
+        - { name: arm_acceleration_setpoint, carries: acceleration_setpoint.arm, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.001 m/s^2, range: [-30 m/s^2, 30 m/s^2] }
+        - { name: arm_force_setpoint, carries: force_setpoint.arm, start_bit: 48, length: 16, byte_order: little_endian, signed: true, scale: 2 N, range: [-60 kN, 60 kN] }
+    - name: bucket_setpoint
+      id: 0x203
+      length: 8
+      cycle_time: 10 ms
+      direction: command
+      signals:
+        - { name: bucket_position_setpoint, carries: position_setpoint.bucket, start_bit: 0, length: 16, byte_order: little_endian, signed: false, scale: 0.00001 m, range: [0 m, 0.6 m] }
+        - { name: bucket_velocity_setpoint, carries: velocity_setpoint.bucket, start_bit: 16, length: 16, byte_order: little_endian, signed: true, scale: 0.0001 m/s, range: [-3 m/s, 3 m/s] }
+        - { name: bucket_acceleration_setpoint, carries: acceleration_setpoint.bucket, start_bit: 32, length: 16, byte_order: little_endian, signed: true, scale: 0.001 m/s^2, range: [-30 m/s^2, 30 m/s^2] }
     - name: emergency_stop
       id: 0x080
       length: 1

@@ -61,6 +61,14 @@ pub fn load(path: &Path, display: &str) -> Result<LoadedSpec, Diagnostics> {
 /// Validates a spec that is already in memory. Relative URDF paths resolve against the
 /// directory of `source.path`.
 pub fn load_source(source: SourceFile) -> Result<LoadedSpec, Diagnostics> {
+    load_source_with(source, &[])
+}
+
+/// As [`load_source`], with the files the spec refers to (its URDF) also in memory: a file
+/// whose `path` is the one a reference resolves to (`a/b/../c` and `a/c` are the same) is
+/// used instead of reading the disk, so that a spec compiled into a program (with
+/// `include_str!`) loads anywhere.
+pub fn load_source_with(source: SourceFile, companions: &[SourceFile]) -> Result<LoadedSpec, Diagnostics> {
     if source.text.trim().is_empty() {
         return Err(source.error(Location::START, "", "the file is empty (expected a machine spec)").into());
     }
@@ -70,6 +78,7 @@ pub fn load_source(source: SourceFile) -> Result<LoadedSpec, Diagnostics> {
     let index = SourceIndex::build(&source.text).unwrap_or_default();
     let mut files = vec![source.path.clone()];
     let mut cx = Context::new(&source, &index);
+    cx.companions = companions;
     let spec = validate::validate(&mut cx, &raw, &mut files);
     let mut diagnostics = cx.diagnostics;
     diagnostics.sort();
@@ -129,7 +138,46 @@ fn strip_position(message: &str) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::strip_position;
+    use super::{SourceFile, load_source, load_source_with, strip_position};
+
+    const MINI: &str = include_str!("../../../machine-specs/mini.yaml");
+    const MINI_URDF: &str = include_str!("../../../machine-specs/mini.urdf");
+    /// A directory that does not exist, so that nothing can come from the disk.
+    const NOWHERE: &str = "/nonexistent-excavator-dir/machine-specs";
+
+    fn mini() -> SourceFile {
+        SourceFile::in_memory("machine-specs/mini.yaml", format!("{NOWHERE}/mini.yaml"), MINI)
+    }
+
+    #[test]
+    fn a_urdf_in_memory_is_used_instead_of_the_disk() {
+        let urdf = SourceFile::in_memory("mini.urdf", format!("{NOWHERE}/mini.urdf"), MINI_URDF);
+        let loaded = load_source_with(mini(), &[urdf]).unwrap_or_else(|d| panic!("{d}"));
+        assert_eq!(loaded.spec.linkage.joint_names[0], "boom_joint");
+        assert_eq!(loaded.files.len(), 2);
+        // The same reference, written with a detour, is the same file.
+        let detour = SourceFile::in_memory("mini.urdf", format!("{NOWHERE}/../machine-specs/./mini.urdf"), MINI_URDF);
+        assert!(load_source_with(mini(), &[detour]).is_ok());
+    }
+
+    #[test]
+    fn without_the_urdf_in_memory_the_disk_is_read_and_the_error_names_the_file() {
+        let d = load_source(mini()).err().unwrap_or_else(|| panic!("loaded a URDF from nowhere"));
+        let text = d.to_string();
+        assert!(text.contains("linkage.urdf: cannot use the URDF machine-specs/mini.urdf"), "{text}");
+        // Another file in memory does not stand in for it.
+        let other = SourceFile::in_memory("other.urdf", format!("{NOWHERE}/other.urdf"), MINI_URDF);
+        assert!(load_source_with(mini(), &[other]).is_err());
+    }
+
+    #[test]
+    fn errors_in_a_urdf_in_memory_are_reported_against_its_name() {
+        let broken = SourceFile::in_memory("x", format!("{NOWHERE}/mini.urdf"), "<robot name=\"mini\">\n  <link");
+        let d = load_source_with(mini(), &[broken]).err().unwrap_or_else(|| panic!("loaded broken XML"));
+        let text = d.to_string();
+        assert!(text.starts_with("machine-specs/mini.urdf:"), "{text}");
+        assert!(text.contains("not well-formed XML"), "{text}");
+    }
 
     #[test]
     fn positions_are_stripped_wherever_they_stand() {

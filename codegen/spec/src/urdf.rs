@@ -49,7 +49,12 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str, files: &mut Vec<P
     let display_dir = Path::new(&cx.source.display).parent().map(Path::to_path_buf).unwrap_or_default();
     let file_path = yaml_dir.join(&written);
     let display = normalize(&display_dir.join(&written));
-    let source = match read_source(&file_path, &display) {
+    let in_memory = cx.companions.iter().find(|c| normalize(&c.path) == normalize(&file_path));
+    let read = match in_memory {
+        Some(c) => Ok(SourceFile { display: display.clone(), ..c.clone() }),
+        None => read_source(&file_path, &display),
+    };
+    let source = match read {
         Ok(s) => s,
         Err(e) => {
             cx.error(&urdf_path, format!("cannot use the URDF {display}: {}", e.message));

@@ -12,6 +12,9 @@ use crate::yaml_index::SourceIndex;
 pub struct Context<'a> {
     pub source: &'a SourceFile,
     pub index: &'a SourceIndex,
+    /// Files the spec may refer to that are already in memory (a built-in spec's URDF):
+    /// looked up by path before the disk is.
+    pub companions: &'a [SourceFile],
     pub diagnostics: Diagnostics,
 }
 
@@ -47,7 +50,7 @@ pub fn num(x: f64) -> String {
 
 impl<'a> Context<'a> {
     pub fn new(source: &'a SourceFile, index: &'a SourceIndex) -> Self {
-        Context { source, index, diagnostics: Diagnostics::new() }
+        Context { source, index, companions: &[], diagnostics: Diagnostics::new() }
     }
 
     pub fn location(&self, path: &str) -> Location {

@@ -107,10 +107,7 @@ pub fn eval_spec(spec: &Path) -> Result<(), Failure> {
 
 /// The same, computed by a built-in machine's generated code.
 pub fn eval_machine(name: &str) -> Result<(), Failure> {
-    match name {
-        "pc05" => eval_stdio(&pc05::Pc05),
-        _ => Err(Failure::Usage(format!("no built-in machine is called {name:?} ({})", crate::machines::names()))),
-    }
+    crate::machines::with_machine!(name, |m| eval_stdio(m))
 }
 
 fn eval_stdio<M: Machine>(m: &M) -> Result<(), Failure> {

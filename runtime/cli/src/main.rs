@@ -6,6 +6,7 @@
 mod eval;
 mod expand;
 mod machines;
+mod simulate;
 mod spec_arg;
 
 use std::path::PathBuf;
@@ -55,6 +56,8 @@ enum Command {
         /// The spec (YAML).
         spec: PathBuf,
     },
+    #[command(flatten)]
+    Sim(simulate::SimCommand),
 }
 
 /// Why a command failed.
@@ -67,6 +70,9 @@ pub enum Failure {
     Usage(String),
     /// Writing the output failed (a closed pipe): exit 1.
     Output(std::io::Error),
+    /// A simulation could not run (a task that does not fit the machine, a plant that
+    /// diverged) or its figures could not be drawn: exit 1.
+    Run(String),
     /// A bug of this tool, reported rather than a panic: exit 1.
     Internal(String),
 }
@@ -74,14 +80,15 @@ pub enum Failure {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        // The main job until the simulator exists: check the built-in machine.
-        None => spec_arg::check(None),
+        // The main job: PC05 digging sandy loam under impedance control, into out/.
+        None => simulate::default_job(),
         Some(Command::Check { spec }) => spec_arg::check(spec.as_deref()),
         Some(Command::Eval { spec: Some(spec), .. }) => eval::eval_spec(&spec),
         Some(Command::Eval { machine, .. }) => eval::eval_machine(machine.as_deref().unwrap_or_default()),
         Some(Command::Expand { spec }) => expand::expand(&spec),
         Some(Command::Machines) => machines::list(),
         Some(Command::Urdf { spec }) => spec_arg::urdf(&spec),
+        Some(Command::Sim(command)) => simulate::run(command),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -100,6 +107,10 @@ fn main() -> ExitCode {
         }
         Err(Failure::Output(e)) => {
             eprintln!("error: cannot write the output: {e}");
+            ExitCode::from(1)
+        }
+        Err(Failure::Run(m)) => {
+            eprintln!("error: {m}");
             ExitCode::from(1)
         }
         Err(Failure::Internal(m)) => {

@@ -4,18 +4,14 @@ use std::io::Write;
 use std::path::Path;
 
 use excavator_model::checks::{self, Margins};
-use excavator_spec::{LoadedSpec, SourceFile};
+use excavator_spec::LoadedSpec;
 
 use crate::Failure;
-
-/// The built-in default machine, the paper's Komatsu PC05-7.
-const PC05_SPEC: &str = include_str!("../../../machine-specs/pc05.yaml");
-const PC05_PATH: &str = "machine-specs/pc05.yaml";
 
 /// Reads and fully checks a spec (structure and kinematics); `None` is the built-in PC05.
 pub fn load(spec: Option<&Path>) -> Result<(LoadedSpec, Margins), Failure> {
     let loaded = match spec {
-        None => excavator_spec::load_source(SourceFile::in_memory(PC05_PATH, PC05_PATH, PC05_SPEC)),
+        None => return load_built_in(crate::machines::find("pc05")?),
         Some(path) => {
             let display = path.to_string_lossy().into_owned();
             match std::fs::metadata(path) {
@@ -29,6 +25,13 @@ pub fn load(spec: Option<&Path>) -> Result<(LoadedSpec, Margins), Failure> {
         }
     }
     .map_err(Failure::Invalid)?;
+    let margins = checks::validate(&loaded).map_err(Failure::Invalid)?;
+    Ok((loaded, margins))
+}
+
+/// Reads and checks a built-in machine's compiled-in spec.
+pub fn load_built_in(b: &crate::machines::BuiltIn) -> Result<(LoadedSpec, Margins), Failure> {
+    let loaded = b.load().map_err(Failure::Invalid)?;
     let margins = checks::validate(&loaded).map_err(Failure::Invalid)?;
     Ok((loaded, margins))
 }

@@ -29,22 +29,14 @@ fn no_panic(o: &Output) {
 }
 
 #[test]
-fn without_arguments_it_checks_the_built_in_pc05() {
-    let o = excavator(&[]);
-    no_panic(&o);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(stdout(&o).contains("ok: machine-specs/pc05.yaml is a valid machine spec"), "{}", stdout(&o));
-}
-
-#[test]
 fn pc05_passes_with_its_snapshotted_summary() {
     let o = excavator(&["check", "machine-specs/pc05.yaml"]);
     no_panic(&o);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let snapshot = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/check-pc05.stdout");
     check_snapshot(&snapshot, &stdout(&o)).unwrap_or_else(|e| panic!("{e}"));
-    // The built-in default is the same machine.
-    assert_eq!(stdout(&excavator(&[])), stdout(&o));
+    // `check` without a spec checks the built-in PC05, the same machine.
+    assert_eq!(stdout(&excavator(&["check"])), stdout(&o));
 }
 
 #[test]
@@ -225,13 +217,17 @@ fn urdf_writes_the_linkage() {
 }
 
 #[test]
-fn machines_lists_the_built_in_pc05() {
+fn machines_lists_the_built_in_machines() {
     let o = excavator(&["machines"]);
     no_panic(&o);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(out.starts_with("pc05\tmachine-specs/pc05.yaml\tKomatsu PC05-7"), "{out}");
-    assert_eq!(out.lines().count(), 1, "{out}");
+    for line in out.lines() {
+        let fields: Vec<&str> = line.split('\t').collect();
+        assert_eq!(fields.len(), 3, "{line}");
+        assert!(workspace_root().join(fields[1]).is_file(), "{line}: no such spec");
+    }
 }
 
 /// The numbers of one `eval` output line, in order.
@@ -283,7 +279,7 @@ fn eval_of_an_unknown_machine_or_of_both_is_a_usage_error() {
     no_panic(&o);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("no built-in machine is called \"pc06\" (the built-in machines are pc05)"),
+        stderr(&o).contains("no built-in machine is called \"pc06\" (the built-in machines are pc05"),
         "{}",
         stderr(&o)
     );

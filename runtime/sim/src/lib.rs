@@ -6,8 +6,10 @@
 #![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 
 pub mod plant;
+pub mod report;
 pub mod rng;
 pub mod run;
+pub mod scenario;
 pub mod sensors;
 pub mod soil;
 pub mod tasks;

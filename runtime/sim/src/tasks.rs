@@ -35,6 +35,8 @@ pub struct Task {
     /// The force the environment is expected to exert on the tip while digging (for the
     /// hybrid controller's force set-point), N.
     pub contact_force: Vector3<f64>,
+    /// The planned depth of cut below the ground, m (zero for tasks in free space).
+    pub depth: f64,
 }
 
 /// Why a task does not fit a machine.
@@ -201,6 +203,7 @@ pub fn plan<M: Machine>(name: &str, m: &M, reach: f64, contact_force: Vector3<f6
                     waypoint(12.0, f(0.48, air, -200.0)?, Phase::Free),
                 ],
                 contact_force,
+                depth,
             }
         }
         // Rotary cutting (Fig. 7): the arm cylinder steps between 15 % and 37 % of its
@@ -225,7 +228,7 @@ pub fn plan<M: Machine>(name: &str, m: &M, reach: f64, contact_force: Vector3<f6
                 waypoints.push(Waypoint { time: t + 0.01, pose: to, phase: Phase::Free, step: true });
                 waypoints.push(Waypoint { time: t + 2.0, pose: to, phase: Phase::Free, step: false });
             }
-            Task { name: "cut", waypoints, contact_force: Vector3::zeros() }
+            Task { name: "cut", waypoints, contact_force: Vector3::zeros(), depth: 0.0 }
         }
         // One truck-loading pass (Figs. 11–12): dig as above, lift over the truck, dump,
         // return.
@@ -248,6 +251,7 @@ pub fn plan<M: Machine>(name: &str, m: &M, reach: f64, contact_force: Vector3<f6
                     waypoint(20.0, f(0.86, air, -80.0)?, Phase::Free),
                 ],
                 contact_force,
+                depth,
             }
         }
         // Free-space tracking: a rectangle in the air.
@@ -260,7 +264,7 @@ pub fn plan<M: Machine>(name: &str, m: &M, reach: f64, contact_force: Vector3<f6
                 waypoints.push(waypoint(1.0 + 2.5 * (k as f64 + 1.0), *c, Phase::Free));
             }
             waypoints.push(waypoint(12.0, corners[0], Phase::Free));
-            Task { name: "free", waypoints, contact_force: Vector3::zeros() }
+            Task { name: "free", waypoints, contact_force: Vector3::zeros(), depth: 0.0 }
         }
         other => {
             return Err(TaskError {

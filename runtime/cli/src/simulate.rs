@@ -1,0 +1,305 @@
+//! `excavator simulate` and `excavator compare`: the paper's experiments against the
+//! built-in plant simulator.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Subcommand};
+use excavator_control::Machine;
+use excavator_sim::report::{self, metrics, plots, tables};
+use excavator_sim::run::{ControllerKind, Recording};
+use excavator_sim::scenario::{self, Perturbation, Scenario};
+use excavator_sim::soil;
+use excavator_spec::ir::MachineSpec;
+
+use crate::Failure;
+use crate::machines::with_machine;
+
+/// Which machine runs: a built-in one (its generated code) or any spec (its reference model).
+#[derive(Args, Debug, Clone)]
+#[group(multiple = false)]
+pub struct MachineArg {
+    /// A built-in machine (see `excavator machines`): its generated controller code runs.
+    /// The default is pc05.
+    #[arg(long)]
+    pub machine: Option<String>,
+    /// Any spec, run at once without compiling: the reference model stands in for the
+    /// generated code.
+    #[arg(long)]
+    pub spec: Option<PathBuf>,
+}
+
+/// What both commands share.
+#[derive(Args, Debug, Clone)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub machine: MachineArg,
+    /// The task: dig (penetrate–drag–curl, Figs. 5–6), cut (the arm cylinder's square wave,
+    /// Fig. 7), load (one truck-loading pass, Figs. 11–12), free (a rectangle in the air).
+    #[arg(long, default_value = "dig", value_parser = clap::builder::PossibleValuesParser::new(excavator_sim::tasks::TASKS))]
+    pub task: String,
+    /// The soil below the ground (z = 0), or `none`.
+    #[arg(long, default_value = "sandy-loam")]
+    pub soil: String,
+    /// The run's length, s (default: the task's length).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Seeds the sensor noise; a run is reproducible bit for bit for a given seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Changes the plant against the controller's spec, e.g. `mass=+20%,valve-gain=-10%`
+    /// (mass, inertia, friction, bulk-modulus, valve-gain).
+    #[arg(long, default_value = "")]
+    pub perturb: String,
+    /// The plant's integration step, s (default: a tenth of the fastest oil-column period
+    /// over 2π).
+    #[arg(long)]
+    pub plant_step: Option<f64>,
+    /// Where the CSV, the figures and the summary go.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Skip the figures (faster; the CSV and the summary are still written).
+    #[arg(long)]
+    pub no_plots: bool,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum SimCommand {
+    /// Run one controller on one task against the plant simulator; write a CSV time series,
+    /// the paper's figures (PNG and SVG) and a summary to --out, and print the summary.
+    /// Without arguments: PC05 digging sandy loam under impedance control, into out/.
+    Simulate {
+        #[command(flatten)]
+        run: RunArgs,
+        /// impedance (the paper's), position (joint-space PD) or hybrid (position/force).
+        #[arg(long, default_value = "impedance", value_parser = ["impedance", "position", "hybrid"])]
+        controller: String,
+    },
+    /// Run the impedance, position and hybrid controllers on the same task and print the
+    /// comparison the paper implies (tracking, the contact transient, energy, saturation).
+    Compare {
+        #[command(flatten)]
+        run: RunArgs,
+    },
+}
+
+impl Default for RunArgs {
+    fn default() -> Self {
+        RunArgs {
+            machine: MachineArg { machine: None, spec: None },
+            task: "dig".into(),
+            soil: "sandy-loam".into(),
+            duration: None,
+            seed: 1,
+            perturb: String::new(),
+            plant_step: None,
+            out: PathBuf::from("out"),
+            no_plots: false,
+        }
+    }
+}
+
+/// The default main job: `excavator simulate` with every default.
+pub fn default_job() -> Result<(), Failure> {
+    run(SimCommand::Simulate { run: RunArgs::default(), controller: "impedance".into() })
+}
+
+pub fn run(command: SimCommand) -> Result<(), Failure> {
+    match command {
+        SimCommand::Simulate { run, controller } => {
+            let kind = ControllerKind::parse(&controller)
+                .ok_or_else(|| Failure::Usage(format!("no controller is called {controller:?}")))?;
+            simulate(&run, kind)
+        }
+        SimCommand::Compare { run } => compare(&run),
+    }
+}
+
+/// The scenario the arguments describe, for one controller.
+fn scenario(args: &RunArgs, controller: ControllerKind) -> Result<Scenario, Failure> {
+    let soil = match args.soil.as_str() {
+        "none" => None,
+        name => Some(soil::preset(name).ok_or_else(|| {
+            Failure::Usage(format!(
+                "no soil is called {name:?} (the soils are {}, or none)",
+                soil::preset_names().join(", ")
+            ))
+        })?),
+    };
+    let perturbation = Perturbation::parse(&args.perturb).map_err(|e| Failure::Usage(format!("--perturb: {e}")))?;
+    if let Some(d) = args.duration
+        && !(d.is_finite() && d > 0.0)
+    {
+        return Err(Failure::Usage(format!("--duration: must be a positive number of seconds (got {d})")));
+    }
+    if let Some(h) = args.plant_step
+        && !(h.is_finite() && h > 0.0 && h <= 1e-2)
+    {
+        return Err(Failure::Usage(format!("--plant-step: must be a positive time of at most 0.01 s (got {h})")));
+    }
+    Ok(Scenario {
+        task: args.task.clone(),
+        controller,
+        soil,
+        duration: args.duration,
+        seed: args.seed,
+        perturbation,
+        plant_step: args.plant_step,
+        ..Scenario::default()
+    })
+}
+
+/// A progress bar on stderr when it is a terminal, nothing otherwise.
+fn progress_bar(label: &str) -> Option<indicatif::ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(1000);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg:>24} {bar:40} {percent:>3}%") {
+        bar.set_style(style);
+    }
+    bar.set_message(label.to_string());
+    Some(bar)
+}
+
+/// Runs one scenario, reporting progress.
+type RunOne<'a> = &'a dyn Fn(&Scenario, &mut dyn FnMut(f64)) -> Result<Recording, Failure>;
+
+/// Runs the scenarios with the machine's controller; `(machine name, recordings)`.
+fn run_all(args: &RunArgs, scenarios: &[Scenario]) -> Result<(String, Vec<Recording>), Failure> {
+    let one = |m: RunOne| {
+        let mut recordings = Vec::new();
+        for s in scenarios {
+            let bar = progress_bar(&format!("{} {}", s.controller.name(), s.task));
+            let mut tick = |f: f64| {
+                if let Some(b) = &bar {
+                    b.set_position((f * 1000.0) as u64);
+                }
+            };
+            recordings.push(m(s, &mut tick)?);
+            if let Some(b) = bar {
+                b.finish_and_clear();
+            }
+        }
+        Ok(recordings)
+    };
+    match (&args.machine.machine, &args.machine.spec) {
+        (_, Some(path)) => {
+            let (loaded, _) = crate::spec_arg::load(Some(path))?;
+            let model = excavator_model::ReferenceModel::new(&loaded.spec);
+            let recordings = one(&|s, tick| simulate_with(&model, &loaded.spec, s, tick))?;
+            Ok((loaded.spec.name.clone(), recordings))
+        }
+        (name, None) => {
+            let name = name.as_deref().unwrap_or("pc05");
+            let built_in = crate::machines::find(name)?;
+            let (loaded, _) = crate::spec_arg::load_built_in(built_in)?;
+            let recordings = with_machine!(name, |m| one(&|s, tick| simulate_with(m, &loaded.spec, s, tick)))?;
+            Ok((name.to_string(), recordings))
+        }
+    }
+}
+
+fn simulate_with<M: Machine>(
+    m: &M,
+    spec: &MachineSpec,
+    s: &Scenario,
+    tick: &mut dyn FnMut(f64),
+) -> Result<Recording, Failure> {
+    scenario::simulate(m, spec, s, tick).map_err(|e| Failure::Run(e.to_string()))
+}
+
+fn create_dir(dir: &Path) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Failure::Usage(format!("{}: cannot create the output directory: {e}", dir.display())))
+}
+
+fn write_file(
+    path: &Path,
+    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
+) -> Result<(), Failure> {
+    let file =
+        std::fs::File::create(path).map_err(|e| Failure::Usage(format!("{}: cannot write: {e}", path.display())))?;
+    let mut w = std::io::BufWriter::new(file);
+    write(&mut w).and_then(|()| w.flush()).map_err(|e| Failure::Usage(format!("{}: cannot write: {e}", path.display())))
+}
+
+/// Writes a recording's CSV (and figures) into `dir`; returns the files written.
+fn write_recording(rec: &Recording, dir: &Path, stem: &str, with_plots: bool) -> Result<Vec<PathBuf>, Failure> {
+    create_dir(dir)?;
+    let csv = dir.join(format!("{stem}.csv"));
+    write_file(&csv, |w| report::csv::write(rec, w).map(|_| ()))?;
+    let mut files = vec![csv];
+    if with_plots {
+        let figures = plots::figures(rec);
+        files.extend(plots::write(&figures, dir).map_err(Failure::Run)?);
+    }
+    Ok(files)
+}
+
+fn describe(machine: &str, args: &RunArgs, s: &Scenario, rec: &Recording) -> String {
+    format!(
+        "{machine}: {} task, {} control, soil {}, plant perturbation {}, seed {}; {:.1} s simulated, axis sample {} ms, outer law {} ms, plant step {:.3} ms\n",
+        rec.task,
+        rec.controller.name(),
+        args.soil,
+        s.perturbation,
+        s.seed,
+        rec.samples.len() as f64 * rec.sample_time,
+        rec.sample_time * 1e3,
+        rec.controller_sample_time * 1e3,
+        rec.plant_step * 1e3,
+    )
+}
+
+fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
+    let s = scenario(args, kind)?;
+    let start = std::time::Instant::now();
+    let (machine, mut recordings) = run_all(args, std::slice::from_ref(&s))?;
+    let wall = start.elapsed().as_secs_f64();
+    let rec = recordings.pop().ok_or_else(|| Failure::Internal("no recording".into()))?;
+    let summary = metrics::summarize(&rec);
+    let mut text = describe(&machine, args, &s, &rec);
+    text.push_str(&tables::summary(&summary));
+    let files = write_recording(&rec, &args.out, "simulation", !args.no_plots)?;
+    let summary_path = args.out.join("summary.txt");
+    write_file(&summary_path, |w| w.write_all(text.as_bytes()))?;
+    let mut out = std::io::stdout().lock();
+    let simulated = rec.samples.len() as f64 * rec.sample_time;
+    write!(out, "{text}").map_err(Failure::Output)?;
+    writeln!(out, "simulation wall clock {:.3} s (real-time factor {:.0}×)", wall, simulated / wall)
+        .map_err(Failure::Output)?;
+    for f in files.iter().chain([&summary_path]) {
+        writeln!(out, "wrote {}", f.display()).map_err(Failure::Output)?;
+    }
+    Ok(())
+}
+
+fn compare(args: &RunArgs) -> Result<(), Failure> {
+    let scenarios = ControllerKind::ALL.map(|k| scenario(args, k)).into_iter().collect::<Result<Vec<_>, _>>()?;
+    let (machine, recordings) = run_all(args, &scenarios)?;
+    let summaries: Vec<(String, metrics::Summary)> =
+        recordings.iter().map(|r| (r.controller.name().to_string(), metrics::summarize(r))).collect();
+    let first = &scenarios[0];
+    let mut text = format!(
+        "{machine}: {} task, soil {}, plant perturbation {}, seed {}\n",
+        args.task, args.soil, first.perturbation, first.seed
+    );
+    text.push_str(&tables::comparison(&summaries));
+    let dir = args.out.join(format!("compare-{}", args.task));
+    let mut files = Vec::new();
+    for rec in &recordings {
+        files.extend(write_recording(rec, &dir, rec.controller.name(), false)?);
+    }
+    if !args.no_plots {
+        files.extend(plots::write(&plots::comparison_figures(&recordings), &dir).map_err(Failure::Run)?);
+    }
+    let table = dir.join("comparison.txt");
+    write_file(&table, |w| w.write_all(text.as_bytes()))?;
+    let mut out = std::io::stdout().lock();
+    write!(out, "{text}").map_err(Failure::Output)?;
+    for f in files.iter().chain([&table]) {
+        writeln!(out, "wrote {}", f.display()).map_err(Failure::Output)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,7 @@
+//! What a run leaves behind: the CSV time series, the paper's figures, and the summary
+//! numbers it is judged by.
+
+pub mod csv;
+pub mod metrics;
+pub mod plots;
+pub mod tables;

@@ -1,0 +1,261 @@
+//! A simulation from a spec: the plant built from (a perturbed copy of) the spec, the
+//! task planned for the machine, the soil, the sensors, and the controller of any
+//! [`Machine`] — the generated code of a built-in machine, or the reference model of the
+//! spec itself.
+
+use excavator_control::{ControllerGains, Machine, Vector3};
+use excavator_model::ReferenceModel;
+use excavator_spec::ir::MachineSpec;
+
+use crate::plant::{BucketGeometry, Plant, PlantConfig, PlantError};
+use crate::run::{Controller, ControllerKind, Recording, run};
+use crate::sensors::SensorModel;
+use crate::soil::Soil;
+use crate::tasks::{self, Task, TaskError};
+
+/// Relative changes of the plant's parameters against the controller's spec (0.2 = +20 %),
+/// to test the robustness the paper claims (its assumptions A1–A3: the controller knows
+/// the model only approximately).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Perturbation {
+    /// Link masses and the cylinders' equivalent moving masses.
+    pub mass: f64,
+    /// Link pitch inertias about their centres of mass.
+    pub inertia: f64,
+    /// Coulomb, breakaway and viscous friction of every cylinder.
+    pub friction: f64,
+    /// The oil's effective bulk modulus β_e.
+    pub bulk_modulus: f64,
+    /// Every servovalve's flow gain K.
+    pub valve_gain: f64,
+}
+
+/// The names `Perturbation::parse` accepts.
+pub const PERTURBATION_NAMES: &[&str] = &["mass", "inertia", "friction", "bulk-modulus", "valve-gain"];
+
+impl Perturbation {
+    /// Parses `name=±N%` items separated by commas, e.g. `mass=+20%,valve-gain=-10%`.
+    pub fn parse(text: &str) -> Result<Perturbation, String> {
+        let mut p = Perturbation::default();
+        for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            let (name, value) =
+                item.split_once('=').ok_or_else(|| format!("{item:?}: expected name=percent, e.g. mass=+20%"))?;
+            let number = value
+                .trim()
+                .strip_suffix('%')
+                .ok_or_else(|| format!("{item:?}: the change must be a percentage, e.g. {}=+20%", name.trim()))?;
+            let percent: f64 = number.trim().parse().map_err(|_| format!("{item:?}: {number:?} is not a number"))?;
+            if !percent.is_finite() || percent <= -100.0 {
+                return Err(format!("{item:?}: a change must be finite and above -100 %"));
+            }
+            let slot = match name.trim() {
+                "mass" => &mut p.mass,
+                "inertia" => &mut p.inertia,
+                "friction" => &mut p.friction,
+                "bulk-modulus" => &mut p.bulk_modulus,
+                "valve-gain" => &mut p.valve_gain,
+                other => {
+                    return Err(format!(
+                        "{other:?} is not a perturbable parameter (they are {})",
+                        PERTURBATION_NAMES.join(", ")
+                    ));
+                }
+            };
+            *slot = percent / 100.0;
+        }
+        Ok(p)
+    }
+
+    pub fn is_none(&self) -> bool {
+        *self == Perturbation::default()
+    }
+
+    /// The spec with its parameters changed.
+    pub fn apply(&self, spec: &MachineSpec) -> MachineSpec {
+        let mut s = spec.clone();
+        for link in &mut s.linkage.links {
+            link.mass *= 1.0 + self.mass;
+            link.pitch_inertia *= 1.0 + self.inertia;
+        }
+        for c in &mut s.cylinders {
+            c.moving_mass *= 1.0 + self.mass;
+            c.friction.coulomb *= 1.0 + self.friction;
+            c.friction.breakaway *= 1.0 + self.friction;
+            c.friction.viscous *= 1.0 + self.friction;
+            c.valve.flow_gain *= 1.0 + self.valve_gain;
+        }
+        s.hydraulics.bulk_modulus *= 1.0 + self.bulk_modulus;
+        s
+    }
+}
+
+impl std::fmt::Display for Perturbation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.is_none() {
+            return write!(f, "none");
+        }
+        let items = [
+            ("mass", self.mass),
+            ("inertia", self.inertia),
+            ("friction", self.friction),
+            ("bulk-modulus", self.bulk_modulus),
+            ("valve-gain", self.valve_gain),
+        ];
+        let parts: Vec<String> =
+            items.iter().filter(|(_, v)| *v != 0.0).map(|(n, v)| format!("{n}={:+}%", v * 100.0)).collect();
+        write!(f, "{}", parts.join(","))
+    }
+}
+
+/// Everything a run is made of besides the machine.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// One of [`tasks::TASKS`].
+    pub task: String,
+    pub controller: ControllerKind,
+    /// The soil below the ground, or none (the ground is then not there at all).
+    pub soil: Option<Soil>,
+    /// The run's length, s; `None` is the task's own length.
+    pub duration: Option<f64>,
+    /// Seeds the sensor noise.
+    pub seed: u64,
+    pub sensors: SensorModel,
+    pub perturbation: Perturbation,
+    /// The plant's integration step, s; `None` is [`Plant::stable_step`] over the joint box.
+    pub plant_step: Option<f64>,
+}
+
+impl Default for Scenario {
+    /// The paper's experiment: digging sandy loam under impedance control.
+    fn default() -> Self {
+        Scenario {
+            task: "dig".into(),
+            controller: ControllerKind::Impedance,
+            soil: crate::soil::preset("sandy-loam"),
+            duration: None,
+            seed: 1,
+            sensors: SensorModel::default(),
+            perturbation: Perturbation::default(),
+            plant_step: None,
+        }
+    }
+}
+
+/// Why a scenario could not run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ScenarioError {
+    Task(TaskError),
+    Plant(PlantError),
+    /// The controller cannot be built from the spec's gains.
+    Controller(String),
+    /// The duration or the plant step is not a positive finite number.
+    Settings(String),
+}
+
+impl std::fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ScenarioError::Task(e) => write!(f, "{e}"),
+            ScenarioError::Plant(e) => write!(f, "{e}"),
+            ScenarioError::Controller(m) | ScenarioError::Settings(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl std::error::Error for ScenarioError {}
+
+/// A scenario made concrete for one machine, ready to run.
+pub struct Prepared {
+    pub task: Task,
+    pub plant: Plant<ReferenceModel>,
+    pub controller: Controller,
+    pub gains: ControllerGains,
+    pub duration: f64,
+}
+
+/// |boom| + |arm| + |tip|: the radius the task planner searches, m.
+fn reach(model: &ReferenceModel) -> f64 {
+    model.chain.origin[1].norm() + model.chain.origin[2].norm() + model.chain.tip.norm()
+}
+
+/// A grid of poses over the joint box (3 per joint) for the plant's step.
+fn joint_box<M: Machine>(m: &M) -> Vec<Vector3<f64>> {
+    let p = m.parameters();
+    let at = |i: usize, j: usize| p.joint_lower[i] + (p.joint_upper[i] - p.joint_lower[i]) * (j as f64) / 2.0;
+    (0..27).map(|k| Vector3::new(at(0, k % 3), at(1, (k / 3) % 3), at(2, k / 9))).collect()
+}
+
+/// Builds the plant, plans the task and builds the controller of `controller_machine`,
+/// whose spec is `spec` (the plant's spec is `spec` perturbed).
+pub fn prepare<C: Machine>(
+    controller_machine: &C,
+    spec: &MachineSpec,
+    scenario: &Scenario,
+) -> Result<Prepared, ScenarioError> {
+    let gains = excavator_model::controller_gains(spec);
+    let plant_model = ReferenceModel::new(&scenario.perturbation.apply(spec));
+    // The soil's expected reaction at the planned depth (eqs. 2–3), the hybrid
+    // controller's force set-point: F_t against the drag (+x, the tip moves towards the
+    // machine) and F_n = ψF_t pushing the bucket up.
+    let width = spec.linkage.bucket.as_ref().map_or(0.0, |b| b.width);
+    let planned = tasks::plan(&scenario.task, controller_machine, reach(&plant_model), Vector3::zeros())
+        .map_err(ScenarioError::Task)?;
+    let contact_force = scenario.soil.map_or(Vector3::zeros(), |soil| {
+        let ft = soil.tangential_force(planned.depth, width, std::f64::consts::FRAC_PI_4);
+        Vector3::new(ft, soil.psi * ft, 0.0)
+    });
+    let task = Task { contact_force, ..planned };
+    let duration = scenario.duration.unwrap_or_else(|| task.duration());
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(ScenarioError::Settings(format!(
+            "the duration must be a positive number of seconds (got {duration})"
+        )));
+    }
+    let step = match scenario.plant_step {
+        Some(step) if step.is_finite() && step > 0.0 => step,
+        Some(step) => {
+            return Err(ScenarioError::Settings(format!("the plant step must be a positive time (got {step} s)")));
+        }
+        None => Plant::stable_step(&plant_model, &joint_box(&plant_model)),
+    };
+    let config = PlantConfig { step, ..PlantConfig::default() };
+    let start = controller_machine
+        .inverse_kinematics(&task.reference(0.0).0.pose)
+        .map_err(|e| ScenarioError::Task(TaskError { task: task.name, message: format!("the start pose: {e}") }))?;
+    let mut plant = Plant::at_rest(plant_model, config, start).map_err(ScenarioError::Plant)?;
+    plant.soil = scenario.soil;
+    plant.bucket = spec.linkage.bucket.as_ref().map(|b| {
+        let com = spec.linkage.links[2].centre_of_mass;
+        let tip = spec.linkage.tip;
+        BucketGeometry { width: b.width, capacity: b.capacity, payload_offset: [com[0] - tip[0], com[1] - tip[1]] }
+    });
+    let controller = Controller::new(scenario.controller, controller_machine, &gains).ok_or_else(|| {
+        ScenarioError::Controller(format!(
+            "the {} controller cannot be built: the target impedance's M_t is singular",
+            scenario.controller.name()
+        ))
+    })?;
+    Ok(Prepared { task, plant, controller, gains, duration })
+}
+
+/// Prepares and runs a scenario; `progress` is called now and then with the fraction done.
+pub fn simulate<C: Machine>(
+    controller_machine: &C,
+    spec: &MachineSpec,
+    scenario: &Scenario,
+    progress: impl FnMut(f64),
+) -> Result<Recording, ScenarioError> {
+    let mut p = prepare(controller_machine, spec, scenario)?;
+    run(
+        controller_machine,
+        &mut p.controller,
+        &mut p.plant,
+        &p.task,
+        &scenario.sensors,
+        &p.gains,
+        p.duration,
+        scenario.seed,
+        progress,
+    )
+    .map_err(ScenarioError::Plant)
+}

@@ -42,10 +42,10 @@ pub struct RunArgs {
     #[arg(long, default_value = "sandy-loam")]
     pub soil: String,
     /// The run's length, s (default: the task's length).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Seeds the sensor noise; a run is reproducible bit for bit for a given seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     pub seed: u64,
     /// Changes the plant against the controller's spec, e.g. `mass=+20%,valve-gain=-10%`
     /// (mass, inertia, friction, bulk-modulus, valve-gain).
@@ -53,7 +53,7 @@ pub struct RunArgs {
     pub perturb: String,
     /// The plant's integration step, s (default: a tenth of the fastest oil-column period
     /// over 2π).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub plant_step: Option<f64>,
     /// Where the CSV, the figures and the summary go.
     #[arg(long, default_value = "out")]

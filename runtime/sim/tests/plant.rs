@@ -1,0 +1,159 @@
+//! The plant simulator on its own and in closed loop: reproducibility, energy bookkeeping,
+//! abuse, and the integrator's convergence.
+
+use std::path::Path;
+
+use excavator_control::{Machine, Vector3};
+use excavator_model::ReferenceModel;
+use excavator_sim::plant::{Plant, PlantConfig};
+use excavator_sim::run::{ControllerKind, run};
+use excavator_sim::scenario::{self, Scenario};
+use excavator_sim::soil::{self, Ground};
+use excavator_spec::ir::MachineSpec;
+
+fn pc05() -> MachineSpec {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../machine-specs/pc05.yaml");
+    excavator_spec::load(&path, "machine-specs/pc05.yaml").unwrap_or_else(|d| panic!("{d}")).spec
+}
+
+fn finite_and_bounded(plant: &Plant<ReferenceModel>) {
+    let h = plant.parameters.hydraulics;
+    assert!(plant.state.q.iter().chain(plant.state.qd.iter()).all(|x| x.is_finite()), "{:?}", plant.state);
+    for p in plant.state.p1.iter().chain(&plant.state.p2) {
+        assert!((h.tank_pressure..=h.relief_pressure).contains(p), "pressure {p} Pa outside tank..relief");
+    }
+}
+
+#[test]
+fn a_run_is_reproducible_bit_for_bit_for_a_seed() {
+    let spec = pc05();
+    let model = ReferenceModel::new(&spec);
+    let s = Scenario { duration: Some(4.0), ..Scenario::default() };
+    let a = scenario::simulate(&model, &spec, &s, |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    let b = scenario::simulate(&model, &spec, &s, |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(a.samples.len(), 4000);
+    assert!(a.samples == b.samples, "two runs with seed 1 differ");
+    let c = scenario::simulate(&model, &spec, &Scenario { seed: 2, ..s }, |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    assert!(a.samples != c.samples, "the seed does not reach the sensor noise");
+}
+
+/// On a free motion (no soil) every joule drawn from the supply is accounted for: the
+/// valves' throttling, leakage, the oil's compression and the work on the pistons; and the
+/// pistons' work goes into kinetic and potential energy, friction and the end stops.
+#[test]
+fn energy_is_accounted_for_on_a_free_motion() {
+    let spec = pc05();
+    let model = ReferenceModel::new(&spec);
+    let s = Scenario { task: "free".into(), soil: None, ..Scenario::default() };
+    let mut p = scenario::prepare(&model, &spec, &s).unwrap_or_else(|e| panic!("{e}"));
+    let (oil0, kinetic0) = (p.plant.oil_energy(), p.plant.kinetic_energy());
+    run(&model, &mut p.controller, &mut p.plant, &p.task, &s.sensors, &p.gains, p.duration, s.seed, |_| {})
+        .unwrap_or_else(|e| panic!("{e}"));
+    let e = p.plant.energy;
+    let drawn = e.supply - e.tank;
+    assert!(drawn > 1e3, "the motion took only {drawn} J");
+    let oil = p.plant.oil_energy() - oil0;
+    let hydraulic = drawn - (e.throttling + e.leakage + e.piston + oil - e.compressibility + e.clamps);
+    let mechanical = e.piston - (p.plant.kinetic_energy() - kinetic0 + e.potential + e.friction + e.end_stops);
+    eprintln!(
+        "drawn {drawn:.1} J: throttling {:.1}, leakage {:.3}, piston {:.1}, Δoil {oil:.2}, compressibility {:.2}, \
+         clamps {:.2}; residuals hydraulic {hydraulic:.3} J, mechanical {mechanical:.3} J",
+        e.throttling, e.leakage, e.piston, e.compressibility, e.clamps
+    );
+    assert!(hydraulic.abs() < 1e-3 * drawn, "hydraulic residual {hydraulic} J of {drawn} J");
+    assert!(mechanical.abs() < 1e-2 * e.piston.abs(), "mechanical residual {mechanical} J of {} J", e.piston);
+}
+
+fn at_rest(spec: &MachineSpec) -> Plant<ReferenceModel> {
+    let model = ReferenceModel::new(spec);
+    let p = model.parameters();
+    let mid = Vector3::from_fn(|i, _| 0.5 * (p.joint_lower[i] + p.joint_upper[i]));
+    let step = Plant::stable_step(&model, &[mid]);
+    Plant::at_rest(model, PlantConfig { step, ..PlantConfig::default() }, mid).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn full_valve_voltage_into_the_end_stops_stays_finite() {
+    let spec = pc05();
+    for u in [10.0, -10.0] {
+        let mut plant = at_rest(&spec);
+        for _ in 0..3000 {
+            plant.advance(&[u; 3], 1e-3).unwrap_or_else(|e| panic!("u = {u} V: {e}"));
+        }
+        finite_and_bounded(&plant);
+        let y = plant.cylinder_positions();
+        for (i, c) in plant.parameters.cylinders.iter().enumerate() {
+            // Pushed against a stop as stiff as the oil column, the piston goes only
+            // millimetres past the end of its stroke.
+            assert!(y[i] > -5e-3 && y[i] < c.stroke + 5e-3, "u = {u} V: cylinder {i} at {} m", y[i]);
+            let at_stop = if u > 0.0 { c.stroke - y[i] } else { y[i] };
+            assert!(at_stop < 0.01, "u = {u} V: cylinder {i} did not reach its end stop ({} m)", y[i]);
+        }
+    }
+}
+
+#[test]
+fn a_buried_bucket_stays_finite() {
+    let spec = pc05();
+    let mut plant = at_rest(&spec);
+    // The ground a metre above the tip, in clay, the valves driving the bucket deeper.
+    plant.ground = Ground::flat(plant.tip()[1] + 1.0);
+    plant.soil = soil::preset("clay");
+    plant.bucket = Some(excavator_sim::plant::BucketGeometry { width: 0.3, capacity: 0.025, payload_offset: [0.0; 2] });
+    for k in 0..3000 {
+        let u = if k % 1000 < 500 { [10.0, -10.0, 10.0] } else { [-10.0, 10.0, -10.0] };
+        plant.advance(&u, 1e-3).unwrap_or_else(|e| panic!("{e}"));
+    }
+    finite_and_bounded(&plant);
+    assert!(plant.contact().depth > 0.5, "the bucket is not buried: {:?}", plant.contact());
+}
+
+#[test]
+fn a_supply_pressure_drop_to_zero_in_closed_loop_stays_finite() {
+    let spec = pc05();
+    let model = ReferenceModel::new(&spec);
+    let s = Scenario { controller: ControllerKind::Impedance, duration: Some(3.0), ..Scenario::default() };
+    let mut p = scenario::prepare(&model, &spec, &s).unwrap_or_else(|e| panic!("{e}"));
+    run(&model, &mut p.controller, &mut p.plant, &p.task, &s.sensors, &p.gains, 3.0, 1, |_| {})
+        .unwrap_or_else(|e| panic!("{e}"));
+    p.plant.supply_pressure = 0.0;
+    let rec = run(&model, &mut p.controller, &mut p.plant, &p.task, &s.sensors, &p.gains, 3.0, 2, |_| {})
+        .unwrap_or_else(|e| panic!("{e}"));
+    finite_and_bounded(&p.plant);
+    assert!(rec.samples.iter().all(|x| x.output.valve_voltages.iter().all(|u| u.is_finite())));
+    // Without supply the arm cannot hold itself up: the cylinders drain and it sinks.
+    let last = rec.samples.last().map(|x| x.joint_angles).unwrap_or_default();
+    assert!(last[0] < rec.samples[0].joint_angles[0], "the boom did not sink without supply pressure");
+}
+
+/// The integrator is first order: halving the step halves the error (against a run at a
+/// sixteenth of the step), on an open-loop motion that swings all three cylinders.
+#[test]
+fn the_integrator_converges_at_first_order_when_the_step_is_halved() {
+    let spec = pc05();
+    let motion = |step: f64| {
+        let mut plant = at_rest(&spec);
+        plant.config.step = step;
+        for k in 0..1500 {
+            let t = k as f64 * 1e-3;
+            let u = [0, 1, 2].map(|i| 3.0 * (std::f64::consts::TAU * 0.8 * t + i as f64).sin());
+            plant.advance(&u, 1e-3).unwrap_or_else(|e| panic!("{e}"));
+        }
+        (plant.state.q, plant.state.p1[1])
+    };
+    let h = 2.5e-4;
+    let (q_ref, p_ref) = motion(h / 16.0);
+    let errors: Vec<(f64, f64)> = [1.0, 2.0, 4.0]
+        .iter()
+        .map(|d| {
+            let (q, p) = motion(h / d);
+            ((q - q_ref).norm(), (p - p_ref).abs())
+        })
+        .collect();
+    eprintln!("step h, h/2, h/4 (h = {h} s): |Δθ| and |ΔP₁| of the arm against h/16: {errors:?}");
+    for w in errors.windows(2) {
+        let ratio = w[1].0 / w[0].0;
+        assert!((0.3..0.75).contains(&ratio), "halving the step changed the angle error by {ratio}: {errors:?}");
+    }
+    assert!(errors[0].0 < 1e-3, "at the default step the angles are off by {} rad", errors[0].0);
+}

@@ -207,7 +207,16 @@ controller:
     surface: { poles: [-5.4, -5.4] }    # DER: the paper's {-10, -10} (PUB §5.2) × 0.54 (header): c1 = 29.16, c2 = 10.8
     switching_gain: 3 V                 # PUB: ρ_sw = 3; the valves are sized to the machine, so volts carry over
     fuzzy_gain: 3 V                     # PUB: u_fm = 3
-    boundary_layer: sampled             # DER: as pc05.yaml: the sampled-data layer (paper-notes, eqs. 40-41)
+    # DER: a fixed layer, Φ = (b1/M)(ρ_sw + u_fm) · 2τ_v, so that inside it the switching terms
+    # drive S at (b1/M)(ρ_sw + u_fm)/Φ = 1/(2τ_v) = 25 1/s, below the 20 ms spool lag τ_v of
+    # these pilot-operated valves. b1/M at mid-stroke, holding the design pose (P2 = P_S/4,
+    # eq. 28 with the valves above, M = moving_mass): boom 8.5, stick 57.9, bucket 65.9
+    # m/s^3 per V, so Φ = 2.0, 13.9 and 15.8 m/s^2; the largest, rounded up, for all three.
+    # `sampled` (pc05.yaml's) is deadbeat in one 1 ms axis sample and assumes the valve
+    # follows at once: with this lag the switching terms fell into a ~15 Hz limit cycle
+    # (valve RMS 73/71/68 % of ±10 V and 4.3 s of saturation in the 12 s dig of
+    # tests/tests/closed_loop.rs; with 16 m/s^2: 13/20/25 % and 0.2 s, tracking unchanged).
+    boundary_layer: 16 m/s^2
   observer:
     l1: -37.8                           # DER: the paper's s² + 70 s + 2500 (PUB §5.2: ω = 50 rad/s, ζ = 0.70) with ω × 0.54 = 27 rad/s: l1 = -2 × 0.70 × 27
     l2: 729                             # DER: 27²; poles -18.9 ± 19.3j, 3.5× the surface as in the paper

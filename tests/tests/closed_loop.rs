@@ -1,0 +1,46 @@
+//! Every machine in `machine-specs/` closes the digging loop: the paper's experiment
+//! (impedance control, penetrate–drag–curl, sandy loam) runs to the end for each spec,
+//! stays finite, tracks, and fills the bucket. Nothing here names a machine.
+//!
+//! The bounds are regression bounds, about twice the worst of the machines at the time of
+//! writing (`cargo test -p excavator-tests --test closed_loop -- --nocapture` prints the
+//! numbers; docs/machines.md has them), in units of each machine's reach so that they hold
+//! for any size: free-space tip error 1.5 % of the reach RMS (bound 3 %), 4.3 % at most
+//! (bound 6 %); in the soil, the tip against the target impedance's pose 0.6–0.8 % RMS
+//! (bound 2 %), 1.5 % at most (bound 4 %); a full bucket; valves saturated 0.2 s of 12 s at
+//! most (bound 5 % of the run) and at most 25 % of their range RMS (bound 35 %: a chattering
+//! valve sits near 70 %).
+
+mod dig;
+
+#[test]
+fn every_machine_digs_under_impedance_control() {
+    let mut failures = Vec::new();
+    for path in dig::specs() {
+        let d = match dig::dig(&path, None) {
+            Ok(d) => d,
+            Err(e) => {
+                failures.push(e);
+                continue;
+            }
+        };
+        eprintln!("{d}");
+        let mut fail = |what: &str| failures.push(format!("{}: {what}\n  {d}", d.name));
+        if !d.finite {
+            fail("a state, reference or command was not finite");
+        }
+        if d.free_rms > 0.03 * d.reach || d.free_max > 0.06 * d.reach {
+            fail("does not track the reference in free space");
+        }
+        if d.contact_at.is_none() || d.impedance_rms > 0.02 * d.reach || d.impedance_max > 0.04 * d.reach {
+            fail("does not follow the target impedance in the soil");
+        }
+        if d.payload < 0.9 * d.full_bucket || d.peak_digging_force <= 0.0 {
+            fail("did not fill the bucket");
+        }
+        if d.saturated > 0.05 * d.duration || d.valve_rms.iter().any(|v| *v > 0.35) {
+            fail("the valves saturate or chatter");
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -1,0 +1,180 @@
+//! A closed-loop dig for any spec, and the numbers it is judged by (shared by
+//! `closed_loop.rs` and `machine_corpus.rs`): the paper's experiment — impedance control,
+//! the penetrate–drag–curl dig task planned from the machine's own geometry, sandy loam —
+//! with the controller and the plant both built from the spec by the reference model
+//! (`excavator_sim::scenario`), so that nothing here knows which machine it runs.
+
+use std::path::{Path, PathBuf};
+
+use excavator_model::ReferenceModel;
+use excavator_sim::run::Recording;
+use excavator_sim::scenario::{Scenario, simulate};
+use nalgebra::{Matrix3, Vector3};
+
+/// Every spec in `machine-specs/`, sorted.
+pub fn specs() -> Vec<PathBuf> {
+    let dir = excavator_tests::workspace_root().join("machine-specs");
+    let entries = std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    let mut specs: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .collect();
+    specs.sort();
+    assert!(!specs.is_empty(), "no spec in {}", dir.display());
+    specs
+}
+
+/// How a dig went.
+#[derive(Clone, Debug)]
+pub struct Dig {
+    pub name: String,
+    /// |boom| + |arm| + |tip|, m: the scale the errors are judged at.
+    pub reach: f64,
+    pub duration: f64,
+    /// Every recorded state, reference and command was finite.
+    pub finite: bool,
+    /// Tip position error |(x, z)_r − (x, z)| out of the soil, after the first second, m.
+    pub free_rms: f64,
+    pub free_max: f64,
+    /// In the soil: the tip against the pose the target impedance asks for,
+    /// x_c = x_r − e_c, with e_c from M_t ë_c + B_t ė_c + K_t e_c = F_e driven by the soil's
+    /// true reaction (docs/conventions.md; eq. 12 with F_r = 0), m.
+    pub impedance_rms: f64,
+    pub impedance_max: f64,
+    /// When the tip first went below the ground, s.
+    pub contact_at: Option<f64>,
+    /// The largest F_t, N.
+    pub peak_digging_force: f64,
+    /// Soil in the bucket at the end, and what a full bucket holds, kg.
+    pub payload: f64,
+    pub full_bucket: f64,
+    /// Time with any valve saturated, s.
+    pub saturated: f64,
+    /// RMS valve voltage per cylinder as a fraction of its voltage limit.
+    pub valve_rms: [f64; 3],
+}
+
+impl std::fmt::Display for Dig {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let pct = |x: f64| 100.0 * x / self.reach;
+        write!(
+            f,
+            "{}: reach {:.2} m, {:.1} s: free rms {:.3} m ({:.2} %) max {:.3} m ({:.2} %); in soil from {} s, \
+             impedance rms {:.3} m ({:.2} %) max {:.3} m ({:.2} %); peak F_t {:.0} N; payload {:.1} of {:.1} kg; \
+             saturated {:.2} s; valve rms {:.0}/{:.0}/{:.0} % of range",
+            self.name,
+            self.reach,
+            self.duration,
+            self.free_rms,
+            pct(self.free_rms),
+            self.free_max,
+            pct(self.free_max),
+            self.contact_at.map_or("never".into(), |t| format!("{t:.2}")),
+            self.impedance_rms,
+            pct(self.impedance_rms),
+            self.impedance_max,
+            pct(self.impedance_max),
+            self.peak_digging_force,
+            self.payload,
+            self.full_bucket,
+            self.saturated,
+            100.0 * self.valve_rms[0],
+            100.0 * self.valve_rms[1],
+            100.0 * self.valve_rms[2],
+        )
+    }
+}
+
+/// Runs the first `duration` seconds of the dig (`None`: all of it) for the spec at `path`.
+pub fn dig(path: &Path, duration: Option<f64>) -> Result<Dig, String> {
+    let display = path.file_name().map_or_else(|| path.display().to_string(), |f| f.to_string_lossy().into_owned());
+    let (loaded, _) = excavator_model::checks::load_and_check(path, &display).map_err(|d| d.to_string())?;
+    let spec = &loaded.spec;
+    let model = ReferenceModel::new(spec);
+    let scenario = Scenario { duration, ..Scenario::default() };
+    let rec = simulate(&model, spec, &scenario, |_| {}).map_err(|e| format!("{}: {e}", spec.name))?;
+    let reach = model.chain.origin[1].norm() + model.chain.origin[2].norm() + model.chain.tip.norm();
+    let gains = excavator_model::controller_gains(spec);
+    let full_bucket =
+        spec.linkage.bucket.as_ref().map_or(0.0, |b| b.capacity) * scenario.soil.map_or(0.0, |s| s.density);
+    let limits: Vec<f64> = spec.cylinders.iter().map(|c| c.valve.voltage_max.min(-c.valve.voltage_min)).collect();
+    Ok(judge(
+        spec.name.clone(),
+        reach,
+        &rec,
+        (&gains.impedance.mass, &gains.impedance.damping, &gains.impedance.stiffness),
+        full_bucket,
+        &limits,
+    ))
+}
+
+fn judge(
+    name: String,
+    reach: f64,
+    rec: &Recording,
+    (mass, damping, stiffness): (&Matrix3<f64>, &Matrix3<f64>, &Matrix3<f64>),
+    full_bucket: f64,
+    limits: &[f64],
+) -> Dig {
+    let s = &rec.samples;
+    let dt = rec.sample_time;
+    // The target impedance, integrated as the controller does (backward Euler).
+    let step = (mass + damping * dt + stiffness * (dt * dt)).try_inverse().unwrap_or_else(Matrix3::zeros);
+    let (mut e, mut ed) = (Vector3::zeros(), Vector3::zeros());
+    let (mut free, mut free_n, mut free_max) = (0.0, 0usize, 0.0f64);
+    let (mut imp, mut imp_n, mut imp_max) = (0.0, 0usize, 0.0f64);
+    let mut finite = true;
+    let mut d = Dig {
+        name,
+        reach,
+        duration: s.len() as f64 * dt,
+        finite: true,
+        free_rms: 0.0,
+        free_max: 0.0,
+        impedance_rms: 0.0,
+        impedance_max: 0.0,
+        contact_at: None,
+        peak_digging_force: 0.0,
+        payload: s.last().map_or(0.0, |x| x.payload),
+        full_bucket,
+        saturated: 0.0,
+        valve_rms: [0.0; 3],
+    };
+    for x in s {
+        finite &= x.tip.iter().chain(x.joint_angles.iter()).chain(x.joint_velocities.iter()).all(|v| v.is_finite())
+            && x.head_pressures.iter().chain(&x.rod_pressures).chain(&x.output.valve_voltages).all(|v| v.is_finite())
+            && x.reference.pose.iter().all(|v| v.is_finite());
+        let f_e = Vector3::from(x.contact.load) + x.reference.force;
+        let acc = step * (f_e - damping * ed - stiffness * (e + ed * dt));
+        ed += acc * dt;
+        e += ed * dt;
+        let in_soil = x.contact.depth > 0.0;
+        if in_soil {
+            d.contact_at.get_or_insert(x.time);
+            let c = x.reference.pose - e - x.tip;
+            let err = c[0].hypot(c[1]);
+            imp += err * err;
+            imp_n += 1;
+            imp_max = imp_max.max(err);
+        } else if x.time >= 1.0 {
+            let c = x.reference.pose - x.tip;
+            let err = c[0].hypot(c[1]);
+            free += err * err;
+            free_n += 1;
+            free_max = free_max.max(err);
+        }
+        d.peak_digging_force = d.peak_digging_force.max(x.contact.tangential.abs());
+        if x.output.diagnostics.flags.valve_saturated.iter().any(|v| *v) {
+            d.saturated += dt;
+        }
+        for i in 0..3 {
+            d.valve_rms[i] += (x.output.valve_voltages[i] / limits[i]).powi(2);
+        }
+    }
+    let rms = |sum: f64, n: usize| if n > 0 { (sum / n as f64).sqrt() } else { 0.0 };
+    d.finite = finite;
+    (d.free_rms, d.free_max) = (rms(free, free_n), free_max);
+    (d.impedance_rms, d.impedance_max) = (rms(imp, imp_n), imp_max);
+    d.valve_rms = d.valve_rms.map(|v| rms(v, s.len()));
+    d
+}

@@ -2346,7 +2346,236 @@ pub mod can {
         }
     }
 }
+/// This machine's controllers, with the gains of its spec.
+pub mod controller {
+    use super::machine::Pc05;
+    /// The spec's `controller:` section in SI.
+    pub const GAINS: ::excavator::ControllerGains = ::excavator::ControllerGains {
+        sample_time: 0.01,
+        axis_sample_time: 0.001,
+        impedance: ::excavator::ImpedanceGains {
+            mass: ::excavator::Matrix3::new(
+                100.0,
+                0.0,
+                0.0,
+                0.0,
+                100.0,
+                0.0,
+                0.0,
+                0.0,
+                100.0,
+            ),
+            damping: ::excavator::Matrix3::new(
+                5000.0,
+                0.0,
+                0.0,
+                0.0,
+                5000.0,
+                0.0,
+                0.0,
+                0.0,
+                5000.0,
+            ),
+            stiffness: ::excavator::Matrix3::new(
+                10000.0,
+                0.0,
+                0.0,
+                0.0,
+                10000.0,
+                0.0,
+                0.0,
+                0.0,
+                10000.0,
+            ),
+            switching_gain: [0.0, 0.0, 0.0],
+            tuning_gain_max: [1000.0, 1000.0, 1000.0],
+            tuning_width: [20.0, 20.0, 20.0],
+        },
+        hydraulic: ::excavator::HydraulicGains {
+            c1: 100.0,
+            c2: 20.0,
+            switching_gain: 3.0,
+            fuzzy_gain: 3.0,
+            boundary_layer: None,
+        },
+        observer: ::excavator::ObserverGains {
+            l1: -70.0,
+            l2: 2500.0,
+            mu: 5.0,
+            gamma_e: 0.01,
+        },
+        position: ::excavator::PositionGains {
+            natural_frequency: 10.0,
+            damping_ratio: 1.0,
+        },
+        hybrid: ::excavator::HybridGains {
+            force_axes: [false, true, false],
+            contact_threshold: 500.0,
+            release_threshold: 200.0,
+            force_integral_gain: 5.0,
+            force_damping: 5000.0,
+        },
+    };
+    /// M_t⁻¹ of the target impedance (eq. 12), computed when the spec was compiled.
+    pub const M_T_INVERSE: ::excavator::Matrix3<f64> = ::excavator::Matrix3::new(
+        0.01,
+        0.0,
+        0.0,
+        0.0,
+        0.01,
+        0.0,
+        0.0,
+        0.0,
+        0.01,
+    );
+    /// (M_t + B_t·T + K_t·T²)⁻¹, the implicit step of the target impedance at the
+    /// outer law's sample time T.
+    pub const IMPLICIT_STEP_INVERSE: ::excavator::Matrix3<f64> = ::excavator::Matrix3::new(
+        0.006622516556291391,
+        0.0,
+        0.0,
+        0.0,
+        0.006622516556291391,
+        0.0,
+        0.0,
+        0.0,
+        0.006622516556291391,
+    );
+    /// The paper's controller for this machine: sliding-mode impedance control of the bucket tip (eqs. 12–23) over one sliding-mode cylinder controller (eqs. 32–41) and one discontinuous observer (eqs. 29–31) per cylinder, with the spec's gains.
+    ///
+    /// Call [`Self::step`] every axis sample (`GAINS.axis_sample_time`); the outer law runs
+    /// inside it every `GAINS.sample_time`.
+    #[derive(Clone, Debug)]
+    pub struct Controller {
+        cascade: ::excavator::ImpedanceCascade,
+    }
+    impl Controller {
+        pub fn new() -> Self {
+            Self {
+                cascade: ::excavator::Cascade::with_law(
+                    &Pc05,
+                    &GAINS,
+                    ::excavator::impedance::ImpedanceLaw::with_inverses(
+                        GAINS.impedance,
+                        GAINS.sample_time,
+                        M_T_INVERSE,
+                        IMPLICIT_STEP_INVERSE,
+                    ),
+                ),
+            }
+        }
+        /// One axis sample: sensor readings and the tip reference in, three valve
+        /// voltages and the diagnostics out.
+        pub fn step(
+            &mut self,
+            reference: &::excavator::TipReference,
+            sensors: &::excavator::Sensors,
+        ) -> ::excavator::Output {
+            self.cascade.step(&Pc05, reference, sensors)
+        }
+        /// Forgets all state (integrals, observers, set-points).
+        pub fn reset(&mut self) {
+            self.cascade.reset();
+        }
+        /// The cascade, for its state (sliding variables, observer estimates).
+        pub fn cascade(&self) -> &::excavator::ImpedanceCascade {
+            &self.cascade
+        }
+    }
+    impl Default for Controller {
+        fn default() -> Self {
+            Self::new()
+        }
+    }
+    /// Baseline (a): the pure position controller the paper compares against, over the same cylinder controllers and observers.
+    ///
+    /// Call [`Self::step`] every axis sample (`GAINS.axis_sample_time`); the outer law runs
+    /// inside it every `GAINS.sample_time`.
+    #[derive(Clone, Debug)]
+    pub struct PositionController {
+        cascade: ::excavator::PositionCascade,
+    }
+    impl PositionController {
+        pub fn new() -> Self {
+            Self {
+                cascade: ::excavator::Cascade::with_law(
+                    &Pc05,
+                    &GAINS,
+                    ::excavator::position::PositionLaw::new(GAINS.position),
+                ),
+            }
+        }
+        /// One axis sample: sensor readings and the tip reference in, three valve
+        /// voltages and the diagnostics out.
+        pub fn step(
+            &mut self,
+            reference: &::excavator::TipReference,
+            sensors: &::excavator::Sensors,
+        ) -> ::excavator::Output {
+            self.cascade.step(&Pc05, reference, sensors)
+        }
+        /// Forgets all state (integrals, observers, set-points).
+        pub fn reset(&mut self) {
+            self.cascade.reset();
+        }
+        /// The cascade, for its state (sliding variables, observer estimates).
+        pub fn cascade(&self) -> &::excavator::PositionCascade {
+            &self.cascade
+        }
+    }
+    impl Default for PositionController {
+        fn default() -> Self {
+            Self::new()
+        }
+    }
+    /// Baseline (b): hybrid position/force control that switches to force control on contact, over the same cylinder controllers and observers.
+    ///
+    /// Call [`Self::step`] every axis sample (`GAINS.axis_sample_time`); the outer law runs
+    /// inside it every `GAINS.sample_time`.
+    #[derive(Clone, Debug)]
+    pub struct HybridController {
+        cascade: ::excavator::HybridCascade,
+    }
+    impl HybridController {
+        pub fn new() -> Self {
+            Self {
+                cascade: ::excavator::Cascade::with_law(
+                    &Pc05,
+                    &GAINS,
+                    ::excavator::hybrid::HybridLaw::new(
+                        GAINS.hybrid,
+                        GAINS.position,
+                        GAINS.sample_time,
+                    ),
+                ),
+            }
+        }
+        /// One axis sample: sensor readings and the tip reference in, three valve
+        /// voltages and the diagnostics out.
+        pub fn step(
+            &mut self,
+            reference: &::excavator::TipReference,
+            sensors: &::excavator::Sensors,
+        ) -> ::excavator::Output {
+            self.cascade.step(&Pc05, reference, sensors)
+        }
+        /// Forgets all state (integrals, observers, set-points).
+        pub fn reset(&mut self) {
+            self.cascade.reset();
+        }
+        /// The cascade, for its state (sliding variables, observer estimates).
+        pub fn cascade(&self) -> &::excavator::HybridCascade {
+            &self.cascade
+        }
+    }
+    impl Default for HybridController {
+        fn default() -> Self {
+            Self::new()
+        }
+    }
+}
 pub use machine::Pc05;
+pub use controller::{Controller, GAINS, HybridController, PositionController};
 /// The generated code checked against its mathematics, the reference model and the spec.
 #[cfg(test)]
 mod generated_tests {
@@ -3479,6 +3708,50 @@ mod generated_tests {
                     }
                 }
             }
+        }
+    }
+    /// The compiled-in gains are the spec's, and each controller type drives this
+    /// machine exactly as the control crate's cascade does with those gains.
+    #[test]
+    fn the_controllers_are_the_control_crates_laws_with_the_specs_gains() {
+        use ::excavator::{Cascade, Sensors, TipReference};
+        let gains = excavator_model::controller_gains(&spec().spec);
+        assert_eq!(super::GAINS, gains);
+        let m = Pc05;
+        let p = m.parameters();
+        let q = Vector3::from_fn(|i, _| 0.5 * (p.joint_lower[i] + p.joint_upper[i]));
+        let reference = TipReference::hold(
+            m.tip_pose(&q) + Vector3::new(0.01, -0.01, 0.02),
+        );
+        let mut impedance = (
+            super::Controller::new(),
+            Cascade::impedance(&m, &gains).unwrap_or_else(|| panic!("M_t")),
+        );
+        let mut position = (
+            super::PositionController::new(),
+            Cascade::position(&m, &gains),
+        );
+        let mut hybrid = (super::HybridController::new(), Cascade::hybrid(&m, &gains));
+        for k in 0..50 {
+            let t = k as f64 * gains.axis_sample_time;
+            let sensors = Sensors {
+                joint_angles: [q[0] + 0.01 * t, q[1] - 0.02 * t, q[2]],
+                ram_forces: [5e3, -1e3, 5e2],
+                head_pressures: [5e6, 3e6, 2e6],
+                rod_pressures: [3e6, 2e6, 2e6],
+            };
+            assert_eq!(
+                impedance.0.step(& reference, & sensors), impedance.1.step(& m, &
+                reference, & sensors)
+            );
+            assert_eq!(
+                position.0.step(& reference, & sensors), position.1.step(& m, &
+                reference, & sensors)
+            );
+            assert_eq!(
+                hybrid.0.step(& reference, & sensors), hybrid.1.step(& m, & reference, &
+                sensors)
+            );
         }
     }
 }

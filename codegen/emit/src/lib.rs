@@ -15,6 +15,7 @@
 mod can;
 mod chain;
 mod constants;
+mod controller;
 mod cylinders;
 pub mod expr;
 mod ik;
@@ -45,6 +46,14 @@ pub fn type_name(loaded: &LoadedSpec) -> Result<Ident, Diagnostics> {
         return Err(loaded.diagnostic("machine.name", format!("{name:?} gives no Rust type name")).into());
     };
     let text = ident.to_string();
+    if controller::NAMES.contains(&text.as_str()) {
+        return Err(loaded
+            .diagnostic(
+                "machine.name",
+                format!("{name:?} would name the generated type {text}, which the generated crate already uses for one of its controllers"),
+            )
+            .into());
+    }
     if machine::IMPORTED.contains(&text.as_str()) {
         return Err(loaded
             .diagnostic(
@@ -75,14 +84,14 @@ pub fn emit(loaded: &LoadedSpec, spec_path: &str) -> Result<TokenStream, Diagnos
     };
     let cx = Context { spec: &loaded.spec, model: ReferenceModel::new(&loaded.spec) };
     let machine = machine::module(&cx, &name);
+    let controller = controller::module(&cx, loaded, &name)?;
     let tests = selftest::module(&cx, &name, spec_path);
-    // Further per-machine items (the controllers with this machine's gains, as
-    // `pc05::Controller`) go beside `machine` and `can`: a module emitter of their own,
-    // re-exported below like the machine type.
     Ok(quote! {
         #machine
         #can
+        #controller
         pub use machine::#name;
+        pub use controller::{Controller, GAINS, HybridController, PositionController};
         #tests
     })
 }
@@ -158,6 +167,26 @@ mod tests {
         assert_eq!(m.len(), 1, "{m:?}");
         assert!(m[0].starts_with("machine-specs/pc05.yaml:"), "{m:?}");
         assert!(m[0].contains(": machine.name: \"parameters\" would name the generated type Parameters"), "{m:?}");
+    }
+
+    #[test]
+    fn a_machine_name_that_would_clash_with_a_controller_is_an_error() {
+        for name in ["controller", "position_controller", "hybrid_controller"] {
+            let mut loaded = pc05();
+            loaded.spec.name = name.to_owned();
+            let m = messages(emit(&loaded, "pc05.yaml").err().unwrap_or_default());
+            assert_eq!(m.len(), 1, "{m:?}");
+            assert!(m[0].contains("already uses for one of its controllers"), "{m:?}");
+        }
+    }
+
+    #[test]
+    fn singular_target_inertia_is_an_error_not_a_panic() {
+        let mut loaded = pc05();
+        loaded.spec.controller.impedance.mass = [[0.0; 3]; 3];
+        let m = messages(emit(&loaded, "pc05.yaml").err().unwrap_or_default());
+        assert_eq!(m.len(), 1, "{m:?}");
+        assert!(m[0].contains("controller.impedance.mass: M_t"), "{m:?}");
     }
 
     #[test]

@@ -322,6 +322,34 @@ pub fn module(cx: &Context, name: &Ident, spec_path: &str) -> TokenStream {
                 let spec = spec().spec;
                 #can
             }
+
+            /// The compiled-in gains are the spec's, and each controller type drives this
+            /// machine exactly as the control crate's cascade does with those gains.
+            #[test]
+            fn the_controllers_are_the_control_crates_laws_with_the_specs_gains() {
+                use ::excavator::{Cascade, Sensors, TipReference};
+                let gains = excavator_model::controller_gains(&spec().spec);
+                assert_eq!(super::GAINS, gains);
+                let m = #name;
+                let p = m.parameters();
+                let q = Vector3::from_fn(|i, _| 0.5 * (p.joint_lower[i] + p.joint_upper[i]));
+                let reference = TipReference::hold(m.tip_pose(&q) + Vector3::new(0.01, -0.01, 0.02));
+                let mut impedance = (super::Controller::new(), Cascade::impedance(&m, &gains).unwrap_or_else(|| panic!("M_t")));
+                let mut position = (super::PositionController::new(), Cascade::position(&m, &gains));
+                let mut hybrid = (super::HybridController::new(), Cascade::hybrid(&m, &gains));
+                for k in 0..50 {
+                    let t = k as f64 * gains.axis_sample_time;
+                    let sensors = Sensors {
+                        joint_angles: [q[0] + 0.01 * t, q[1] - 0.02 * t, q[2]],
+                        ram_forces: [5e3, -1e3, 5e2],
+                        head_pressures: [5e6, 3e6, 2e6],
+                        rod_pressures: [3e6, 2e6, 2e6],
+                    };
+                    assert_eq!(impedance.0.step(&reference, &sensors), impedance.1.step(&m, &reference, &sensors));
+                    assert_eq!(position.0.step(&reference, &sensors), position.1.step(&m, &reference, &sensors));
+                    assert_eq!(hybrid.0.step(&reference, &sensors), hybrid.1.step(&m, &reference, &sensors));
+                }
+            }
         }
     }
 }

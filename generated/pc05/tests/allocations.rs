@@ -81,3 +81,29 @@ fn the_can_codec_does_not_allocate() {
     assert_eq!(n, 0, "the generated CAN codec allocated {n} times");
     assert_eq!(ok, 900);
 }
+
+#[test]
+fn the_generated_controllers_do_not_allocate() {
+    let m = Pc05;
+    let q = Vector3::new(0.4, -1.3, -0.9);
+    let reference = excavator::TipReference::hold(m.tip_pose(&q) + Vector3::new(0.01, -0.01, 0.0));
+    let sensors = excavator::Sensors {
+        joint_angles: [q[0], q[1], q[2]],
+        ram_forces: [15e3, -2e3, 1e3],
+        head_pressures: [6e6, 3e6, 4e6],
+        rod_pressures: [4e6, 4e6, 2e6],
+    };
+    let (n, volts) = allocations(|| {
+        let mut controllers = (pc05::Controller::new(), pc05::PositionController::new(), pc05::HybridController::new());
+        let mut volts = 0.0;
+        // Ten outer-law samples at the axis rate.
+        for _ in 0..100 {
+            volts += controllers.0.step(&reference, &sensors).valve_voltages[0];
+            volts += controllers.1.step(&reference, &sensors).valve_voltages[1];
+            volts += controllers.2.step(&reference, &sensors).valve_voltages[2];
+        }
+        volts
+    });
+    assert_eq!(n, 0, "the generated controllers allocated {n} times");
+    assert!(volts.is_finite());
+}

@@ -57,10 +57,26 @@ impl ImpedanceLaw {
     /// `None` when M_t or the implicit step matrix cannot be inverted (validation rules
     /// out both for a checked spec).
     pub fn new(gains: ImpedanceGains, sample_time: f64) -> Option<ImpedanceLaw> {
-        let m_inv = gains.mass.try_inverse()?;
+        let (m_inv, implicit_step) = Self::inverses(&gains, sample_time)?;
+        Some(Self::with_inverses(gains, sample_time, m_inv, implicit_step))
+    }
+
+    /// M_t⁻¹ and the implicit step's (M_t + B_tT + K_tT²)⁻¹, the two inverses the law
+    /// needs; `None` if either matrix is singular. Generated code computes them when the
+    /// spec is compiled and builds the law with [`ImpedanceLaw::with_inverses`].
+    pub fn inverses(gains: &ImpedanceGains, sample_time: f64) -> Option<(Matrix3<f64>, Matrix3<f64>)> {
         let t = sample_time;
-        let implicit_step = (gains.mass + gains.damping * t + gains.stiffness * (t * t)).try_inverse()?;
-        Some(ImpedanceLaw {
+        Some((gains.mass.try_inverse()?, (gains.mass + gains.damping * t + gains.stiffness * (t * t)).try_inverse()?))
+    }
+
+    /// The law from its gains and the [`ImpedanceLaw::inverses`] of them, computed beforehand.
+    pub fn with_inverses(
+        gains: ImpedanceGains,
+        sample_time: f64,
+        m_inv: Matrix3<f64>,
+        implicit_step: Matrix3<f64>,
+    ) -> ImpedanceLaw {
+        ImpedanceLaw {
             gains,
             sample_time,
             m_inv,
@@ -74,7 +90,7 @@ impl ImpedanceLaw {
             sliding: Vector3::zeros(),
             last_joint_reference: None,
             hold_integrals: false,
-        })
+        }
     }
 
     /// The compliant reference's displacement e_c = x_r − x_c.

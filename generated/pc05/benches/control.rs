@@ -9,6 +9,7 @@
 
 use divan::{Bencher, black_box};
 use excavator::arm_controller::ArmMeasurement;
+use excavator::axis::AxisControllers;
 use excavator::{Cascade, ControllerGains, Machine, Sensors, TipReference, Vector3};
 use excavator_model::ReferenceModel;
 
@@ -50,9 +51,11 @@ fn axis_controllers<M: Machine>(b: Bencher, m: &M, gains: &ControllerGains) {
     let mut c = Cascade::impedance(m, gains).unwrap_or_else(|| panic!("M_t"));
     // One cascade step sets the axis set-points.
     c.step(m, &r, &s);
+    // As the cascade runs them: one measurement for both halves of the sample.
     b.bench_local(|| {
-        c.axes.observe(black_box(m), black_box(&s));
-        c.axes.control(black_box(m), black_box(&s))
+        let measured = AxisControllers::measure(black_box(m), black_box(&s));
+        c.axes.observe_measured(m, &s, &measured);
+        c.axes.control_measured(&s, &measured)
     });
 }
 

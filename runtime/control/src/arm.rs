@@ -23,6 +23,57 @@ impl TipReference {
     }
 }
 
+/// The machine's terms at the measured pose, evaluated once per outer-law sample and shared
+/// by the contact observer and the law: each evaluation of a machine function repeats its
+/// sine–cosine pairs, and the outer law needs most terms more than once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseTerms {
+    /// x = L(θ).
+    pub tip: Vector3<f64>,
+    /// J(θ).
+    pub jacobian: Matrix3<f64>,
+    /// J⁻¹, or its damped form near a singularity ([`guarded_inverse`]).
+    pub jacobian_inverse: Matrix3<f64>,
+    /// Whether J was (nearly) singular.
+    pub singular: bool,
+    /// J̇(θ, θ̇).
+    pub jacobian_derivative: Matrix3<f64>,
+    /// D(θ).
+    pub inertia: Matrix3<f64>,
+    /// C(θ, θ̇).
+    pub coriolis: Matrix3<f64>,
+    /// G(θ).
+    pub gravity: Vector3<f64>,
+}
+
+impl PoseTerms {
+    pub fn new<M: Machine>(m: &M, q: &Vector3<f64>, qd: &Vector3<f64>) -> PoseTerms {
+        let t = m.dynamics_terms(q, qd);
+        let (jacobian_inverse, singular) = guarded_inverse(&t.jacobian);
+        PoseTerms {
+            tip: t.tip,
+            jacobian: t.jacobian,
+            jacobian_inverse,
+            singular,
+            jacobian_derivative: m.jacobian_derivative(q, qd),
+            inertia: t.inertia,
+            coriolis: m.coriolis_matrix(q, qd),
+            gravity: t.gravity,
+        }
+    }
+
+    /// H, C_x, G_x of eq. 6 with the guarded inverse of J.
+    pub fn cartesian_dynamics(&self) -> CartesianDynamics {
+        let (j_inv, d) = (&self.jacobian_inverse, &self.inertia);
+        let j_inv_t = j_inv.transpose();
+        CartesianDynamics {
+            inertia: j_inv_t * d * j_inv,
+            coriolis: j_inv_t * (self.coriolis - d * j_inv * self.jacobian_derivative) * j_inv,
+            gravity: j_inv_t * self.gravity,
+        }
+    }
+}
+
 /// The arm's state as the outer law sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArmState {
@@ -33,6 +84,8 @@ pub struct ArmState {
     /// F̂_e, the estimated generalised force the tip exerts on the environment (eq. 5; the
     /// soil's reaction on the tip is −F_e).
     pub tip_force: Vector3<f64>,
+    /// The machine's terms at (θ, θ̇).
+    pub terms: PoseTerms,
 }
 
 /// What the outer law asks of the joints: the torque τ = ÃF the cylinders should produce,
@@ -85,20 +138,10 @@ pub fn guarded_inverse(j: &Matrix3<f64>) -> (Matrix3<f64>, bool) {
     (damped * jt, true)
 }
 
-/// H, C_x, G_x of eq. 6 with the guarded inverse of J.
+/// H, C_x, G_x of eq. 6 with the guarded inverse of J, and whether J was singular.
 pub fn cartesian_dynamics<M: Machine>(m: &M, q: &Vector3<f64>, qd: &Vector3<f64>) -> (CartesianDynamics, bool) {
-    let j = m.jacobian(q);
-    let (j_inv, singular) = guarded_inverse(&j);
-    let j_inv_t = j_inv.transpose();
-    let d = m.inertia_matrix(q);
-    let c = m.coriolis_matrix(q, qd);
-    let j_dot = m.jacobian_derivative(q, qd);
-    let dynamics = CartesianDynamics {
-        inertia: j_inv_t * d * j_inv,
-        coriolis: j_inv_t * (c - d * j_inv * j_dot) * j_inv,
-        gravity: j_inv_t * m.gravity_vector(q),
-    };
-    (dynamics, singular)
+    let terms = PoseTerms::new(m, q, qd);
+    (terms.cartesian_dynamics(), terms.singular)
 }
 
 /// θ̇ and θ̈ of a Cartesian trajectory through the (guarded) inverse Jacobian at θ:

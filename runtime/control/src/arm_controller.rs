@@ -5,7 +5,7 @@
 
 use nalgebra::Vector3;
 
-use crate::arm::{ArmState, Flags, JointCommand, TipReference, guarded_inverse};
+use crate::arm::{ArmState, Flags, JointCommand, PoseTerms, TipReference};
 use crate::axis::Setpoint;
 use crate::contact_observer::ContactObserver;
 use crate::gains::ControllerGains;
@@ -16,14 +16,13 @@ pub const MIN_MOMENT_ARM: f64 = 1e-4;
 /// The step for d(dy/dθ)/dθ by central differences, rad.
 const ARM_DERIVATIVE_STEP: f64 = 1e-5;
 
-/// d²y/dθ² of each cylinder at `q`, by central differences of the moment arms.
+/// d²y/dθ² of each cylinder at `q`, by central differences of the moment arms. Each
+/// cylinder's length depends on its own joint only (Ã is diagonal), so one evaluation with
+/// every joint moved at once gives all three differences.
 fn moment_arm_slopes<M: Machine>(m: &M, q: &Vector3<f64>) -> [f64; 3] {
-    [0, 1, 2].map(|i| {
-        let (mut ahead, mut behind) = (*q, *q);
-        ahead[i] += ARM_DERIVATIVE_STEP;
-        behind[i] -= ARM_DERIVATIVE_STEP;
-        (m.moment_arms(&ahead)[i] - m.moment_arms(&behind)[i]) / (2.0 * ARM_DERIVATIVE_STEP)
-    })
+    let step = Vector3::repeat(ARM_DERIVATIVE_STEP);
+    let (ahead, behind) = (m.moment_arms(&(q + step)), m.moment_arms(&(q - step)));
+    [0, 1, 2].map(|i| (ahead[i] - behind[i]) / (2.0 * ARM_DERIVATIVE_STEP))
 }
 
 /// What the PC reads each controller sample.
@@ -109,11 +108,11 @@ impl<L: OuterLaw> ArmController<L> {
         let (arm, qd) = Self::joint_velocities(&m.moment_arms(&q), &measured.piston_velocities, &mut flags);
         // T̂_L from the momentum observer on the ram forces' torques ÃF; F̂_e = J⁻ᵀT̂_L.
         let joint_torque = Vector3::from_fn(|i, _| arm[i] * measured.ram_forces[i]);
-        let load_torque = self.contact.update(m, &q, &qd, &joint_torque);
-        let (j_inv, singular) = guarded_inverse(&m.jacobian(&q));
-        flags.singular_pose |= singular;
-        let tip_force = j_inv.transpose() * load_torque;
-        let state = ArmState { joint_angles: q, joint_velocities: qd, tip_force };
+        let terms = PoseTerms::new(m, &q, &qd);
+        let load_torque = self.contact.update(&terms, &qd, &joint_torque);
+        flags.singular_pose |= terms.singular;
+        let tip_force = terms.jacobian_inverse.transpose() * load_torque;
+        let state = ArmState { joint_angles: q, joint_velocities: qd, tip_force, terms };
         let command = self.law.command(m, &state, reference, &mut flags);
 
         // eq. 10 for the force, the cylinder map for the position.

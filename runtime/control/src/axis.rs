@@ -144,8 +144,14 @@ impl AxisControllers {
     /// The observers' half of a sample: the equivalent masses from the pose, and one update
     /// with the measurements.
     pub fn observe<M: Machine>(&mut self, m: &M, sensors: &Sensors) {
+        self.observe_measured(m, sensors, &Self::measure(m, sensors));
+    }
+
+    /// [`AxisControllers::observe`] with the sample's [`AxisControllers::measure`] already
+    /// taken (the cascade takes it once for both halves of the sample).
+    pub fn observe_measured<M: Machine>(&mut self, m: &M, sensors: &Sensors, measured: &([f64; 3], [f64; 3])) {
         let p = m.parameters();
-        let (y, force) = Self::measure(m, sensors);
+        let (y, force) = *measured;
         if !self.started {
             for i in 0..3 {
                 self.observers[i].reset(y[i], force[i]);
@@ -172,7 +178,13 @@ impl AxisControllers {
     /// The controllers' half of a sample: the valve commands for the current set-points
     /// (moved on since they arrived). Without set-points yet, the valves stay closed.
     pub fn control<M: Machine>(&mut self, m: &M, sensors: &Sensors) -> AxisOutput {
-        let (y, force) = Self::measure(m, sensors);
+        self.control_measured(sensors, &Self::measure(m, sensors))
+    }
+
+    /// [`AxisControllers::control`] with the sample's [`AxisControllers::measure`] already
+    /// taken.
+    pub fn control_measured(&mut self, sensors: &Sensors, measured: &([f64; 3], [f64; 3])) -> AxisOutput {
+        let (y, force) = *measured;
         let Some(mut references) = self.references else { return AxisOutput::default() };
         let mut out = AxisOutput { references, ..AxisOutput::default() };
         for i in 0..3 {

@@ -146,7 +146,8 @@ impl<L: OuterLaw> Cascade<L> {
         if !readings.copied().chain(forces_needed).chain(refs.copied()).all(f64::is_finite) {
             return Self::safe_output(Flags { invalid_sensor: true, ..Flags::default() });
         }
-        self.axes.observe(m, sensors);
+        let measured = AxisControllers::measure(m, sensors);
+        self.axes.observe_measured(m, sensors, &measured);
         let outer_due = self.last.is_none() || self.axis_samples.is_multiple_of(self.outer_period);
         self.axis_samples = self.axis_samples.wrapping_add(1);
         if outer_due {
@@ -159,7 +160,7 @@ impl<L: OuterLaw> Cascade<L> {
             self.axes.set_setpoints(&decision.setpoints);
             self.last = Some(decision);
         }
-        let axis = self.axes.control(m, sensors);
+        let axis = self.axes.control_measured(sensors, &measured);
         let Some(decision) = self.last else { return Self::safe_output(Flags::default()) };
         let mut flags = decision.flags;
         for i in 0..3 {

@@ -13,7 +13,7 @@
 
 use nalgebra::Vector3;
 
-use crate::machine::Machine;
+use crate::arm::PoseTerms;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactObserver {
@@ -43,19 +43,13 @@ impl ContactObserver {
         self.residual = Vector3::zeros();
     }
 
-    /// One sample with the joint state and the joint torques of the ram forces, ÃF;
+    /// One sample with the machine's terms at the joint state, θ̇, and the joint torques of
+    /// the ram forces, ÃF;
     /// returns T̂_L, the estimated load torques.
-    pub fn update<M: Machine>(
-        &mut self,
-        m: &M,
-        q: &Vector3<f64>,
-        qd: &Vector3<f64>,
-        actuation_torque: &Vector3<f64>,
-    ) -> Vector3<f64> {
-        let momentum = m.inertia_matrix(q) * qd;
+    pub fn update(&mut self, terms: &PoseTerms, qd: &Vector3<f64>, actuation_torque: &Vector3<f64>) -> Vector3<f64> {
+        let momentum = terms.inertia * qd;
         let p0 = *self.initial_momentum.get_or_insert(momentum);
-        let c = m.coriolis_matrix(q, qd);
-        let driving = actuation_torque + c.transpose() * qd - m.gravity_vector(q) + self.residual;
+        let driving = actuation_torque + terms.coriolis.transpose() * qd - terms.gravity + self.residual;
         self.integral += driving * self.sample_time;
         self.residual = (momentum - self.integral - p0) * self.bandwidth;
         -self.residual

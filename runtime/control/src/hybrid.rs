@@ -13,7 +13,7 @@
 
 use nalgebra::Vector3;
 
-use crate::arm::{ArmState, Flags, JointCommand, TipReference, cartesian_dynamics, joint_rates};
+use crate::arm::{ArmState, Flags, JointCommand, TipReference, joint_rates};
 use crate::cascade::OuterLaw;
 use crate::gains::{HybridGains, PositionGains};
 use crate::machine::Machine;
@@ -68,11 +68,9 @@ impl OuterLaw for HybridLaw {
         let (q, qd) = (&state.joint_angles, &state.joint_velocities);
         self.detect(&state.tip_force);
         flags.in_contact = self.in_contact;
-        let x = m.tip_pose(q);
-        let j = m.jacobian(q);
+        let (x, j) = (state.terms.tip, state.terms.jacobian);
         let xd = j * qd;
-        let (cart, singular) = cartesian_dynamics(m, q, qd);
-        flags.singular_pose |= singular;
+        let cart = state.terms.cartesian_dynamics();
         let a = r.acceleration + (r.velocity - xd) * self.kd + (r.pose - x) * self.kp;
         let mut u = cart.inertia * a + cart.coriolis * xd + cart.gravity + state.tip_force;
         // The cylinders' position reference: the tip reference on position axes, the tip's

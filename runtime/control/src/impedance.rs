@@ -14,7 +14,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::arm::{ArmState, Flags, JointCommand, TipReference, cartesian_dynamics, joint_rates};
+use crate::arm::{ArmState, Flags, JointCommand, TipReference, joint_rates};
 use crate::cascade::OuterLaw;
 use crate::gains::ImpedanceGains;
 use crate::machine::Machine;
@@ -124,8 +124,7 @@ impl OuterLaw for ImpedanceLaw {
     fn command<M: Machine>(&mut self, m: &M, state: &ArmState, r: &TipReference, flags: &mut Flags) -> JointCommand {
         let (q, qd) = (&state.joint_angles, &state.joint_velocities);
         let t = self.sample_time;
-        let x = m.tip_pose(q);
-        let j = m.jacobian(q);
+        let (x, j) = (state.terms.tip, state.terms.jacobian);
         let xd = j * qd;
         // eq. 13
         let e_p = r.pose - x;
@@ -143,8 +142,7 @@ impl OuterLaw for ImpedanceLaw {
         let s = xd - xd_s;
         self.sliding = s;
         // eq. 19, with the nominal dynamics of eq. 6
-        let (cart, singular) = cartesian_dynamics(m, q, qd);
-        flags.singular_pose |= singular;
+        let cart = state.terms.cartesian_dynamics();
         let u_hat = cart.inertia * xdd_s + cart.coriolis * xd_s + cart.gravity + state.tip_force;
         // eqs. 21–23
         let g = &self.gains;

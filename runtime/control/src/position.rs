@@ -58,8 +58,10 @@ impl OuterLaw for PositionLaw {
         let (q, qd) = (&state.joint_angles, &state.joint_velocities);
         let (q_r, qd_r, qdd_r) = joint_reference(m, r, &mut self.last_joint_reference, q, flags);
         let a = qdd_r + (qd_r - qd) * self.kd + (q_r - q) * self.kp;
-        let load = m.load_torques(q, &state.tip_force);
-        let torque = m.inertia_matrix(q) * a + m.coriolis_vector(q, qd) + m.gravity_vector(q) + load;
+        // τ = D a + Cθ̇ + G + JᵀF̂_e
+        let t = &state.terms;
+        let load = t.jacobian.transpose() * state.tip_force;
+        let torque = t.inertia * a + t.coriolis * qd + t.gravity + load;
         JointCommand { torque, position: q_r, velocity: qd_r, acceleration: qdd_r }
     }
 }

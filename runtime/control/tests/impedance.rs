@@ -4,6 +4,7 @@
 
 mod plants;
 
+use excavator_control::arm::PoseTerms;
 use excavator_control::impedance::ImpedanceLaw;
 use excavator_control::{ArmState, Flags, Machine, OuterLaw, TipReference};
 use nalgebra::Vector3;
@@ -37,7 +38,8 @@ fn run(
         let time = k as f64 * t;
         plant.tip_load = tip_load(time);
         let r = reference(time);
-        let state = ArmState { joint_angles: plant.q, joint_velocities: plant.qd, tip_force: plant.tip_load };
+        let terms = PoseTerms::new(&model, &plant.q, &plant.qd);
+        let state = ArmState { joint_angles: plant.q, joint_velocities: plant.qd, tip_force: plant.tip_load, terms };
         let mut flags = Flags::default();
         let command = law.command(&model, &state, &r, &mut flags);
         assert!(command.torque.iter().all(|x| x.is_finite()));

@@ -7,6 +7,7 @@ use excavator::{Machine, Vector3};
 use excavator_tests::allocations::{Counting, allocations};
 use large::Large as Generated;
 use large::can;
+use large::{Controller, HybridController, PositionController};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -78,4 +79,33 @@ fn the_can_codec_does_not_allocate() {
     assert_eq!(n, 0, "the generated CAN codec allocated {n} times");
     assert!(decoded > 0, "no frame of any identifier decoded");
     assert_eq!(round_trips, decoded, "{} decoded frames did not survive encode and decode", decoded - round_trips);
+}
+
+#[test]
+fn the_generated_controllers_do_not_allocate() {
+    let m = Generated;
+    let p = m.parameters();
+    let q = Vector3::from_fn(|i, _| 0.5 * (p.joint_lower[i] + p.joint_upper[i]));
+    let reference = excavator::TipReference::hold(m.tip_pose(&q) + Vector3::new(0.01, -0.01, 0.0));
+    let supply = p.hydraulics.supply_pressure;
+    let (p1, p2) = (0.4 * supply, 0.25 * supply);
+    let sensors = excavator::Sensors {
+        joint_angles: [q[0], q[1], q[2]],
+        ram_forces: p.cylinders.map(|c| c.head_area * p1 - c.annulus_area * p2),
+        head_pressures: [p1; 3],
+        rod_pressures: [p2; 3],
+    };
+    let (n, volts) = allocations(|| {
+        let mut controllers = (Controller::new(), PositionController::new(), HybridController::new());
+        let mut volts = 0.0;
+        // Ten outer-law samples at the axis rate.
+        for _ in 0..100 {
+            volts += controllers.0.step(&reference, &sensors).valve_voltages[0];
+            volts += controllers.1.step(&reference, &sensors).valve_voltages[1];
+            volts += controllers.2.step(&reference, &sensors).valve_voltages[2];
+        }
+        volts
+    });
+    assert_eq!(n, 0, "the generated controllers allocated {n} times");
+    assert!(volts.is_finite());
 }

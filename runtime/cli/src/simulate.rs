@@ -200,7 +200,7 @@ fn run_all(args: &RunArgs, scenarios: &[Scenario]) -> Result<(String, Vec<Record
     }
 }
 
-fn simulate_with<M: Machine>(
+fn simulate_with<M: Machine + Clone>(
     m: &M,
     spec: &MachineSpec,
     s: &Scenario,

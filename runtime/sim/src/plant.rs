@@ -414,13 +414,18 @@ impl<M: Machine> Plant<M> {
     pub fn advance(&mut self, u: &[f64; 3], duration: f64) -> Result<(), PlantError> {
         let n = (duration / self.config.step).round().max(1.0) as usize;
         let h = duration / n as f64;
+        // The spool lag's discrete pole for this step, the same for every step of the call.
+        let lag = self
+            .parameters
+            .cylinders
+            .map(|c| if c.spool_time_constant > 0.0 { 1.0 - (-h / c.spool_time_constant).exp() } else { 1.0 });
         for _ in 0..n {
-            self.step(u, h)?;
+            self.step(u, h, &lag)?;
         }
         Ok(())
     }
 
-    fn step(&mut self, u: &[f64; 3], h: f64) -> Result<(), PlantError> {
+    fn step(&mut self, u: &[f64; 3], h: f64, lag: &[f64; 3]) -> Result<(), PlantError> {
         if self.steps_since_refresh >= self.config.rigid_body_refresh {
             self.refresh()?;
         }
@@ -442,7 +447,7 @@ impl<M: Machine> Plant<M> {
             let c = &p.cylinders[i];
             let command = u[i].clamp(c.voltage_min, c.voltage_max);
             self.state.spool[i] = if c.spool_time_constant > 0.0 {
-                self.state.spool[i] + (command - self.state.spool[i]) * (1.0 - (-h / c.spool_time_constant).exp())
+                self.state.spool[i] + (command - self.state.spool[i]) * lag[i]
             } else {
                 command
             };

@@ -164,10 +164,11 @@ impl std::fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
-/// A scenario made concrete for one machine, ready to run.
-pub struct Prepared {
+/// A scenario made concrete for one machine, ready to run; `P` is the model the plant's
+/// rigid-body terms come from.
+pub struct Prepared<P = ReferenceModel> {
     pub task: Task,
-    pub plant: Plant<ReferenceModel>,
+    pub plant: Plant<P>,
     pub controller: Controller,
     pub gains: ControllerGains,
     pub duration: f64,
@@ -192,13 +193,23 @@ pub fn prepare<C: Machine>(
     spec: &MachineSpec,
     scenario: &Scenario,
 ) -> Result<Prepared, ScenarioError> {
+    prepare_with(controller_machine, ReferenceModel::new(&scenario.perturbation.apply(spec)), spec, scenario)
+}
+
+/// As [`prepare`], with the plant's rigid-body terms from `plant_model`, which must be a
+/// model of `spec` as perturbed by the scenario.
+pub fn prepare_with<C: Machine, P: Machine>(
+    controller_machine: &C,
+    plant_model: P,
+    spec: &MachineSpec,
+    scenario: &Scenario,
+) -> Result<Prepared<P>, ScenarioError> {
     let gains = excavator_model::controller_gains(spec);
-    let plant_model = ReferenceModel::new(&scenario.perturbation.apply(spec));
     // The soil's expected reaction at the planned depth (eqs. 2–3), the hybrid
     // controller's force set-point: F_t against the drag (+x, the tip moves towards the
     // machine) and F_n = ψF_t pushing the bucket up.
     let width = spec.linkage.bucket.as_ref().map_or(0.0, |b| b.width);
-    let planned = tasks::plan(&scenario.task, controller_machine, reach(&plant_model), Vector3::zeros())
+    let planned = tasks::plan(&scenario.task, controller_machine, reach(&ReferenceModel::new(spec)), Vector3::zeros())
         .map_err(ScenarioError::Task)?;
     let contact_force = scenario.soil.map_or(Vector3::zeros(), |soil| {
         let ft = soil.tangential_force(planned.depth, width, std::f64::consts::FRAC_PI_4);
@@ -239,13 +250,31 @@ pub fn prepare<C: Machine>(
 }
 
 /// Prepares and runs a scenario; `progress` is called now and then with the fraction done.
-pub fn simulate<C: Machine>(
+///
+/// Without a perturbation the plant's rigid-body terms come from `controller_machine`
+/// itself — for a built-in machine its generated code, which its generated tests hold to
+/// the reference model within 1e-10 and which is an order of magnitude faster; with one,
+/// from the reference model of the perturbed spec.
+pub fn simulate<C: Machine + Clone>(
     controller_machine: &C,
     spec: &MachineSpec,
     scenario: &Scenario,
     progress: impl FnMut(f64),
 ) -> Result<Recording, ScenarioError> {
-    let mut p = prepare(controller_machine, spec, scenario)?;
+    if scenario.perturbation.is_none() {
+        let p = prepare_with(controller_machine, controller_machine.clone(), spec, scenario)?;
+        run_prepared(controller_machine, p, scenario, progress)
+    } else {
+        run_prepared(controller_machine, prepare(controller_machine, spec, scenario)?, scenario, progress)
+    }
+}
+
+fn run_prepared<C: Machine, P: Machine>(
+    controller_machine: &C,
+    mut p: Prepared<P>,
+    scenario: &Scenario,
+    progress: impl FnMut(f64),
+) -> Result<Recording, ScenarioError> {
     run(
         controller_machine,
         &mut p.controller,

@@ -5,6 +5,9 @@
 
 use excavator::{Machine, Vector3};
 use excavator_tests::allocations::{Counting, allocations};
+
+// The machine's own items, in a group of their own: rustfmt orders imports within a group,
+// and the crate's name may sort before or after `excavator`.
 use mini::Mini as Generated;
 use mini::can;
 use mini::{Controller, HybridController, PositionController};

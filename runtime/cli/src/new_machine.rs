@@ -1419,6 +1419,9 @@ const ALLOCATIONS_RS: &str = r#"//! Every generated function allocates nothing: 
 
 use excavator::{Machine, Vector3};
 use excavator_tests::allocations::{Counting, allocations};
+
+// The machine's own items, in a group of their own: rustfmt orders imports within a group,
+// and the crate's name may sort before or after `excavator`.
 use {name}::{Type} as Generated;
 use {name}::can;
 use {name}::{Controller, HybridController, PositionController};
@@ -1569,6 +1572,29 @@ mod tests {
                 assert_eq!(text, actual, "{} is not what `excavator new {name}` writes", file.display());
             }
         }
+    }
+
+    /// `cargo fmt --check` passes on a scaffolded crate whatever its name (import order, line
+    /// lengths): checked with the repository's rustfmt settings, as CI checks the workspace.
+    #[test]
+    fn the_crate_templates_are_formatted_for_any_name() {
+        let dir = std::env::temp_dir().join(format!("excavator-new-fmt-{}", std::process::id()));
+        for name in ["aardvark", "excavator_z", "zebra", "a_long_machine_name_for_the_line_lengths_of_the_template"] {
+            let type_name = excavator_emit::names::upper_camel_case(name);
+            for (path, text) in crate_files(name, &type_name).into_iter().filter(|(p, _)| p.ends_with(".rs")) {
+                let file = dir.join(name).join(path);
+                std::fs::create_dir_all(file.parent().unwrap_or(&dir)).unwrap_or_else(|e| panic!("{e}"));
+                std::fs::write(&file, text).unwrap_or_else(|e| panic!("{e}"));
+                let o = std::process::Command::new("rustfmt")
+                    .args(["--check", "--edition", "2024", "--config-path"])
+                    .arg(repository().join("rustfmt.toml"))
+                    .arg(&file)
+                    .output()
+                    .unwrap_or_else(|e| panic!("cannot run rustfmt (CI runs cargo fmt, so it is installed): {e}"));
+                assert!(o.status.success(), "{name}/{path} is not formatted:\n{}", String::from_utf8_lossy(&o.stdout));
+            }
+        }
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

@@ -1,0 +1,267 @@
+//! A machine's CAN layout as a codec: frames to signal values in SI and back.
+//!
+//! Two implementations: [`LayoutCodec`], built at run time from any validated spec's
+//! layout (for `--spec`), and the code the compiler generated for a built-in machine
+//! (`crate::builtin`). Both give the same answers bit for bit — the same raw ranges (the
+//! declared range rounded to whole counts), the same rounding when encoding (half away
+//! from zero), the same scaling — which `tests/codecs.rs` checks on random frames.
+//! Values are addressed by message index (in the spec's order) and signal index (in the
+//! message's order).
+
+use std::fmt;
+
+use excavator_spec::can::signal_bits;
+use excavator_spec::ir::{CanLayout, Signal};
+
+use crate::frame::Frame;
+
+/// The most signals a classic frame can carry (64 one-bit signals).
+pub const MAX_SIGNALS: usize = 64;
+
+/// A decoded frame: which message, and its signals' values in SI.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Decoded {
+    pub message: usize,
+    pub count: usize,
+    pub values: [f64; MAX_SIGNALS],
+}
+
+impl Decoded {
+    pub fn new(message: usize) -> Decoded {
+        Decoded { message, count: 0, values: [0.0; MAX_SIGNALS] }
+    }
+
+    pub fn values(&self) -> &[f64] {
+        &self.values[..self.count]
+    }
+}
+
+/// Why a frame does not decode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DecodeError {
+    /// No message of the layout has this identifier.
+    UnknownId {
+        id: u32,
+        extended: bool,
+    },
+    WrongLength {
+        message: usize,
+        expected: usize,
+        got: usize,
+    },
+    /// A raw value outside the signal's declared range; `value` is what it would mean.
+    OutOfRange {
+        message: usize,
+        signal: usize,
+        value: f64,
+    },
+}
+
+/// Why values do not encode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EncodeError {
+    NoSuchMessage {
+        message: usize,
+    },
+    WrongCount {
+        message: usize,
+        expected: usize,
+        got: usize,
+    },
+    /// Outside the declared range, or not a number.
+    OutOfRange {
+        message: usize,
+        signal: usize,
+        value: f64,
+    },
+}
+
+/// A layout's frames ⇄ values.
+pub trait Codec {
+    fn layout(&self) -> &CanLayout;
+    fn decode(&self, frame: &Frame) -> Result<Decoded, DecodeError>;
+    fn encode(&self, message: usize, values: &[f64]) -> Result<Frame, EncodeError>;
+
+    /// The message with this identifier.
+    fn message_index(&self, id: u32, extended: bool) -> Option<usize> {
+        self.layout().messages.iter().position(|m| m.id == id && m.extended == extended)
+    }
+}
+
+/// Messages for the errors of a layout's codec.
+pub struct Explain<'a, E>(pub &'a CanLayout, pub E);
+
+impl fmt::Display for Explain<'_, DecodeError> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let name = |m: usize| self.0.messages.get(m).map_or("?", |m| m.name.as_str());
+        match self.1 {
+            DecodeError::UnknownId { id, extended } => {
+                write!(f, "no message has the {} ID 0x{id:X}", if extended { "extended" } else { "standard" })
+            }
+            DecodeError::WrongLength { message, expected, got } => {
+                write!(f, "{}: expected {expected} data bytes, got {got}", name(message))
+            }
+            DecodeError::OutOfRange { message, signal, value } => {
+                let s = self.0.messages.get(message).and_then(|m| m.signals.get(signal));
+                match s {
+                    Some(s) => write!(
+                        f,
+                        "{}.{}: {value} is outside the declared range [{}, {}]",
+                        name(message),
+                        s.name,
+                        s.min,
+                        s.max
+                    ),
+                    None => write!(f, "{}: signal {signal}: {value} is out of range", name(message)),
+                }
+            }
+        }
+    }
+}
+
+impl fmt::Display for Explain<'_, EncodeError> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let name = |m: usize| self.0.messages.get(m).map_or("?", |m| m.name.as_str());
+        match self.1 {
+            EncodeError::NoSuchMessage { message } => write!(f, "the layout has no message {message}"),
+            EncodeError::WrongCount { message, expected, got } => {
+                write!(f, "{}: {expected} signals, {got} values given", name(message))
+            }
+            EncodeError::OutOfRange { message, signal, value } => {
+                let s = self.0.messages.get(message).and_then(|m| m.signals.get(signal));
+                match s {
+                    Some(s) => write!(
+                        f,
+                        "{}.{}: {value} cannot be sent (declared range [{}, {}])",
+                        name(message),
+                        s.name,
+                        s.min,
+                        s.max
+                    ),
+                    None => write!(f, "{}: signal {signal}: {value} cannot be sent", name(message)),
+                }
+            }
+        }
+    }
+}
+
+/// The raw integers whose physical values lie in the declared range (to half a count),
+/// as the generated decoder checks them.
+pub fn raw_bounds(s: &Signal) -> (i64, i64) {
+    let a = ((s.min - s.offset) / s.scale).round();
+    let b = ((s.max - s.offset) / s.scale).round();
+    (a.min(b) as i64, a.max(b) as i64)
+}
+
+/// The physical value of a raw count, as the generated code computes it.
+pub fn physical(s: &Signal, raw: i64) -> f64 {
+    if s.offset == 0.0 { s.scale * raw as f64 } else { s.offset + s.scale * raw as f64 }
+}
+
+/// The value the receiver will see for `value` (its quantisation), or `None` if it
+/// cannot be sent.
+pub fn quantise(s: &Signal, value: f64) -> Option<f64> {
+    if !(s.min..=s.max).contains(&value) {
+        return None;
+    }
+    let shifted = if s.offset == 0.0 { value } else { value - s.offset };
+    Some(physical(s, (shifted / s.scale).round() as i64))
+}
+
+#[derive(Clone, Debug)]
+struct SignalCodec {
+    /// Frame bit positions from the value's least significant bit up.
+    bits: Vec<u16>,
+    signed: bool,
+    raw: (i64, i64),
+}
+
+#[derive(Clone, Debug)]
+struct MessageCodec {
+    signals: Vec<SignalCodec>,
+}
+
+/// The codec of any layout, from the spec's IR: what `--spec` runs on.
+#[derive(Clone, Debug)]
+pub struct LayoutCodec {
+    layout: CanLayout,
+    messages: Vec<MessageCodec>,
+}
+
+impl LayoutCodec {
+    /// The codec of a validated layout (the validator guarantees every signal fits its
+    /// frame; one that does not gets no bits and reads as 0).
+    pub fn new(layout: &CanLayout) -> LayoutCodec {
+        let messages = layout
+            .messages
+            .iter()
+            .map(|m| MessageCodec {
+                signals: m
+                    .signals
+                    .iter()
+                    .map(|s| SignalCodec {
+                        bits: signal_bits(s.start_bit, s.length, s.byte_order, m.length).unwrap_or_default(),
+                        signed: s.signed,
+                        raw: raw_bounds(s),
+                    })
+                    .collect(),
+            })
+            .collect();
+        LayoutCodec { layout: layout.clone(), messages }
+    }
+}
+
+impl Codec for LayoutCodec {
+    fn layout(&self) -> &CanLayout {
+        &self.layout
+    }
+
+    fn decode(&self, frame: &Frame) -> Result<Decoded, DecodeError> {
+        let Some(index) = self.message_index(frame.id(), frame.is_extended()) else {
+            return Err(DecodeError::UnknownId { id: frame.id(), extended: frame.is_extended() });
+        };
+        let m = &self.layout.messages[index];
+        let data = frame.data();
+        if data.len() != usize::from(m.length) {
+            return Err(DecodeError::WrongLength { message: index, expected: usize::from(m.length), got: data.len() });
+        }
+        let mut out = Decoded::new(index);
+        for (k, (s, c)) in m.signals.iter().zip(&self.messages[index].signals).enumerate().take(MAX_SIGNALS) {
+            let mut raw: u64 = 0;
+            for (i, &b) in c.bits.iter().enumerate() {
+                let bit = (data[usize::from(b / 8)] >> (b % 8)) & 1;
+                raw |= u64::from(bit) << i;
+            }
+            let n = c.bits.len() as u32;
+            let raw = if c.signed && n > 0 && n < 64 { ((raw << (64 - n)) as i64) >> (64 - n) } else { raw as i64 };
+            let value = physical(s, raw);
+            if !(c.raw.0..=c.raw.1).contains(&raw) {
+                return Err(DecodeError::OutOfRange { message: index, signal: k, value });
+            }
+            out.values[k] = value;
+            out.count = k + 1;
+        }
+        Ok(out)
+    }
+
+    fn encode(&self, message: usize, values: &[f64]) -> Result<Frame, EncodeError> {
+        let Some(m) = self.layout.messages.get(message) else { return Err(EncodeError::NoSuchMessage { message }) };
+        if values.len() != m.signals.len() {
+            return Err(EncodeError::WrongCount { message, expected: m.signals.len(), got: values.len() });
+        }
+        let mut data = [0u8; 8];
+        for (k, ((s, c), &value)) in m.signals.iter().zip(&self.messages[message].signals).zip(values).enumerate() {
+            if !(s.min..=s.max).contains(&value) {
+                return Err(EncodeError::OutOfRange { message, signal: k, value });
+            }
+            let shifted = if s.offset == 0.0 { value } else { value - s.offset };
+            let raw = (shifted / s.scale).round() as i64 as u64;
+            for (i, &b) in c.bits.iter().enumerate() {
+                if (raw >> i) & 1 == 1 {
+                    data[usize::from(b / 8)] |= 1 << (b % 8);
+                }
+            }
+        }
+        Frame::new(m.id, m.extended, &data[..usize::from(m.length)]).map_err(|_| EncodeError::NoSuchMessage { message })
+    }
+}

@@ -6,6 +6,7 @@
 mod eval;
 mod expand;
 mod machines;
+mod new_machine;
 mod simulate;
 mod spec_arg;
 
@@ -51,6 +52,18 @@ enum Command {
     },
     /// List the built-in machines (the generated crates this tool is built with).
     Machines,
+    /// Add a machine to the workspace: machine-specs/<name>.yaml (its linkage from the URDF
+    /// when one is given, everything else placeholders that pass `excavator check`),
+    /// generated/<name>/, and its entry in Cargo.toml's members. Run in the repository.
+    New {
+        /// The machine's name: a lower-case Rust identifier (it names the spec, the crate and
+        /// the generated type).
+        name: String,
+        /// A URDF with the linkage: the boom, arm and bucket are its first chain of three
+        /// revolute joints about ±y, the tip a link fixed to the bucket link.
+        #[arg(long, value_name = "FILE")]
+        urdf: Option<PathBuf>,
+    },
     /// Write the spec's linkage as a URDF (for RViz, Pinocchio, MuJoCo) to stdout.
     Urdf {
         /// The spec (YAML).
@@ -87,6 +100,7 @@ fn main() -> ExitCode {
         Some(Command::Eval { machine, .. }) => eval::eval_machine(machine.as_deref().unwrap_or_default()),
         Some(Command::Expand { spec }) => expand::expand(&spec),
         Some(Command::Machines) => machines::list(),
+        Some(Command::New { name, urdf }) => new_machine::new_machine(&name, urdf.as_deref()),
         Some(Command::Urdf { spec }) => spec_arg::urdf(&spec),
         Some(Command::Sim(command)) => simulate::run(command),
     };

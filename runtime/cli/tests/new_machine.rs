@@ -271,6 +271,19 @@ fn an_invalid_urdf_is_a_usage_error_that_says_where() {
 }
 
 #[test]
+fn a_base_frame_off_the_ground_is_a_warning() {
+    let w = Workspace::new("off-ground");
+    // The boom foot 10 m up: a valid machine, but the tip cannot reach the ground at z = 0.
+    w.write("high.urdf", &mini_urdf().replacen("<origin xyz=\"0.28 0 0.95737\"", "<origin xyz=\"0.28 0 10\"", 1));
+    let o = w.run(&["new", "digger", "--urdf", "high.urdf"]);
+    assert_eq!(exit(&o), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("warning: the dig task does not fit this machine"), "{out}");
+    assert!(out.contains("z = 0 of the base frame, which must be the ground"), "{out}");
+    scaffolded(&w, "digger");
+}
+
+#[test]
 fn outside_a_workspace_it_says_where_to_run() {
     let dir = std::env::temp_dir().join(format!("excavator-new-nowhere-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));

@@ -91,29 +91,38 @@ pub trait Codec {
 /// Messages for the errors of a layout's codec.
 pub struct Explain<'a, E>(pub &'a CanLayout, pub E);
 
+impl<E> Explain<'_, E> {
+    fn message(&self, m: usize) -> &str {
+        self.0.messages.get(m).map_or("?", |m| m.name.as_str())
+    }
+
+    /// `message.signal: value <what> [min, max]`.
+    fn out_of_range(
+        &self,
+        f: &mut fmt::Formatter<'_>,
+        message: usize,
+        signal: usize,
+        value: f64,
+        what: &str,
+    ) -> fmt::Result {
+        match self.0.messages.get(message).and_then(|m| m.signals.get(signal)) {
+            Some(s) => write!(f, "{}.{}: {value} {what} [{}, {}]", self.message(message), s.name, s.min, s.max),
+            None => write!(f, "{}: signal {signal}: {value} {what}", self.message(message)),
+        }
+    }
+}
+
 impl fmt::Display for Explain<'_, DecodeError> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let name = |m: usize| self.0.messages.get(m).map_or("?", |m| m.name.as_str());
         match self.1 {
             DecodeError::UnknownId { id, extended } => {
                 write!(f, "no message has the {} ID 0x{id:X}", if extended { "extended" } else { "standard" })
             }
             DecodeError::WrongLength { message, expected, got } => {
-                write!(f, "{}: expected {expected} data bytes, got {got}", name(message))
+                write!(f, "{}: expected {expected} data bytes, got {got}", self.message(message))
             }
             DecodeError::OutOfRange { message, signal, value } => {
-                let s = self.0.messages.get(message).and_then(|m| m.signals.get(signal));
-                match s {
-                    Some(s) => write!(
-                        f,
-                        "{}.{}: {value} is outside the declared range [{}, {}]",
-                        name(message),
-                        s.name,
-                        s.min,
-                        s.max
-                    ),
-                    None => write!(f, "{}: signal {signal}: {value} is out of range", name(message)),
-                }
+                self.out_of_range(f, message, signal, value, "is outside the declared range")
             }
         }
     }
@@ -121,25 +130,13 @@ impl fmt::Display for Explain<'_, DecodeError> {
 
 impl fmt::Display for Explain<'_, EncodeError> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let name = |m: usize| self.0.messages.get(m).map_or("?", |m| m.name.as_str());
         match self.1 {
             EncodeError::NoSuchMessage { message } => write!(f, "the layout has no message {message}"),
             EncodeError::WrongCount { message, expected, got } => {
-                write!(f, "{}: {expected} signals, {got} values given", name(message))
+                write!(f, "{}: {expected} signals, {got} values given", self.message(message))
             }
             EncodeError::OutOfRange { message, signal, value } => {
-                let s = self.0.messages.get(message).and_then(|m| m.signals.get(signal));
-                match s {
-                    Some(s) => write!(
-                        f,
-                        "{}.{}: {value} cannot be sent (declared range [{}, {}])",
-                        name(message),
-                        s.name,
-                        s.min,
-                        s.max
-                    ),
-                    None => write!(f, "{}: signal {signal}: {value} cannot be sent", name(message)),
-                }
+                self.out_of_range(f, message, signal, value, "cannot be sent, declared range")
             }
         }
     }

@@ -23,12 +23,12 @@ use excavator_sim::sensors::SensorModel;
 use excavator_sim::tasks::{Phase, Task};
 use excavator_spec::ir::{Direction, SignalKind};
 
-use crate::bus::{BusError, CanBus};
-use crate::codec::{Codec, DecodeError, Explain, MAX_SIGNALS};
+use crate::bus::CanBus;
+use crate::codec::{Codec, MAX_SIGNALS};
 use crate::frame::{Micros, micros};
 use crate::pc::{MAX_FRAMES_PER_SAMPLE, timeout_us};
-use crate::record::{EventLog, Source};
-use crate::roles::Roles;
+use crate::record::{EventLog, Source, clip, decode_or_count, encode_and_send, next_frame};
+use crate::roles::{Roles, setpoint_fields};
 
 /// Counts of what the machine received and did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -232,34 +232,33 @@ impl<P: Machine, A: Machine, C: Codec> MachineNode<P, A, C> {
                     );
                     break;
                 }
-                let clamped = v.clamp(signal.min, signal.max);
-                if clamped != v {
-                    self.counters.clamped += 1;
-                    self.events.push(
-                        now,
-                        Source::Machine,
-                        "clamped",
-                        format!("{}.{}: {v} sent as {clamped}", layout.messages[m].name, signal.name),
-                    );
-                }
-                values[i] = clamped;
+                values[i] = clip(
+                    v,
+                    &layout.messages[m].name,
+                    signal,
+                    now,
+                    Source::Machine,
+                    &mut self.events,
+                    &mut self.counters.clamped,
+                );
             }
             if !sendable {
                 self.counters.unsent += 1;
                 continue;
             }
-            match self.codec.encode(m, &values[..signals.len()]) {
-                Ok(frame) => match bus.send(&frame) {
-                    Ok(()) => self.counters.frames_sent += 1,
-                    Err(e) => {
-                        self.counters.bus_errors += 1;
-                        self.events.push(now, Source::Machine, "send_failed", e.to_string());
-                    }
-                },
-                Err(e) => {
-                    self.counters.unsent += 1;
-                    self.events.push(now, Source::Machine, "unsent", Explain(self.codec.layout(), e).to_string());
-                }
+            let counts = (&mut self.counters.frames_sent, &mut self.counters.bus_errors);
+            if let Err(text) = encode_and_send(
+                &self.codec,
+                bus,
+                m,
+                &values[..signals.len()],
+                now,
+                Source::Machine,
+                &mut self.events,
+                counts,
+            ) {
+                self.counters.unsent += 1;
+                self.events.push(now, Source::Machine, "unsent", text);
             }
         }
     }
@@ -268,43 +267,26 @@ impl<P: Machine, A: Machine, C: Codec> MachineNode<P, A, C> {
         let mut fresh = [false; 3];
         let mut updated: [Setpoint; 3] = self.setpoints.map(|s| s.map_or(Setpoint::default(), |(s, _)| s));
         for _ in 0..MAX_FRAMES_PER_SAMPLE {
-            let r = match bus.recv() {
+            let r = match next_frame(bus, now, Source::Machine, &mut self.events, &mut self.counters.bus_errors) {
                 Ok(Some(r)) => r,
                 Ok(None) => break,
-                Err(e @ BusError::NotADataFrame { .. }) => {
-                    self.counters.bus_errors += 1;
-                    self.events.push(now, Source::Machine, "bus_error", e.to_string());
-                    continue;
-                }
                 Err(e) => {
-                    self.counters.bus_errors += 1;
                     self.events.push(now, Source::Machine, "bus_error", e.to_string());
                     break;
                 }
             };
             self.counters.frames += 1;
-            let d = match self.codec.decode(&r.frame) {
-                Ok(d) => d,
-                Err(e @ DecodeError::UnknownId { .. }) => {
-                    self.counters.unknown_ids += 1;
-                    self.events.push(
-                        now,
-                        Source::Machine,
-                        "unknown_id",
-                        format!("{} ({})", r.frame, Explain(self.codec.layout(), e)),
-                    );
-                    continue;
-                }
-                Err(e) => {
-                    self.counters.bad_frames += 1;
-                    self.events.push(
-                        now,
-                        Source::Machine,
-                        "bad_frame",
-                        format!("{} ({}); not used", r.frame, Explain(self.codec.layout(), e)),
-                    );
-                    continue;
-                }
+            let c = &mut self.counters;
+            let Ok(d) = decode_or_count(
+                &self.codec,
+                &r,
+                now,
+                Source::Machine,
+                &mut self.events,
+                &mut c.unknown_ids,
+                &mut c.bad_frames,
+            ) else {
+                continue;
             };
             let message = &self.codec.layout().messages[d.message];
             if message.direction == Direction::Sensor {
@@ -330,19 +312,10 @@ impl<P: Machine, A: Machine, C: Codec> MachineNode<P, A, C> {
                     self.enable = Some((value != 0.0, r.time));
                 }
                 for (i, sp) in self.roles.setpoints.iter().enumerate() {
-                    let target = if sp.position == slot {
-                        &mut updated[i].position
-                    } else if sp.velocity == slot {
-                        &mut updated[i].velocity
-                    } else if sp.acceleration == slot {
-                        &mut updated[i].acceleration
-                    } else if sp.force == slot {
-                        &mut updated[i].force
-                    } else {
-                        continue;
-                    };
-                    *target = value;
-                    fresh[i] = true;
+                    if let Some(k) = sp.field(slot) {
+                        *setpoint_fields(&mut updated[i])[k] = value;
+                        fresh[i] = true;
+                    }
                 }
             }
         }

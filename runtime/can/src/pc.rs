@@ -23,11 +23,11 @@ use excavator_control::position::PositionLaw;
 use excavator_control::{ControllerGains, Machine};
 use excavator_sim::run::ControllerKind;
 
-use crate::bus::{BusError, CanBus};
-use crate::codec::{Codec, DecodeError, Explain, MAX_SIGNALS};
+use crate::bus::CanBus;
+use crate::codec::{Codec, MAX_SIGNALS};
 use crate::frame::{Micros, micros};
-use crate::record::{EventLog, Source};
-use crate::roles::{Roles, Slot};
+use crate::record::{EventLog, Source, Unused, clip, decode_or_count, encode_and_send, next_frame};
+use crate::roles::{Roles, Slot, setpoint_fields};
 
 /// Frames taken from the bus per sample at most (a babbling node cannot stall the loop).
 pub const MAX_FRAMES_PER_SAMPLE: usize = 256;
@@ -280,59 +280,51 @@ impl<M: Machine, C: Codec> PcNode<M, C> {
     fn receive(&mut self, now: Micros, bus: &mut impl CanBus) {
         let layout_name = |c: &C, m: usize| c.layout().messages[m].name.clone();
         for _ in 0..MAX_FRAMES_PER_SAMPLE {
-            let r = match bus.recv() {
+            let r = match next_frame(bus, now, Source::Pc, &mut self.events, &mut self.counters.bus_errors) {
                 Ok(Some(r)) => r,
                 Ok(None) => break,
-                Err(e @ BusError::NotADataFrame { .. }) => {
-                    self.counters.bus_errors += 1;
-                    self.events.push(now, Source::Pc, "bus_error", e.to_string());
-                    continue;
-                }
                 Err(e) => {
-                    self.counters.bus_errors += 1;
                     self.go_safe(now, Cause::Bus(e.to_string()));
                     break;
                 }
             };
             self.counters.frames += 1;
-            match self.codec.decode(&r.frame) {
-                Ok(d) => {
-                    let message = &self.codec.layout().messages[d.message];
-                    if message.direction != excavator_spec::ir::Direction::Sensor {
-                        self.counters.foreign_commands += 1;
-                        self.events.push(now, Source::Pc, "foreign_command", format!("{} {}", message.name, r.frame));
-                        continue;
-                    }
-                    self.latest[d.message][..d.count].copy_from_slice(d.values());
-                    self.heard[d.message] = Some(r.time.max(self.heard[d.message].unwrap_or(0)));
-                    if let Some((m, s)) = self.roles.emergency_stop
-                        && m == d.message
-                        && d.values[s] != 0.0
-                    {
-                        self.events.push(
-                            now,
-                            Source::Pc,
-                            "emergency_stop",
-                            format!("{} {}", layout_name(&self.codec, m), r.frame),
-                        );
-                        self.go_safe(now, Cause::EmergencyStop);
-                    }
-                }
-                Err(e @ DecodeError::UnknownId { .. }) => {
-                    self.counters.unknown_ids += 1;
-                    self.events.push(
-                        now,
-                        Source::Pc,
-                        "unknown_id",
-                        format!("{} ({})", r.frame, Explain(self.codec.layout(), e)),
-                    );
-                }
-                Err(e) => {
-                    self.counters.bad_frames += 1;
-                    let text = format!("{} ({})", r.frame, Explain(self.codec.layout(), e));
-                    self.events.push(now, Source::Pc, "bad_frame", text.clone());
+            let c = &mut self.counters;
+            let d = match decode_or_count(
+                &self.codec,
+                &r,
+                now,
+                Source::Pc,
+                &mut self.events,
+                &mut c.unknown_ids,
+                &mut c.bad_frames,
+            ) {
+                Ok(d) => d,
+                Err(Unused::Unknown(_)) => continue,
+                Err(Unused::Bad(text)) => {
                     self.go_safe(now, Cause::BadFrame(text));
+                    continue;
                 }
+            };
+            let message = &self.codec.layout().messages[d.message];
+            if message.direction != excavator_spec::ir::Direction::Sensor {
+                self.counters.foreign_commands += 1;
+                self.events.push(now, Source::Pc, "foreign_command", format!("{} {}", message.name, r.frame));
+                continue;
+            }
+            self.latest[d.message][..d.count].copy_from_slice(d.values());
+            self.heard[d.message] = Some(r.time.max(self.heard[d.message].unwrap_or(0)));
+            if let Some((m, s)) = self.roles.emergency_stop
+                && m == d.message
+                && d.values[s] != 0.0
+            {
+                self.events.push(
+                    now,
+                    Source::Pc,
+                    "emergency_stop",
+                    format!("{} {}", layout_name(&self.codec, m), r.frame),
+                );
+                self.go_safe(now, Cause::EmergencyStop);
             }
         }
     }
@@ -362,49 +354,34 @@ impl<M: Machine, C: Codec> PcNode<M, C> {
                 let v = if slot == self.roles.enable {
                     if enabled { 1.0 } else { 0.0 }
                 } else {
-                    self.roles
-                        .setpoints
-                        .iter()
-                        .zip(setpoints)
-                        .find_map(|(r, sp)| {
-                            if r.position == slot {
-                                Some(sp.position)
-                            } else if r.velocity == slot {
-                                Some(sp.velocity)
-                            } else if r.acceleration == slot {
-                                Some(sp.acceleration)
-                            } else if r.force == slot {
-                                Some(sp.force)
-                            } else {
-                                None
-                            }
-                        })
-                        .unwrap_or(0.0)
+                    let mut fields = self.roles.setpoints.iter().zip(setpoints).filter_map(|(r, sp)| {
+                        let mut sp = *sp;
+                        r.field(slot).map(|k| *setpoint_fields(&mut sp)[k])
+                    });
+                    fields.next().unwrap_or(0.0)
                 };
-                let clamped = v.clamp(signal.min, signal.max);
-                if clamped != v {
-                    self.counters.clamped += 1;
-                    self.events.push(
-                        now,
-                        Source::Pc,
-                        "clamped",
-                        format!("{}.{}: {v} sent as {clamped}", layout.messages[m].name, signal.name),
-                    );
-                }
-                values[s] = clamped;
+                values[s] = clip(
+                    v,
+                    &layout.messages[m].name,
+                    signal,
+                    now,
+                    Source::Pc,
+                    &mut self.events,
+                    &mut self.counters.clamped,
+                );
             }
-            match self.codec.encode(m, &values[..signals.len()]) {
-                Ok(frame) => match bus.send(&frame) {
-                    Ok(()) => self.counters.frames_sent += 1,
-                    Err(e) => {
-                        self.counters.bus_errors += 1;
-                        self.events.push(now, Source::Pc, "send_failed", e.to_string());
-                    }
-                },
-                Err(e) => {
-                    let text = Explain(self.codec.layout(), e).to_string();
-                    self.go_safe(now, Cause::NotANumber(text));
-                }
+            let counts = (&mut self.counters.frames_sent, &mut self.counters.bus_errors);
+            if let Err(text) = encode_and_send(
+                &self.codec,
+                bus,
+                m,
+                &values[..signals.len()],
+                now,
+                Source::Pc,
+                &mut self.events,
+                counts,
+            ) {
+                self.go_safe(now, Cause::NotANumber(text));
             }
         }
     }

@@ -57,7 +57,7 @@ impl Histogram {
         for (i, n) in self.bins.iter().enumerate() {
             seen += n;
             if seen >= target.max(1) {
-                return (i as f64 + 1.0) * 10.0;
+                return ((i as f64 + 1.0) * 10.0).min(self.max_us);
             }
         }
         self.max_us
@@ -285,7 +285,7 @@ mod tests {
         }
         assert_eq!(h.count, 5);
         assert_eq!(h.quantile_us(0.5), 30.0);
-        assert_eq!(h.quantile_us(1.0), 1010.0);
+        assert_eq!(h.quantile_us(1.0), 1000.0);
         assert_eq!(h.max_us, 1000.0);
         assert!((h.mean_us() - 216.0).abs() < 1e-9);
     }

@@ -3,6 +3,7 @@
 //! fill and read frames through this, for any layout the validator accepts with the
 //! cylinder loops on the machine (the PC sends set-points, the axis controllers report).
 
+use excavator_control::axis::Setpoint;
 use excavator_spec::ir::{CanLayout, Direction, Joint, SignalKind};
 
 /// A signal's place: (message index, signal index).
@@ -15,6 +16,18 @@ pub struct SetpointSlots {
     pub velocity: Slot,
     pub acceleration: Slot,
     pub force: Slot,
+}
+
+impl SetpointSlots {
+    /// Which field of a [`Setpoint`] `slot` carries (see [`setpoint_fields`]).
+    pub fn field(&self, slot: Slot) -> Option<usize> {
+        [self.position, self.velocity, self.acceleration, self.force].iter().position(|s| *s == slot)
+    }
+}
+
+/// A set-point's fields in the order of [`SetpointSlots::field`].
+pub fn setpoint_fields(s: &mut Setpoint) -> [&mut f64; 4] {
+    [&mut s.position, &mut s.velocity, &mut s.acceleration, &mut s.force]
 }
 
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -2,13 +2,11 @@
 //! node, a controller sample of the PC, the virtual bus, the codec and the log writer make
 //! no heap allocation.
 
-use excavator_can::builtin::{Pc05Codec, pc05_spec};
+mod common;
+
 use excavator_can::candump::CandumpWriter;
-use excavator_can::machine::MachineNode;
-use excavator_can::pc::{AnyLaw, PcConfig, PcNode};
 use excavator_can::record::Recorder;
 use excavator_can::virtual_bus::VirtualBus;
-use excavator_sim::scenario::{Scenario, prepare};
 use excavator_tests::allocations::{Counting, allocations};
 
 #[global_allocator]
@@ -16,14 +14,7 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn the_sil_loop_does_not_allocate() {
-    let spec = pc05_spec().unwrap().spec;
-    let scenario = Scenario::default();
-    let p = prepare(&pc05::Pc05, &spec, &scenario).unwrap();
-    let codec = Pc05Codec::new(&spec.can);
-    let law = AnyLaw::new(scenario.controller, &p.gains).unwrap();
-    let mut pc = PcNode::new(pc05::Pc05, law, &p.gains, codec.clone(), PcConfig::default()).unwrap();
-    let mut machine =
-        MachineNode::new(p.plant, scenario.sensors, 1, pc05::Pc05, &p.gains, codec, 5, Some(p.task.clone())).unwrap();
+    let (mut pc, mut machine, task) = common::nodes();
     let bus = VirtualBus::new(64);
     let (mut pc_end, mut machine_end) = (bus.endpoint(), bus.endpoint());
     let log: Box<dyn std::io::Write> = Box::new(std::io::BufWriter::new(std::io::sink()));
@@ -34,7 +25,7 @@ fn the_sil_loop_does_not_allocate() {
         bus.set_time(now);
         machine.sense(now, &mut machine_end);
         if k.is_multiple_of(10) {
-            pc.step(now, &p.task.reference(now as f64 * 1e-6).0, &mut pc_end);
+            pc.step(now, &task.reference(now as f64 * 1e-6).0, &mut pc_end);
         }
         machine.actuate(now, &mut machine_end).unwrap()
     };

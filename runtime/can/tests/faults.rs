@@ -162,29 +162,31 @@ fn delayed_set_points_do_not_trip_the_axis_watchdog() {
 fn flipped_bits_trip_the_watchdog_at_the_first_frame_that_does_not_decode() {
     let spec = spec();
     let codec = Pc05Codec::new(&spec.can);
-    let rules = vec![Rule::always(&sensor_ids(&spec), FaultKind::FlipBit { probability: 0.01 })];
-    let r = run(4.0, SilOptions { faults: Some(Box::new(FaultPlan::new(rules, 7))), ..SilOptions::default() });
-    let flips = &plan(&r).records;
-    assert!(!flips.is_empty());
-    let first_bad = flips.iter().find(|rec| match rec.result {
-        Fault::Replace(f) => codec.decode(&f).is_err(),
-        _ => false,
-    });
-    let in_range_before = flips.iter().filter(|rec| first_bad.is_none_or(|b| rec.time < b.time)).count();
-    assert!(in_range_before > 0, "some flips decode to plausible values and cannot be detected");
-    assert_eq!(r.trip.as_ref().map(|t| t.time), first_bad.map(|b| b.time));
-    if first_bad.is_some() {
-        assert_safe_from_trip(&r, "bad_frame");
-        assert_eq!(
-            r.pc.bad_frames,
-            1 + flips
-                .iter()
-                .filter(|rec| rec.time > first_bad.unwrap().time
-                    && matches!(rec.result, Fault::Replace(f) if codec.decode(&f).is_err()))
-                .count() as u64
-        );
+    for seed in [1, 7] {
+        let rules = vec![Rule::always(&sensor_ids(&spec), FaultKind::FlipBit { probability: 0.03 })];
+        let r = run(4.0, SilOptions { faults: Some(Box::new(FaultPlan::new(rules, seed))), ..SilOptions::default() });
+        let flips = &plan(&r).records;
+        let corrupted = |rec: &excavator_can::faults::FaultRecord| match rec.result {
+            Fault::Replace(f) => Some(f),
+            _ => None,
+        };
+        // What the PC must act on: a frame that does not decode, or one that decodes to an
+        // e-stop (a flipped stop bit cannot be told from a real one).
+        let first_bad = flips.iter().find(|rec| corrupted(rec).is_some_and(|f| codec.decode(&f).is_err()));
+        let first_stop = flips.iter().find(|rec| {
+            corrupted(rec).is_some_and(|f| f.id() == 0x080 && codec.decode(&f).is_ok_and(|d| d.values[0] != 0.0))
+        });
+        let expected = [first_bad, first_stop].into_iter().flatten().map(|rec| rec.time).min();
+        assert!(expected.is_some(), "seed {seed}: no flip the watchdog must see");
+        assert_eq!(r.trip.as_ref().map(|t| t.time), expected, "seed {seed}");
+        let undetectable = flips.iter().filter(|rec| expected.is_some_and(|t| rec.time < t)).count();
+        assert!(undetectable > 0, "some flips decode to plausible values and cannot be detected");
+        let word = if first_bad.map(|b| b.time) == expected { "bad_frame" } else { "emergency_stop" };
+        assert_safe_from_trip(&r, word);
+        assert_eq!(r.events.of_kind("fault").count(), flips.len());
+        let undecodable = flips.iter().filter(|rec| corrupted(rec).is_some_and(|f| codec.decode(&f).is_err())).count();
+        assert_eq!(r.pc.bad_frames, undecodable as u64, "every undecodable frame is counted");
     }
-    assert_eq!(r.events.of_kind("fault").count(), flips.len());
 }
 
 #[test]

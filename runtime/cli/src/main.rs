@@ -3,6 +3,7 @@
 //! Exit codes: 0 success; 1 the input is invalid (a spec with errors, malformed input
 //! lines); 2 a usage error (bad arguments, or a path that is not a readable file).
 
+mod can_commands;
 mod eval;
 mod expand;
 mod machines;
@@ -71,6 +72,8 @@ enum Command {
     },
     #[command(flatten)]
     Sim(simulate::SimCommand),
+    #[command(flatten)]
+    Can(can_commands::CanCommand),
 }
 
 /// Why a command failed.
@@ -103,6 +106,7 @@ fn main() -> ExitCode {
         Some(Command::New { name, urdf }) => new_machine::new_machine(&name, urdf.as_deref()),
         Some(Command::Urdf { spec }) => spec_arg::urdf(&spec),
         Some(Command::Sim(command)) => simulate::run(command),
+        Some(Command::Can(command)) => can_commands::run(command),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

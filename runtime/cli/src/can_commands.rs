@@ -1,0 +1,614 @@
+//! The CAN runtime's commands: `dbc`, `sil`, `run`, `sim-machine` and `replay`
+//! (`excavator-can`). Every run is recorded as a candump log with its events beside it
+//! (`<log>.events`).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use clap::{Args, Subcommand};
+use excavator_can::builtin::AnyCodec;
+use excavator_can::candump::{CandumpWriter, LogReplay, parse_log};
+use excavator_can::codec::{Codec, DecodeError, Explain};
+use excavator_can::frame::Timestamp;
+use excavator_can::machine::MachineNode;
+use excavator_can::pc::{AnyLaw, DEFAULT_TIMEOUT_SAMPLES, PcConfig, PcNode};
+use excavator_can::realtime::{self, End, Recorded, Timing};
+use excavator_can::record::{EventLog, Recorder};
+use excavator_can::sil::{self, SilOptions, SilRun};
+use excavator_can::socketcan_bus::SocketCanBus;
+use excavator_can::virtual_bus::VirtualBus;
+use excavator_control::{Machine, TipReference};
+use excavator_sim::run::ControllerKind;
+use excavator_sim::scenario::{self, Prepared, Scenario};
+use excavator_sim::soil;
+use excavator_spec::LoadedSpec;
+use excavator_spec::ir::{Direction, MachineSpec};
+
+use crate::Failure;
+use crate::machines::with_machine;
+use crate::simulate::MachineArg;
+
+/// The scenario of a run on the bus (the machine side's world, the PC's task).
+#[derive(Args, Debug, Clone)]
+pub struct ScenarioArgs {
+    /// The task: dig, cut, load or free (as `excavator simulate`).
+    #[arg(long, default_value = "dig", value_parser = clap::builder::PossibleValuesParser::new(excavator_sim::tasks::TASKS))]
+    pub task: String,
+    /// The soil (for the virtual machine), or `none`.
+    #[arg(long, default_value = "sandy-loam")]
+    pub soil: String,
+    /// The run's length, s (default: the task's length).
+    #[arg(long, allow_negative_numbers = true)]
+    pub duration: Option<f64>,
+    /// Seeds the virtual machine's sensor noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// N of the watchdogs: a sensor (or, on the machine, a set-point) not heard for N
+    /// controller samples puts the machine in the safe state.
+    #[arg(long, default_value_t = DEFAULT_TIMEOUT_SAMPLES, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub timeout_samples: u32,
+}
+
+/// What `run` and `sim-machine` take.
+#[derive(Args, Debug, Clone)]
+pub struct RealtimeArgs {
+    #[command(flatten)]
+    pub machine: MachineArg,
+    /// A SocketCAN interface (can0, vcan0) or `virtual`.
+    #[arg(long, value_name = "IFACE|virtual")]
+    pub can: String,
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// The candump log to write (default: excavator-<command>-<unix time>.log).
+    #[arg(long, value_name = "FILE")]
+    pub log: Option<PathBuf>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum CanCommand {
+    /// Write a spec's CAN layout as a DBC file to stdout (nodes PC and MACHINE, SI units,
+    /// cycle times as GenMsgCycleTime), for cantools, SavvyCAN or CANalyzer.
+    Dbc {
+        /// The spec (YAML); without it, the built-in PC05 spec.
+        spec: Option<PathBuf>,
+    },
+    /// Software in the loop: the controller and the virtual machine on the in-process
+    /// virtual bus in simulated time, exchanging only CAN frames. Writes the bus as a
+    /// candump log to --log, the DBC beside it (<log>.dbc) and the events (<log>.events);
+    /// prints the bus load measured against the validator's prediction and the difference
+    /// from the in-process simulation.
+    Sil {
+        #[command(flatten)]
+        machine: MachineArg,
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// The candump log to write.
+        #[arg(long, value_name = "FILE")]
+        log: PathBuf,
+    },
+    /// The controller's real-time loop on a CAN bus: each controller sample it takes the
+    /// latest sensor frames, runs the controller and sends the set-points; its watchdog
+    /// clears the axis enable (the safe state) on a silent sensor, a bad frame, a NaN, an
+    /// e-stop frame or SIGINT. `--can virtual` runs it against the virtual machine on the
+    /// in-process bus in real time. Deadline misses and jitter are measured and reported.
+    Run(RealtimeArgs),
+    /// The plant simulator as the machine on a CAN bus, answering as its axis controllers
+    /// would (status frames out at their cycle times, set-points and enable in), in real
+    /// time. `--can virtual` puts the controller beside it on the in-process bus.
+    SimMachine(RealtimeArgs),
+    /// Decode a candump log with the machine's layout into a CSV time series (a header of
+    /// `signal [unit]` columns, one row per instant at which frames arrived, each signal its
+    /// latest value) and plots of the decoded signals. Malformed lines and frames that do
+    /// not decode are reported with file:line and never used.
+    Replay {
+        /// The candump log (`candump -l` format).
+        log: PathBuf,
+        #[command(flatten)]
+        machine: MachineArg,
+        /// Where replay.csv and the figures go.
+        #[arg(long, default_value = "out/replay")]
+        out: PathBuf,
+        /// Skip the figures.
+        #[arg(long)]
+        no_plots: bool,
+    },
+}
+
+pub fn run(command: CanCommand) -> Result<(), Failure> {
+    match command {
+        CanCommand::Dbc { spec } => dbc(spec.as_deref()),
+        CanCommand::Sil { machine, scenario, log } => run_sil(&machine, &scenario, &log),
+        CanCommand::Run(args) => run_realtime(args, Side::Pc),
+        CanCommand::SimMachine(args) => run_realtime(args, Side::Machine),
+        CanCommand::Replay { log, machine, out, no_plots } => replay(&log, &machine, &out, no_plots),
+    }
+}
+
+fn dbc(spec: Option<&Path>) -> Result<(), Failure> {
+    let (loaded, _) = crate::spec_arg::load(spec)?;
+    std::io::stdout().lock().write_all(excavator_can::dbc::dbc(&loaded.spec).as_bytes()).map_err(Failure::Output)
+}
+
+/// The spec and, for a built-in machine, its name.
+fn load_machine(arg: &MachineArg) -> Result<(Option<String>, LoadedSpec), Failure> {
+    match (&arg.machine, &arg.spec) {
+        (_, Some(path)) => Ok((None, crate::spec_arg::load(Some(path))?.0)),
+        (name, None) => {
+            let name = name.as_deref().unwrap_or("pc05");
+            let (loaded, _) = crate::spec_arg::load_built_in(crate::machines::find(name)?)?;
+            Ok((Some(name.to_owned()), loaded))
+        }
+    }
+}
+
+fn scenario_of(args: &ScenarioArgs) -> Result<Scenario, Failure> {
+    let soil = match args.soil.as_str() {
+        "none" => None,
+        name => Some(soil::preset(name).ok_or_else(|| {
+            Failure::Usage(format!(
+                "no soil is called {name:?} (the soils are {}, or none)",
+                soil::preset_names().join(", ")
+            ))
+        })?),
+    };
+    if let Some(d) = args.duration
+        && !(d.is_finite() && d > 0.0)
+    {
+        return Err(Failure::Usage(format!("--duration: must be a positive number of seconds (got {d})")));
+    }
+    Ok(Scenario { task: args.task.clone(), soil, duration: args.duration, seed: args.seed, ..Scenario::default() })
+}
+
+/// `<log>.<extension>` beside the log.
+fn beside(log: &Path, extension: &str) -> PathBuf {
+    let mut name = log.as_os_str().to_owned();
+    name.push(".");
+    name.push(extension);
+    PathBuf::from(name)
+}
+
+fn create(path: &Path, what: &str) -> Result<std::io::BufWriter<std::fs::File>, Failure> {
+    std::fs::File::create(path)
+        .map(std::io::BufWriter::new)
+        .map_err(|e| Failure::Usage(format!("{}: cannot write the {what}: {e}", path.display())))
+}
+
+fn write_text(path: &Path, what: &str, text: &str) -> Result<(), Failure> {
+    let mut w = create(path, what)?;
+    w.write_all(text.as_bytes())
+        .and_then(|()| w.flush())
+        .map_err(|e| Failure::Usage(format!("{}: cannot write the {what}: {e}", path.display())))
+}
+
+fn write_events(path: &Path, events: &EventLog) -> Result<(), Failure> {
+    let w = create(path, "events")?;
+    events.write_to(w).map_err(|e| Failure::Usage(format!("{}: cannot write the events: {e}", path.display())))
+}
+
+fn out(text: &str) -> Result<(), Failure> {
+    std::io::stdout().lock().write_all(text.as_bytes()).map_err(Failure::Output)
+}
+
+fn run_sil(arg: &MachineArg, scenario_args: &ScenarioArgs, log: &Path) -> Result<(), Failure> {
+    let s = scenario_of(scenario_args)?;
+    let (name, loaded) = load_machine(arg)?;
+    let spec = &loaded.spec;
+    let codec = AnyCodec::for_machine(name.as_deref(), &spec.can);
+    let file = create(log, "candump log")?;
+    let options = SilOptions {
+        timeout_samples: scenario_args.timeout_samples,
+        log: Some(Box::new(file)),
+        ..SilOptions::default()
+    };
+    let (run, reference) = match &name {
+        Some(n) => with_machine!(n.as_str(), |m| sil_and_reference(m, spec, &s, &codec, options))?,
+        None => sil_and_reference(&excavator_model::ReferenceModel::new(spec), spec, &s, &codec, options)?,
+    };
+    if let Some(e) = &run.log_error {
+        return Err(Failure::Usage(format!("{}: cannot write the candump log: {e}", log.display())));
+    }
+    let dbc_path = beside(log, "dbc");
+    write_text(&dbc_path, "DBC", &excavator_can::dbc::dbc(spec))?;
+    let events_path = beside(log, "events");
+    write_events(&events_path, &run.events)?;
+    let mut text = sil_summary(name.as_deref().unwrap_or(&spec.name), &codec, &run);
+    let (max, rms) = tip_difference(&run, &reference);
+    text.push_str(&format!(
+        "SIL vs in-process simulation: tip differs by {:.3} mm at most, {:.3} mm RMS, over {} axis samples\n",
+        max * 1e3,
+        rms * 1e3,
+        run.samples.len().min(reference.samples.len())
+    ));
+    for (path, what) in [(log, "candump log"), (&dbc_path, "DBC"), (&events_path, "events")] {
+        text.push_str(&format!("wrote {} ({what})\n", path.display()));
+    }
+    out(&text)?;
+    match (&run.plant_error, &run.trip) {
+        (Some(e), _) => Err(Failure::Run(format!("the plant stopped: {e}"))),
+        (None, Some(t)) => Err(Failure::Run(format!(
+            "the watchdog put the machine in the safe state at {} s: {}",
+            Timestamp(t.time),
+            t.cause
+        ))),
+        (None, None) => Ok(()),
+    }
+}
+
+fn sil_and_reference<M: Machine + Clone>(
+    m: &M,
+    spec: &MachineSpec,
+    s: &Scenario,
+    codec: &AnyCodec,
+    options: SilOptions,
+) -> Result<(SilRun, excavator_sim::run::Recording), Failure> {
+    let run = sil::run(m, spec, s, codec, options).map_err(|e| Failure::Run(e.to_string()))?;
+    let reference = scenario::simulate(m, spec, s, |_| {}).map_err(|e| Failure::Run(e.to_string()))?;
+    Ok((run, reference))
+}
+
+fn tip_difference(run: &SilRun, rec: &excavator_sim::run::Recording) -> (f64, f64) {
+    let d: Vec<f64> =
+        run.samples.iter().zip(&rec.samples).map(|(a, b)| (a.tip - b.tip).fixed_rows::<2>(0).norm()).collect();
+    let max = d.iter().copied().fold(0.0, f64::max);
+    (max, (d.iter().map(|x| x * x).sum::<f64>() / d.len().max(1) as f64).sqrt())
+}
+
+fn sil_summary(machine: &str, codec: &AnyCodec, run: &SilRun) -> String {
+    let (actual, worst) = run.measured_load();
+    let mut t = format!(
+        "{machine}: software in the loop on the virtual bus with {}; {:.1} s simulated, axis sample {} ms, controller sample {} ms\n",
+        codec.describe(),
+        run.duration,
+        run.axis_sample_time * 1e3,
+        run.controller_sample_time * 1e3
+    );
+    t.push_str(&format!(
+        "frames on the bus: {} ({} from the machine, {} from the controller)\n",
+        run.meter.frames, run.machine.frames_sent, run.pc.frames_sent
+    ));
+    t.push_str(&format!(
+        "bus load at {} kbit/s: measured {:.1} % (actual stuff bits), {:.1} % (worst-case stuffing); the validator predicts {:.1} %\n",
+        run.bitrate / 1e3,
+        actual * 100.0,
+        worst * 100.0,
+        run.predicted_load * 100.0
+    ));
+    t.push_str(&format!(
+        "controller: {} samples, {} bad frames, {} unknown IDs, {} set-points clamped; machine: {} bad frames, {} samples with the valves held at zero\n",
+        run.pc.samples, run.pc.bad_frames, run.pc.unknown_ids, run.pc.clamped, run.machine.bad_frames, run.machine.safe_samples
+    ));
+    match &run.trip {
+        Some(trip) => t.push_str(&format!("watchdog: safe state at {} s: {}\n", Timestamp(trip.time), trip.cause)),
+        None => t.push_str("watchdog: never tripped\n"),
+    }
+    t
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Side {
+    Pc,
+    Machine,
+}
+
+fn default_log(side: Side) -> PathBuf {
+    let name = match side {
+        Side::Pc => "run",
+        Side::Machine => "sim-machine",
+    };
+    PathBuf::from(format!("excavator-{name}-{}.log", realtime::epoch_us() / 1_000_000))
+}
+
+fn run_realtime(a: RealtimeArgs, side: Side) -> Result<(), Failure> {
+    let (can, args, log) = (a.can.as_str(), &a.scenario, a.log.clone());
+    let s = scenario_of(args)?;
+    let (name, loaded) = load_machine(&a.machine)?;
+    let spec = &loaded.spec;
+    let codec = AnyCodec::for_machine(name.as_deref(), &spec.can);
+    let bus = if can == "virtual" {
+        None
+    } else {
+        Some(SocketCanBus::open(can).map_err(|e| Failure::Usage(format!("--can {can}: {e}")))?)
+    };
+    let log = log.unwrap_or_else(|| default_log(side));
+    let interrupt = Arc::new(AtomicBool::new(false));
+    signal_hook::flag::register(signal_hook::consts::SIGINT, Arc::clone(&interrupt))
+        .map_err(|e| Failure::Internal(format!("cannot install the SIGINT handler: {e}")))?;
+    let recorder = Recorder::new(Some(CandumpWriter::new(Box::new(create(&log, "candump log")?), can)));
+    let job = Realtime { spec, scenario: &s, codec, bus, recorder, interrupt, side, timeout: args.timeout_samples };
+    let report = match &name {
+        Some(n) => with_machine!(n.as_str(), |m| job.go(m)),
+        None => job.go(&excavator_model::ReferenceModel::new(spec)),
+    }?;
+    let events_path = beside(&log, "events");
+    write_events(&events_path, &report.events)?;
+    let mut text = report.text;
+    text.push_str(&format!("wrote {} (candump log)\nwrote {} (events)\n", log.display(), events_path.display()));
+    out(&text)?;
+    match report.end {
+        End::Done => Ok(()),
+        End::Stopped(cause) if cause.contains("SIGINT") => Ok(()),
+        End::Stopped(cause) => Err(Failure::Run(format!("the watchdog put the machine in the safe state: {cause}"))),
+        End::Plant(e) => Err(Failure::Run(format!("the plant stopped: {e}"))),
+    }
+}
+
+struct Realtime<'a> {
+    spec: &'a MachineSpec,
+    scenario: &'a Scenario,
+    codec: AnyCodec,
+    bus: Option<SocketCanBus>,
+    recorder: Recorder,
+    interrupt: Arc<AtomicBool>,
+    side: Side,
+    timeout: u32,
+}
+
+struct RealtimeReport {
+    text: String,
+    end: End,
+    events: EventLog,
+}
+
+impl Realtime<'_> {
+    fn go<M: Machine + Clone>(self, m: &M) -> Result<RealtimeReport, Failure> {
+        let Prepared { task, plant, gains, duration, .. } =
+            scenario::prepare(m, self.spec, self.scenario).map_err(|e| Failure::Run(e.to_string()))?;
+        let law = AnyLaw::new(self.scenario.controller, &gains)
+            .ok_or_else(|| Failure::Run("the controller cannot be built from the spec's gains".into()))?;
+        let layout_error = |p: Vec<String>| Failure::Run(format!("the CAN layout does not fit: {}", p.join("; ")));
+        let config = PcConfig { timeout_samples: self.timeout, interrupt: Some(Arc::clone(&self.interrupt)) };
+        let make_pc = |law| PcNode::new(m.clone(), law, &gains, self.codec.clone(), config).map_err(layout_error);
+        let make_machine = || {
+            MachineNode::new(
+                plant.clone(),
+                self.scenario.sensors,
+                self.scenario.seed,
+                m.clone(),
+                &gains,
+                self.codec.clone(),
+                self.timeout,
+                Some(task.clone()),
+            )
+            .map_err(layout_error)
+        };
+        let hybrid = self.scenario.controller == ControllerKind::Hybrid;
+        let reference = |t: f64| -> TipReference {
+            let (mut r, phase) = task.reference(t);
+            if hybrid && phase == excavator_sim::tasks::Phase::Digging {
+                r.force = task.contact_force;
+            }
+            r
+        };
+        let mut text = String::new();
+        let mut events = EventLog::default();
+        let (end, meter) = match (self.bus, self.side) {
+            (None, _) => {
+                let mut pc = make_pc(law)?;
+                let mut machine = make_machine()?;
+                let bus = VirtualBus::new(256);
+                bus.set_recorder(self.recorder);
+                let (pc_timing, tick, end) = realtime::run_both(&mut pc, &mut machine, &bus, &reference, duration);
+                text.push_str(&format!(
+                    "controller and virtual machine on the in-process virtual bus, in real time ({})\n",
+                    self.codec.describe()
+                ));
+                text.push_str(&pc_timing.report("controller"));
+                text.push('\n');
+                text.push_str(&tick.report("axis sample (machine and controller)"));
+                text.push('\n');
+                text.push_str(&counters(&pc, Some(machine.counters)));
+                events.events.extend(pc.events.events.iter().cloned());
+                events.events.extend(machine.events.events.iter().cloned());
+                (end, finish(&mut bus.take_recorder())?)
+            }
+            (Some(bus), Side::Pc) => {
+                let mut pc = make_pc(law)?;
+                let mut bus = Recorded { bus, recorder: self.recorder };
+                let (timing, end) = realtime::run_pc(&mut pc, &mut bus, &reference, duration);
+                text.push_str(&timing_line(&timing, "controller"));
+                text.push_str(&counters(&pc, None));
+                events = pc.events.clone();
+                finish(&mut Some(bus.recorder)).map(|m| (end, m))?
+            }
+            (Some(bus), Side::Machine) => {
+                let mut machine = make_machine()?;
+                let mut bus = Recorded { bus, recorder: self.recorder };
+                let (timing, end) = realtime::run_machine(&mut machine, &mut bus, duration, &self.interrupt);
+                text.push_str(&timing_line(&timing, "virtual machine"));
+                text.push_str(&format!(
+                    "machine: {} frames received, {} bad, {} unknown IDs; {} axis samples with the valves held at zero\n",
+                    machine.counters.frames, machine.counters.bad_frames, machine.counters.unknown_ids, machine.counters.safe_samples
+                ));
+                events = machine.events.clone();
+                finish(&mut Some(bus.recorder)).map(|m| (end, m))?
+            }
+        };
+        if let Some(meter) = meter {
+            let (actual, worst) = meter.load(duration, self.spec.can.bitrate);
+            text.push_str(&format!(
+                "bus load (frames this node saw): {:.1} % measured, {:.1} % worst-case stuffing; predicted {:.1} %\n",
+                actual * 100.0,
+                worst * 100.0,
+                excavator_spec::can::bus_load(&self.spec.can) * 100.0
+            ));
+        }
+        events.events.sort_by_key(|e| e.time);
+        Ok(RealtimeReport { text, end, events })
+    }
+}
+
+fn timing_line(t: &Timing, what: &str) -> String {
+    format!("{}\n", t.report(what))
+}
+
+/// Flushes a recorder; its meter.
+fn finish(rec: &mut Option<Recorder>) -> Result<Option<excavator_can::meter::BusMeter>, Failure> {
+    match rec.take() {
+        Some(mut r) => {
+            r.finish().map_err(|e| Failure::Usage(format!("cannot write the candump log: {e}")))?;
+            Ok(Some(r.meter))
+        }
+        None => Ok(None),
+    }
+}
+
+fn counters<M: Machine, C: Codec>(
+    pc: &PcNode<M, C>,
+    machine: Option<excavator_can::machine::MachineCounters>,
+) -> String {
+    let c = pc.counters;
+    let mut t = format!(
+        "controller: {} samples, {} frames received ({} bad, {} unknown IDs, {} foreign commands), {} sent, {} set-points clamped\n",
+        c.samples, c.frames, c.bad_frames, c.unknown_ids, c.foreign_commands, c.frames_sent, c.clamped
+    );
+    match pc.trip() {
+        Some(trip) => t.push_str(&format!("watchdog: safe state at {} s: {}\n", Timestamp(trip.time), trip.cause)),
+        None => t.push_str("watchdog: never tripped\n"),
+    }
+    if let Some(m) = machine {
+        t.push_str(&format!(
+            "machine: {} bad frames, {} axis samples with the valves held at zero\n",
+            m.bad_frames, m.safe_samples
+        ));
+    }
+    t
+}
+
+fn replay(log: &Path, arg: &MachineArg, out_dir: &Path, no_plots: bool) -> Result<(), Failure> {
+    let (name, loaded) = load_machine(arg)?;
+    let spec = &loaded.spec;
+    let codec = AnyCodec::for_machine(name.as_deref(), &spec.can);
+    let display = log.display().to_string();
+    let text =
+        std::fs::read_to_string(log).map_err(|e| Failure::Usage(format!("{display}: cannot read the log: {e}")))?;
+    let (records, errors) = parse_log(&text);
+    for e in &errors {
+        eprintln!("{display}:{}: {}", e.line, e.message);
+    }
+    let layout = codec.layout();
+    let columns: Vec<(usize, usize)> =
+        layout.messages.iter().enumerate().flat_map(|(m, msg)| (0..msg.signals.len()).map(move |s| (m, s))).collect();
+    let mut latest: Vec<Option<f64>> = vec![None; columns.len()];
+    let mut rows: Vec<(u64, Vec<Option<f64>>)> = Vec::new();
+    let mut bad = 0usize;
+    let start = records.first().map_or(0, |r| r.time);
+    let n_records = records.len();
+    let mut replay = LogReplay::new(records);
+    while let Ok(Some(r)) = excavator_can::bus::CanBus::recv(&mut replay) {
+        let line = replay.last_record().map_or(0, |rec| rec.line);
+        match codec.decode(&r.frame) {
+            Ok(d) => {
+                for (k, &(m, s)) in columns.iter().enumerate() {
+                    if m == d.message {
+                        latest[k] = Some(d.values[s]);
+                    }
+                }
+            }
+            Err(e) => {
+                bad += 1;
+                let kind =
+                    if matches!(e, DecodeError::UnknownId { .. }) { "not in the layout" } else { "does not decode" };
+                eprintln!("{display}:{line}: {} {kind}: {} (not used)", r.frame, Explain(layout, e));
+                continue;
+            }
+        }
+        let t = r.time.saturating_sub(start);
+        match rows.last_mut() {
+            Some((time, values)) if *time == t => *values = latest.clone(),
+            _ => rows.push((t, latest.clone())),
+        }
+    }
+    std::fs::create_dir_all(out_dir)
+        .map_err(|e| Failure::Usage(format!("{}: cannot create the output directory: {e}", out_dir.display())))?;
+    let csv_path = out_dir.join("replay.csv");
+    let mut csv = String::from("time [s]");
+    for &(m, s) in &columns {
+        let signal = &layout.messages[m].signals[s];
+        let unit = signal.kind.unit();
+        csv.push_str(&format!(",{} [{}]", signal.name, if unit.is_empty() { "1" } else { unit }));
+    }
+    csv.push('\n');
+    for (t, values) in &rows {
+        csv.push_str(&format!("{:.6}", *t as f64 * 1e-6));
+        for v in values {
+            match v {
+                Some(v) => csv.push_str(&format!(",{v}")),
+                None => csv.push(','),
+            }
+        }
+        csv.push('\n');
+    }
+    write_text(&csv_path, "CSV", &csv)?;
+    let mut files = vec![csv_path];
+    if !no_plots && !rows.is_empty() {
+        files.extend(
+            excavator_sim::report::plots::write(&replay_figures(spec, &columns, &rows), out_dir)
+                .map_err(Failure::Run)?,
+        );
+    }
+    let mut text = format!(
+        "{display}: {} frames in {} lines, {} rows decoded with {}; {} malformed lines, {} frames not used\n",
+        n_records,
+        text.lines().count(),
+        rows.len(),
+        codec.describe(),
+        errors.len(),
+        bad
+    );
+    for f in &files {
+        text.push_str(&format!("wrote {}\n", f.display()));
+    }
+    out(&text)?;
+    match errors.len() {
+        0 => Ok(()),
+        n => Err(Failure::Run(format!(
+            "{display}: {n} malformed line{} (reported above, not used)",
+            if n == 1 { "" } else { "s" }
+        ))),
+    }
+}
+
+/// The decoded signals as figures: one panel per quantity (joint angles, ram forces,
+/// piston velocities, set-points), one series per signal.
+fn replay_figures(
+    spec: &MachineSpec,
+    columns: &[(usize, usize)],
+    rows: &[(u64, Vec<Option<f64>>)],
+) -> Vec<excavator_sim::report::plots::Figure> {
+    use excavator_sim::report::plots::{Figure, Panel, Series};
+    use excavator_spec::ir::SignalKind as K;
+    /// A panel: its title, its y label, and which signals it shows.
+    type Group = (&'static str, &'static str, fn(K) -> bool);
+    let groups: [Group; 4] = [
+        ("joint angles", "angle [rad]", |k| matches!(k, K::JointAngle(_))),
+        ("ram forces and force set-points", "force [N]", |k| matches!(k, K::RamForce(_) | K::ForceSetpoint(_))),
+        ("piston velocities and velocity set-points", "velocity [m/s]", |k| {
+            matches!(k, K::PistonVelocity(_) | K::VelocitySetpoint(_))
+        }),
+        ("position set-points", "position [m]", |k| matches!(k, K::PositionSetpoint(_))),
+    ];
+    let layout = &spec.can;
+    let panels = groups
+        .iter()
+        .map(|(title, y, pick)| Panel {
+            title: (*title).into(),
+            x_label: "time [s]".into(),
+            y_label: (*y).into(),
+            series: columns
+                .iter()
+                .enumerate()
+                .filter(|(_, (m, s))| pick(layout.messages[*m].signals[*s].kind))
+                .map(|(k, (m, s))| Series {
+                    label: layout.messages[*m].signals[*s].name.clone(),
+                    points: rows.iter().filter_map(|(t, v)| v[k].map(|x| (*t as f64 * 1e-6, x))).collect(),
+                    reference: layout.messages[*m].direction == Direction::Command,
+                })
+                .collect(),
+            equal_axes: false,
+        })
+        .filter(|p| !p.series.is_empty())
+        .collect();
+    vec![Figure { name: "replay_signals", title: format!("{}: CAN signals decoded from the log", spec.name), panels }]
+}

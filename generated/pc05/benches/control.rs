@@ -10,7 +10,7 @@
 use divan::{Bencher, black_box};
 use excavator::arm_controller::ArmMeasurement;
 use excavator::axis::AxisControllers;
-use excavator::{Cascade, ControllerGains, Machine, Sensors, TipReference, Vector3};
+use excavator::{Cascade, ControllerGains, ImpedanceCascade, Machine, Sensors, TipReference, Vector3};
 use excavator_model::ReferenceModel;
 
 fn main() {
@@ -38,21 +38,30 @@ fn inputs<M: Machine>(m: &M) -> (TipReference, Sensors) {
     (TipReference::hold(m.tip_pose(&q) + Vector3::new(0.01, -0.01, 0.0)), sensors)
 }
 
-fn outer_law<M: Machine>(b: Bencher, m: &M, gains: &ControllerGains) {
+/// A cascade warmed up on `inputs` for 100 axis samples (observers converged, set-points
+/// set). Every measured call starts from a clone of this state, so that each runs the same
+/// path: from a state that drifts with the iteration count, the cylinder controllers try one
+/// flow direction or both, and the time with them.
+fn warm<M: Machine>(m: &M, gains: &ControllerGains) -> (ImpedanceCascade, TipReference, Sensors) {
     let (r, s) = inputs(m);
     let mut c = Cascade::impedance(m, gains).unwrap_or_else(|| panic!("M_t"));
+    for _ in 0..100 {
+        c.step(m, &r, &s);
+    }
+    (c, r, s)
+}
+
+fn outer_law<M: Machine>(b: Bencher, m: &M, gains: &ControllerGains) {
+    let (c, r, s) = warm(m, gains);
     let measured =
         ArmMeasurement { joint_angles: s.joint_angles, ram_forces: s.ram_forces, piston_velocities: [0.01; 3] };
-    b.bench_local(|| c.arm.step(black_box(m), black_box(&r), black_box(&measured)));
+    b.with_inputs(|| c).bench_local_refs(|c| c.arm.step(black_box(m), black_box(&r), black_box(&measured)));
 }
 
 fn axis_controllers<M: Machine>(b: Bencher, m: &M, gains: &ControllerGains) {
-    let (r, s) = inputs(m);
-    let mut c = Cascade::impedance(m, gains).unwrap_or_else(|| panic!("M_t"));
-    // One cascade step sets the axis set-points.
-    c.step(m, &r, &s);
+    let (c, _, s) = warm(m, gains);
     // As the cascade runs them: one measurement for both halves of the sample.
-    b.bench_local(|| {
+    b.with_inputs(|| c).bench_local_refs(|c| {
         let measured = AxisControllers::measure(black_box(m), black_box(&s));
         c.axes.observe_measured(m, &s, &measured);
         c.axes.control_measured(&s, &measured)
@@ -60,10 +69,9 @@ fn axis_controllers<M: Machine>(b: Bencher, m: &M, gains: &ControllerGains) {
 }
 
 fn outer_period<M: Machine>(b: Bencher, m: &M, gains: &ControllerGains) {
-    let (r, s) = inputs(m);
-    let mut c = Cascade::impedance(m, gains).unwrap_or_else(|| panic!("M_t"));
+    let (c, r, s) = warm(m, gains);
     let n = c.outer_period();
-    b.bench_local(|| {
+    b.with_inputs(|| c).bench_local_refs(|c| {
         let mut u = 0.0;
         for _ in 0..n {
             u += c.step(black_box(m), black_box(&r), black_box(&s)).valve_voltages[0];
@@ -105,10 +113,20 @@ fn outer_period_reference_model(b: Bencher) {
     outer_period(b, &m, &g);
 }
 
-/// The `pc05::Controller` type as a user calls it, per axis sample.
+/// The `pc05::Controller` type as a user calls it, per axis sample (averaged over the ten
+/// samples of one outer period, from the same warmed state each time).
 #[divan::bench]
 fn pc05_controller_step(b: Bencher) {
     let (r, s) = inputs(&pc05::Pc05);
     let mut c = pc05::Controller::new();
-    b.bench_local(|| c.step(black_box(&r), black_box(&s)));
+    for _ in 0..100 {
+        c.step(&r, &s);
+    }
+    b.counter(divan::counter::ItemsCount::new(10usize)).with_inputs(|| c.clone()).bench_local_refs(|c| {
+        let mut u = 0.0;
+        for _ in 0..10 {
+            u += c.step(black_box(&r), black_box(&s)).valve_voltages[0];
+        }
+        u
+    });
 }

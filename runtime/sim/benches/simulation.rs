@@ -25,13 +25,24 @@ fn default_dig_run(b: Bencher) {
     b.bench_local(|| scenario::simulate(&pc05::Pc05, &spec, &Scenario::default(), |_| {}).map(|r| r.samples.len()));
 }
 
-/// One axis sample of the plant (four integration steps and a rigid-body refresh).
+/// One axis sample of the plant (four integration steps and a rigid-body refresh), its
+/// rigid-body terms from the reference model (as with a perturbed plant).
 #[divan::bench]
 fn plant_one_sample(b: Bencher) {
     let spec = spec();
     let model = ReferenceModel::new(&spec);
     let p = scenario::prepare(&model, &spec, &Scenario::default()).unwrap_or_else(|e| panic!("{e}"));
     let mut plant: Plant<ReferenceModel> = p.plant;
+    b.bench_local(|| plant.advance(black_box(&[0.3, -0.2, 0.1]), 1e-3));
+}
+
+/// The same with the rigid-body terms from the generated PC05 (the unperturbed plant).
+#[divan::bench]
+fn plant_one_sample_generated(b: Bencher) {
+    let spec = spec();
+    let p =
+        scenario::prepare_with(&pc05::Pc05, pc05::Pc05, &spec, &Scenario::default()).unwrap_or_else(|e| panic!("{e}"));
+    let mut plant: Plant<pc05::Pc05> = p.plant;
     b.bench_local(|| plant.advance(black_box(&[0.3, -0.2, 0.1]), 1e-3));
 }
 

@@ -22,7 +22,6 @@ use excavator_can::virtual_bus::VirtualBus;
 use excavator_control::{Machine, TipReference};
 use excavator_sim::run::ControllerKind;
 use excavator_sim::scenario::{self, Prepared, Scenario};
-use excavator_sim::soil;
 use excavator_spec::LoadedSpec;
 use excavator_spec::ir::{Direction, MachineSpec};
 
@@ -144,21 +143,9 @@ fn load_machine(arg: &MachineArg) -> Result<(Option<String>, LoadedSpec), Failur
 }
 
 fn scenario_of(args: &ScenarioArgs) -> Result<Scenario, Failure> {
-    let soil = match args.soil.as_str() {
-        "none" => None,
-        name => Some(soil::preset(name).ok_or_else(|| {
-            Failure::Usage(format!(
-                "no soil is called {name:?} (the soils are {}, or none)",
-                soil::preset_names().join(", ")
-            ))
-        })?),
-    };
-    if let Some(d) = args.duration
-        && !(d.is_finite() && d > 0.0)
-    {
-        return Err(Failure::Usage(format!("--duration: must be a positive number of seconds (got {d})")));
-    }
-    Ok(Scenario { task: args.task.clone(), soil, duration: args.duration, seed: args.seed, ..Scenario::default() })
+    let soil = crate::simulate::soil_arg(&args.soil)?;
+    let duration = crate::simulate::duration_arg(args.duration)?;
+    Ok(Scenario { task: args.task.clone(), soil, duration, seed: args.seed, ..Scenario::default() })
 }
 
 /// `<log>.<extension>` beside the log.

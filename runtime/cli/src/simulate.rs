@@ -115,23 +115,34 @@ pub fn run(command: SimCommand) -> Result<(), Failure> {
     }
 }
 
-/// The scenario the arguments describe, for one controller.
-fn scenario(args: &RunArgs, controller: ControllerKind) -> Result<Scenario, Failure> {
-    let soil = match args.soil.as_str() {
-        "none" => None,
-        name => Some(soil::preset(name).ok_or_else(|| {
+/// The `--soil` argument: a preset's name, or `none`.
+pub(crate) fn soil_arg(name: &str) -> Result<Option<soil::Soil>, Failure> {
+    match name {
+        "none" => Ok(None),
+        name => soil::preset(name).map(Some).ok_or_else(|| {
             Failure::Usage(format!(
                 "no soil is called {name:?} (the soils are {}, or none)",
                 soil::preset_names().join(", ")
             ))
-        })?),
-    };
-    let perturbation = Perturbation::parse(&args.perturb).map_err(|e| Failure::Usage(format!("--perturb: {e}")))?;
-    if let Some(d) = args.duration
-        && !(d.is_finite() && d > 0.0)
-    {
-        return Err(Failure::Usage(format!("--duration: must be a positive number of seconds (got {d})")));
+        }),
     }
+}
+
+/// The `--duration` argument, checked.
+pub(crate) fn duration_arg(duration: Option<f64>) -> Result<Option<f64>, Failure> {
+    match duration {
+        Some(d) if !(d.is_finite() && d > 0.0) => {
+            Err(Failure::Usage(format!("--duration: must be a positive number of seconds (got {d})")))
+        }
+        d => Ok(d),
+    }
+}
+
+/// The scenario the arguments describe, for one controller.
+fn scenario(args: &RunArgs, controller: ControllerKind) -> Result<Scenario, Failure> {
+    let soil = soil_arg(&args.soil)?;
+    let perturbation = Perturbation::parse(&args.perturb).map_err(|e| Failure::Usage(format!("--perturb: {e}")))?;
+    duration_arg(args.duration)?;
     if let Some(h) = args.plant_step
         && !(h.is_finite() && h > 0.0 && h <= 1e-2)
     {

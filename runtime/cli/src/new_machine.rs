@@ -1375,8 +1375,7 @@ nalgebra.workspace = true
 # The generated tests compare with the reference model and read the spec.
 excavator-model.workspace = true
 excavator-spec.workspace = true
-# The expansion snapshot and the allocation test.
-excavator-emit.workspace = true
+# The expansion snapshot and the allocation tests.
 excavator-tests = { path = "../../tests" }
 
 [lints]
@@ -1395,137 +1394,21 @@ excavator::machine!("../../machine-specs/{name}.yaml");
 const EXPANSION_RS: &str = r#"//! `expanded.rs` is the macro's expansion of this crate's spec: reviewers read the generated
 //! code there, so it must not go stale. `UPDATE_SNAPSHOTS=1` rewrites it.
 
-use std::path::Path;
-
 /// The literal `src/lib.rs` gives the macro.
 const SPEC: &str = "../../machine-specs/{name}.yaml";
 
 #[test]
 fn the_checked_in_expansion_is_current() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let lib = std::fs::read_to_string(dir.join("src/lib.rs")).unwrap_or_else(|e| panic!("{e}"));
-    assert!(lib.contains(&format!("excavator::machine!({SPEC:?});")), "src/lib.rs no longer expands {SPEC}");
-    let (loaded, _) = excavator_model::checks::load_and_check(&dir.join(SPEC), SPEC).unwrap_or_else(|d| panic!("{d}"));
-    let code = excavator_emit::emit(&loaded, SPEC).unwrap_or_else(|d| panic!("{d}"));
-    let text = excavator_emit::pretty(&code, SPEC).unwrap_or_else(|e| panic!("{e}"));
-    excavator_tests::check_snapshot(&dir.join("expanded.rs"), &text).unwrap_or_else(|e| panic!("{e}"));
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    excavator_tests::generated::check_expansion(dir, SPEC).unwrap_or_else(|e| panic!("{e}"));
 }
 "#;
 
-const ALLOCATIONS_RS: &str = r#"//! Every generated function allocates nothing: a counting global allocator (per thread,
-//! because the test harness runs tests on several threads) around calls of each one, on
-//! good input and on the error paths. Nothing here depends on the machine: the pose is the
-//! middle of its joint ranges and the CAN frames are every identifier below 0x800.
+const ALLOCATIONS_RS: &str = r#"//! Nothing this crate exports allocates — the generated functions (on good input and on the
+//! error paths), the CAN codec and the controllers — under a counting global allocator; the
+//! tests are `excavator_tests::generated_allocation_tests!`, the same for every machine.
 
-use excavator::{Machine, Vector3};
-use excavator_tests::allocations::{Counting, allocations};
-
-// The machine's own items, in a group of their own: rustfmt orders imports within a group,
-// and the crate's name may sort before or after `excavator`.
-use {name}::{Type} as Generated;
-use {name}::can;
-use {name}::{Controller, HybridController, PositionController};
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-#[test]
-fn the_counter_sees_a_heap_allocation() {
-    let (n, v) = allocations(|| vec![1.0f64; 16]);
-    assert!(n >= 1 && v.len() == 16, "the counting allocator counted {n}");
-}
-
-#[test]
-fn the_machine_functions_do_not_allocate() {
-    let m = Generated;
-    let p = m.parameters();
-    let mid = |i: usize| 0.5 * (p.joint_lower[i] + p.joint_upper[i]);
-    let (q, qd, qdd) =
-        (Vector3::new(mid(0), mid(1), mid(2)), Vector3::new(0.1, -0.2, 0.3), Vector3::new(1.0, 0.5, -0.5));
-    let far = Vector3::new(1e3, 0.0, 0.0);
-    let (n, acc) = allocations(|| {
-        let mut acc = 0.0;
-        for _ in 0..100 {
-            let t = m.dynamics_terms(&q, &qd);
-            acc += t.inertia[(0, 0)] + t.coriolis[0] + t.gravity[0] + t.jacobian[(0, 0)] + t.tip[0];
-            acc += m.tip_pose(&q)[0] + m.jacobian(&q)[(1, 1)] + m.jacobian_derivative(&q, &qd)[(0, 1)];
-            acc += m.jacobian_derivative_times_velocity(&q, &qd)[1] + m.inertia_matrix(&q)[(1, 2)];
-            acc += m.coriolis_matrix(&q, &qd)[(0, 1)] + m.coriolis_vector(&q, &qd)[2] + m.gravity_vector(&q)[1];
-            acc += m.inverse_dynamics(&q, &qd, &qdd)[0] + m.actuation_matrix(&q)[(2, 2)];
-            acc += m.forward_dynamics(&q, &qd, &qdd).map_or(0.0, |a| a[0]);
-            acc += m.cartesian_dynamics(&q, &qd).map_or(0.0, |c| c.inertia[(0, 0)]);
-            acc += m.inverse_kinematics(&t.tip).map_or(0.0, |x| x[0]);
-            acc += m.inverse_kinematics(&far).map_or(1.0, |x| x[0]);
-            let y = m.cylinder_positions(&q);
-            acc += m.joint_angles(&y).map_or(0.0, |x| x[0]) + m.moment_arms(&q)[0];
-            acc += m.joint_angles(&(y * 10.0)).map_or(1.0, |x| x[0]);
-            acc += m.load_torques(&q, &Vector3::new(100.0, 10.0, 0.0))[0];
-            acc += Generated::bucket_force_model(0.1, 5e6, 2e6, 1.0).b1;
-            acc += Generated::arm_pressure_rates(0.2, 0.1, 5e6, 2e6, -1.0).0;
-            acc += Generated::boom_ram_force(5e6, 2e6);
-        }
-        acc
-    });
-    assert_eq!(n, 0, "the generated machine functions allocated {n} times");
-    assert!(acc.is_finite());
-}
-
-#[test]
-fn the_can_codec_does_not_allocate() {
-    // Every identifier below 0x800 (standard and extended) with all-zero and all-one data of every length: unknown
-    // identifiers, wrong lengths, out-of-range signals, and the frames that decode, which
-    // are encoded again and must decode to the same message.
-    let (n, (decoded, round_trips)) = allocations(|| {
-        let (mut decoded, mut round_trips) = (0usize, 0usize);
-        for (id, extended) in (0..0x800u32).flat_map(|id| [(id, false), (id, true)]) {
-            for len in 0..=8 {
-                for byte in [0x00u8, 0xff] {
-                    let data = [byte; 8];
-                    let Ok(message) = can::decode(id, extended, &data[..len]) else { continue };
-                    decoded += 1;
-                    if let Ok((back_id, back_extended, frame, length)) = message.encode() {
-                        let again = can::decode(back_id, back_extended, &frame[..length]);
-                        round_trips +=
-                            usize::from((back_id, back_extended) == (id, extended) && again.ok() == Some(message));
-                    }
-                }
-            }
-        }
-        (decoded, round_trips)
-    });
-    assert_eq!(n, 0, "the generated CAN codec allocated {n} times");
-    assert!(decoded > 0, "no frame of any identifier decoded");
-    assert_eq!(round_trips, decoded, "{} decoded frames did not survive encode and decode", decoded - round_trips);
-}
-
-#[test]
-fn the_generated_controllers_do_not_allocate() {
-    let m = Generated;
-    let p = m.parameters();
-    let q = Vector3::from_fn(|i, _| 0.5 * (p.joint_lower[i] + p.joint_upper[i]));
-    let reference = excavator::TipReference::hold(m.tip_pose(&q) + Vector3::new(0.01, -0.01, 0.0));
-    let supply = p.hydraulics.supply_pressure;
-    let (p1, p2) = (0.4 * supply, 0.25 * supply);
-    let sensors = excavator::Sensors {
-        joint_angles: [q[0], q[1], q[2]],
-        ram_forces: p.cylinders.map(|c| c.head_area * p1 - c.annulus_area * p2),
-        head_pressures: [p1; 3],
-        rod_pressures: [p2; 3],
-    };
-    let (n, volts) = allocations(|| {
-        let mut controllers = (Controller::new(), PositionController::new(), HybridController::new());
-        let mut volts = 0.0;
-        // Ten outer-law samples at the axis rate.
-        for _ in 0..100 {
-            volts += controllers.0.step(&reference, &sensors).valve_voltages[0];
-            volts += controllers.1.step(&reference, &sensors).valve_voltages[1];
-            volts += controllers.2.step(&reference, &sensors).valve_voltages[2];
-        }
-        volts
-    });
-    assert_eq!(n, 0, "the generated controllers allocated {n} times");
-    assert!(volts.is_finite());
-}
+excavator_tests::generated_allocation_tests! { {name}, {Type} }
 "#;
 
 #[cfg(test)]

@@ -132,7 +132,7 @@ fn without_a_urdf_the_scaffold_is_the_pc05_and_passes_the_check() {
     assert!(!w.path("machine-specs/digger.urdf").exists());
     // The crate's files are the pattern of the repository's generated crates.
     let allocations = w.read("generated/digger/tests/allocations.rs");
-    assert!(allocations.contains("use digger::Digger as Generated;"), "{allocations}");
+    assert!(allocations.contains("excavator_tests::generated_allocation_tests! { digger, Digger }"), "{allocations}");
 }
 
 #[test]

@@ -47,29 +47,8 @@ pub fn circle_intersection(c1: &Point, r1: f64, c2: &Point, r2: f64, side: f64) 
     (c1 + ex * a + perp(&ex) * (side * h), meets)
 }
 
-/// The angle `theta` shifted by whole turns into [lower, upper] if possible; otherwise the
-/// shift that lands nearest to the range.
-pub fn wrap_into(theta: f64, lower: f64, upper: f64) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let mid = 0.5 * (lower + upper);
-    let k = ((mid - theta) / tau).round();
-    let candidate = theta + k * tau;
-    // The range may be offset from its midpoint's nearest turn; try the neighbours.
-    [candidate, candidate - tau, candidate + tau]
-        .into_iter()
-        .min_by(|a, b| distance_to_range(*a, lower, upper).total_cmp(&distance_to_range(*b, lower, upper)))
-        .unwrap_or(candidate)
-}
-
-pub fn distance_to_range(x: f64, lower: f64, upper: f64) -> f64 {
-    if x < lower {
-        lower - x
-    } else if x > upper {
-        x - upper
-    } else {
-        0.0
-    }
-}
+/// Shared with generated code, so that both pick the same branch of an angle.
+pub use excavator_control::math::{distance_to_range, wrap_into};
 
 #[cfg(test)]
 mod tests {

@@ -2,12 +2,20 @@
 //! (`excavator-control`: the `Machine` trait, parameters, the cylinder equations) and the
 //! `machine!` macro that turns a spec into code for one machine:
 //!
-//! ```ignore
-//! #![no_std]
+//! ```
 //! excavator::machine!("../../machine-specs/pc05.yaml");
+//!
+//! # fn main() {
+//! use excavator::{Machine, Vector3};
+//! let d = Pc05.inertia_matrix(&Vector3::new(0.5, -1.5, -1.0));
+//! assert!(d[(0, 0)] > 0.0 && d == d.transpose());
+//! let mut controller = Controller::new(); // the paper's impedance controller, the spec's gains
+//! # let _ = &mut controller;
+//! # }
 //! ```
 //!
-//! The path is relative to the invoking crate's `Cargo.toml`. The macro checks the spec as
+//! (a machine crate's `src/lib.rs` is that one line, under `#![no_std]`: see
+//! `generated/pc05`). The path is relative to the invoking crate's `Cargo.toml`. The macro checks the spec as
 //! `excavator check` does; every problem becomes a compile error on the string literal.
 //! A generated crate depends on `excavator` and `nalgebra`; its generated tests also need
 //! `excavator-model` and `excavator-spec` as dev-dependencies.

@@ -1,42 +1,6 @@
 //! The few machine-independent helpers generated code calls, in `no_std` form.
 
-/// x rounded half away from zero.
-#[inline]
-pub fn round(x: f64) -> f64 {
-    libm::round(x)
-}
-
-/// How far x lies outside [lower, upper]; 0 inside.
-#[inline]
-pub fn distance_to_range(x: f64, lower: f64, upper: f64) -> f64 {
-    if x < lower {
-        lower - x
-    } else if x > upper {
-        x - upper
-    } else {
-        0.0
-    }
-}
-
-/// The angle `theta` shifted by whole turns into [lower, upper] if possible, otherwise the
-/// shift that lands nearest to the range: the turn nearest the range's middle, or one
-/// either side of it (the first of equals).
-#[inline]
-pub fn wrap_into(theta: f64, lower: f64, upper: f64) -> f64 {
-    let tau = core::f64::consts::TAU;
-    let turns = round((0.5 * (lower + upper) - theta) / tau);
-    let centre = theta + turns * tau;
-    let mut best = centre;
-    let mut gap = distance_to_range(centre, lower, upper);
-    for candidate in [centre - tau, centre + tau] {
-        let d = distance_to_range(candidate, lower, upper);
-        if d < gap {
-            best = candidate;
-            gap = d;
-        }
-    }
-    best
-}
+pub use excavator_control::math::{distance_to_range, round, wrap_into};
 
 #[cfg(test)]
 mod tests {

@@ -186,25 +186,26 @@ pub fn plan<M: Machine>(name: &str, m: &M, reach: f64, contact_force: Vector3<f6
     // The paper's 0.2 m cut for the 1.5 t PC05 (reach 3.3 m) is 6 % of the reach.
     let depth = 0.06 * r;
     let air = 0.1 * r;
+    // Penetrate–drag–curl (Figs. 5–6), shared by dig and load: in at 83 % of the ground reach, drag to
+    // 55 %, curl out; `at(x, z, ψ)` is the pose at x·far, z, ψ degrees.
+    let digging_pass =
+        |at: &dyn Fn(f64, f64, f64) -> Result<Vector3<f64>, TaskError>| -> Result<Vec<Waypoint>, TaskError> {
+            Ok(vec![
+                waypoint(0.0, at(0.86, air, -80.0)?, Phase::Free),
+                waypoint(1.0, at(0.86, air, -80.0)?, Phase::Free),
+                waypoint(2.5, at(0.83, 0.0, -90.0)?, Phase::Free),
+                waypoint(4.0, at(0.79, -depth, -100.0)?, Phase::Digging),
+                waypoint(8.0, at(0.55, -depth, -120.0)?, Phase::Digging),
+                waypoint(10.5, at(0.48, air, -200.0)?, Phase::Digging),
+            ])
+        };
     let task = match name {
-        // Penetrate–drag–curl (Figs. 5–6): in at 83 % of the ground reach, drag to 55 %,
-        // curl out.
+        // The digging pass and a hold (Figs. 5–6).
         "dig" => {
             let f = |x: f64, z: f64, psi: f64| feasible(m, x * far, z, deg(psi), "dig");
-            Task {
-                name: "dig",
-                waypoints: vec![
-                    waypoint(0.0, f(0.86, air, -80.0)?, Phase::Free),
-                    waypoint(1.0, f(0.86, air, -80.0)?, Phase::Free),
-                    waypoint(2.5, f(0.83, 0.0, -90.0)?, Phase::Free),
-                    waypoint(4.0, f(0.79, -depth, -100.0)?, Phase::Digging),
-                    waypoint(8.0, f(0.55, -depth, -120.0)?, Phase::Digging),
-                    waypoint(10.5, f(0.48, air, -200.0)?, Phase::Digging),
-                    waypoint(12.0, f(0.48, air, -200.0)?, Phase::Free),
-                ],
-                contact_force,
-                depth,
-            }
+            let mut waypoints = digging_pass(&f)?;
+            waypoints.push(waypoint(12.0, f(0.48, air, -200.0)?, Phase::Free));
+            Task { name: "dig", waypoints, contact_force, depth }
         }
         // Rotary cutting (Fig. 7): the arm cylinder steps between 15 % and 37 % of its
         // stroke (0.07 and 0.17 m on the PC05), boom and bucket held, in free space.
@@ -235,24 +236,15 @@ pub fn plan<M: Machine>(name: &str, m: &M, reach: f64, contact_force: Vector3<f6
         "load" => {
             let f = |x: f64, z: f64, psi: f64| feasible(m, x * far, z, deg(psi), "load");
             let truck = 0.35 * r;
-            Task {
-                name: "load",
-                waypoints: vec![
-                    waypoint(0.0, f(0.86, air, -80.0)?, Phase::Free),
-                    waypoint(1.0, f(0.86, air, -80.0)?, Phase::Free),
-                    waypoint(2.5, f(0.83, 0.0, -90.0)?, Phase::Free),
-                    waypoint(4.0, f(0.79, -depth, -100.0)?, Phase::Digging),
-                    waypoint(8.0, f(0.55, -depth, -120.0)?, Phase::Digging),
-                    waypoint(10.5, f(0.48, air, -200.0)?, Phase::Digging),
-                    waypoint(13.0, f(0.7, truck, -200.0)?, Phase::Free),
-                    waypoint(15.0, f(0.7, truck, -60.0)?, Phase::Dumping),
-                    waypoint(16.0, f(0.7, truck, -60.0)?, Phase::Dumping),
-                    waypoint(18.5, f(0.86, air, -80.0)?, Phase::Free),
-                    waypoint(20.0, f(0.86, air, -80.0)?, Phase::Free),
-                ],
-                contact_force,
-                depth,
-            }
+            let mut waypoints = digging_pass(&f)?;
+            waypoints.extend([
+                waypoint(13.0, f(0.7, truck, -200.0)?, Phase::Free),
+                waypoint(15.0, f(0.7, truck, -60.0)?, Phase::Dumping),
+                waypoint(16.0, f(0.7, truck, -60.0)?, Phase::Dumping),
+                waypoint(18.5, f(0.86, air, -80.0)?, Phase::Free),
+                waypoint(20.0, f(0.86, air, -80.0)?, Phase::Free),
+            ]);
+            Task { name: "load", waypoints, contact_force, depth }
         }
         // Free-space tracking: a rectangle in the air.
         "free" => {

@@ -108,7 +108,10 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
     let position = ident(&format!("{name}_cylinder_position"));
     let moment_arm = ident(&format!("{name}_moment_arm"));
     let angle = ident(&format!("{name}_joint_angle"));
-    let (position_body, arm_body, inverse_body, what) = match &map.kind {
+    let kinematics = ident(&format!("{name}_cylinder_kinematics"));
+    // Each map is a prelude (the sines, cosines and pins at θ, ending in `length`) and the
+    // arm's closing expression: y, dy/dθ and both at once share the prelude.
+    let (prelude, arm_tail, inverse_body, what) = match &map.kind {
         MapKind::TwoPin { u, v, branch } => {
             let (uv_dot, uv_cross) = (u.dot(v), u.x * v.y - u.y * v.x);
             let (a, b) = (u.norm(), v.norm());
@@ -130,11 +133,8 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
             let alpha_value = add(&branch_acos, &angle_shift).tokens();
             let theta = wrapped(cx, i, joint_angle_of(cx, i, quote!(alpha)));
             (
-                quote!(#rotated length - #retracted),
-                quote! {
-                    #rotated
-                    (#arm) / length
-                },
+                rotated,
+                quote!((#arm) / length),
                 quote! {
                     /// The law of cosines: ℓ² = |u|² + |v|² − 2|u||v|cos φ, φ = α + ∠v − ∠u.
                     let c = (#ab_sq - length * length) / #two_ab;
@@ -190,9 +190,8 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
             let alpha_value = sub(&Val::expr(quote!(atan2(#okz, #okx))), &angle_k).tokens();
             let theta = wrapped(cx, i, joint_angle_of(cx, i, quote!(alpha)));
             (
-                quote!(#pins length - #retracted),
-                quote! {
-                    #pins
+                pins,
+                quote! {{
                     /// K moves along perp(K − O) at dθ; H turns about J at the rate that keeps
                     /// |H − K| fixed.
                     let (dk_x, dk_z) = (#dkx, #dkz);
@@ -202,7 +201,7 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
                     let along = hk_x * pj_x + hk_z * pj_z;
                     let omega_h = if along == 0.0 { 0.0 } else { (hk_x * dk_x + hk_z * dk_z) / along };
                     (gh_x * pj_x * omega_h + gh_z * pj_z * omega_h) / length
-                },
+                }},
                 quote! {
                     /// H from the cylinder length (about G) and the H-link (about J); then K
                     /// from the bucket link (about H) and the bucket joint (about O).
@@ -220,6 +219,7 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
     };
     let doc_position = format!(" y = f(θ) of the {name} cylinder, m; θ in rad.");
     let doc_arm = format!(" dy/dθ of the {name} cylinder, m/rad, its entry of Ã (eq. 1): {what}.");
+    let doc_kinematics = format!(" y = f(θ), m, and dy/dθ, m/rad, of the {name} cylinder from one prelude; θ in rad.");
     let doc_angle = format!(" θ = f⁻¹(y) of the {name} cylinder, rad, wrapped into the joint's range.");
     let force_model = ident(&format!("{name}_force_model"));
     let pressure_rates = ident(&format!("{name}_pressure_rates"));
@@ -235,13 +235,22 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
         #[doc = #doc_position]
         #[inline]
         pub fn #position(theta: f64) -> f64 {
-            #position_body
+            #prelude
+            length - #retracted
         }
 
         #[doc = #doc_arm]
         #[inline]
         pub fn #moment_arm(theta: f64) -> f64 {
-            #arm_body
+            #prelude
+            #arm_tail
+        }
+
+        #[doc = #doc_kinematics]
+        #[inline]
+        pub fn #kinematics(theta: f64) -> (f64, f64) {
+            #prelude
+            (length - #retracted, #arm_tail)
         }
 
         #[doc = #doc_angle]

@@ -51,6 +51,7 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
     let cylinders = (0..3).map(|i| cylinder_functions(cx, i));
     let [y2, y3, y4] = per_cylinder("cylinder_position", "q");
     let [a2, a3, a4] = per_cylinder("moment_arm", "q");
+    let [k2, k3, k4] = per_cylinder("cylinder_kinematics", "q");
     let [t2, t3, t4] = per_cylinder("joint_angle", "y");
     let doc = [
         format!(" {}", cx.spec.description),
@@ -149,6 +150,15 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
                 #[inline]
                 fn moment_arms(&self, q: &Vector3<f64>) -> Vector3<f64> {
                     Vector3::new(#a2, #a3, #a4)
+                }
+
+                /// y = f(θ) and dy/dθ, each cylinder's trigonometry and pins evaluated once.
+                #[inline]
+                fn cylinder_kinematics(&self, q: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+                    let (y2, a2) = #k2;
+                    let (y3, a3) = #k3;
+                    let (y4, a4) = #k4;
+                    (Vector3::new(y2, y3, y4), Vector3::new(a2, a3, a4))
                 }
 
                 /// τ = Dθ̈ + Cθ̇ + G (eq. 1), sharing the trigonometry.

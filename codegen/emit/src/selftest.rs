@@ -173,6 +173,8 @@ pub fn module(cx: &Context, name: &Ident, spec_path: &str) -> TokenStream {
                     assert!(close(&m.gravity_vector(&q), &r.gravity_vector(&q), RELATIVE), "{}", at("G"));
                     assert!(close(&m.cylinder_positions(&q), &r.cylinder_positions(&q), RELATIVE), "{}", at("y"));
                     assert!(close(&m.moment_arms(&q), &r.moment_arms(&q), RELATIVE), "{}", at("dy/dθ"));
+                    // The fused map is the two separate ones, to the bit.
+                    assert_eq!(m.cylinder_kinematics(&q), (m.cylinder_positions(&q), m.moment_arms(&q)), "{}", at("y, dy/dθ"));
                     assert!(close(&m.actuation_matrix(&q), &r.actuation_matrix(&q), RELATIVE), "{}", at("Ã"));
                     assert!(close(&m.inverse_dynamics(&q, &qd, &qdd), &r.inverse_dynamics(&q, &qd, &qdd), RELATIVE), "{}", at("τ"));
                     let (a, b) = (m.dynamics_terms(&q, &qd), r.dynamics_terms(&q, &qd));

@@ -32,7 +32,7 @@ fn a_sil_dig_matches_the_in_process_run_to_the_quantisation() {
     // What the bus does not carry: the valves' saturation, which the in-process cascade
     // feeds back to the outer law's anti-windup. On this run the valves never saturate, so
     // the two exchange the same information.
-    assert!(rec.samples.iter().all(|s| !s.output.diagnostics.flags.valve_saturated.iter().any(|x| *x)));
+    assert!(rec.samples.iter().all(|s| !s.valve_saturated.iter().any(|x| *x)));
 
     let (max, rms) = tip_difference(&sil, &rec);
     // The scalings: 1e-4 rad per joint angle (0.33 mm at the PC05's 3.3 m reach), 2 N of

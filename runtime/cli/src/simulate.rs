@@ -177,8 +177,12 @@ fn progress_bar(label: &str) -> Option<indicatif::ProgressBar> {
 type RunOne<'a> = &'a dyn Fn(&Scenario, &mut dyn FnMut(f64)) -> Result<Recording, Failure>;
 
 /// Runs the scenarios with the machine's controller; `(machine name, recordings)`.
-fn run_all(args: &RunArgs, scenarios: &[Scenario]) -> Result<(String, Vec<Recording>), Failure> {
-    let one = |m: RunOne| {
+/// Runs every scenario on the machine `args` name. Returns the machine's name, the
+/// recordings and the wall-clock time of the simulation alone (without loading and
+/// checking the spec), s.
+fn run_all(args: &RunArgs, scenarios: &[Scenario]) -> Result<(String, Vec<Recording>, f64), Failure> {
+    let mut wall = 0.0;
+    let mut one = |m: RunOne| {
         let mut recordings = Vec::new();
         for s in scenarios {
             let bar = progress_bar(&format!("{} {}", s.controller.name(), s.task));
@@ -187,7 +191,9 @@ fn run_all(args: &RunArgs, scenarios: &[Scenario]) -> Result<(String, Vec<Record
                     b.set_position((f * 1000.0) as u64);
                 }
             };
+            let start = std::time::Instant::now();
             recordings.push(m(s, &mut tick)?);
+            wall += start.elapsed().as_secs_f64();
             if let Some(b) = bar {
                 b.finish_and_clear();
             }
@@ -199,14 +205,14 @@ fn run_all(args: &RunArgs, scenarios: &[Scenario]) -> Result<(String, Vec<Record
             let (loaded, _) = crate::spec_arg::load(Some(path))?;
             let model = excavator_model::ReferenceModel::new(&loaded.spec);
             let recordings = one(&|s, tick| simulate_with(&model, &loaded.spec, s, tick))?;
-            Ok((loaded.spec.name.clone(), recordings))
+            Ok((loaded.spec.name.clone(), recordings, wall))
         }
         (name, None) => {
             let name = name.as_deref().unwrap_or("pc05");
             let built_in = crate::machines::find(name)?;
             let (loaded, _) = crate::spec_arg::load_built_in(built_in)?;
             let recordings = with_machine!(name, |m| one(&|s, tick| simulate_with(m, &loaded.spec, s, tick)))?;
-            Ok((name.to_string(), recordings))
+            Ok((name.to_string(), recordings, wall))
         }
     }
 }
@@ -265,9 +271,7 @@ fn describe(machine: &str, args: &RunArgs, s: &Scenario, rec: &Recording) -> Str
 
 fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
     let s = scenario(args, kind)?;
-    let start = std::time::Instant::now();
-    let (machine, mut recordings) = run_all(args, std::slice::from_ref(&s))?;
-    let wall = start.elapsed().as_secs_f64();
+    let (machine, mut recordings, wall) = run_all(args, std::slice::from_ref(&s))?;
     let rec = recordings.pop().ok_or_else(|| Failure::Internal("no recording".into()))?;
     let summary = metrics::summarize(&rec);
     let mut text = describe(&machine, args, &s, &rec);
@@ -288,7 +292,7 @@ fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
 
 fn compare(args: &RunArgs) -> Result<(), Failure> {
     let scenarios = ControllerKind::ALL.map(|k| scenario(args, k)).into_iter().collect::<Result<Vec<_>, _>>()?;
-    let (machine, recordings) = run_all(args, &scenarios)?;
+    let (machine, recordings, _) = run_all(args, &scenarios)?;
     let summaries: Vec<(String, metrics::Summary)> =
         recordings.iter().map(|r| (r.controller.name().to_string(), metrics::summarize(r))).collect();
     let first = &scenarios[0];

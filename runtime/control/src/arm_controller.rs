@@ -116,8 +116,7 @@ impl<L: OuterLaw> ArmController<L> {
         let command = self.law.command(m, &state, reference, &mut flags);
 
         // eq. 10 for the force, the cylinder map for the position.
-        let y_c = m.cylinder_positions(&command.position);
-        let arms_c = m.moment_arms(&command.position);
+        let (y_c, arms_c) = m.cylinder_kinematics(&command.position);
         let slopes = moment_arm_slopes(m, &command.position);
         let h = &p.hydraulics;
         let setpoints = [0, 1, 2].map(|i| {

@@ -42,6 +42,17 @@ pub struct AxisOutput {
     pub commands: [CylinderCommand; 3],
 }
 
+/// One axis sample's measurements, taken once for the observers and the controllers.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Measurement {
+    /// y = f(θ) at the encoders' angles, m.
+    pub positions: [f64; 3],
+    /// F from the load pins or the chamber pressures (eq. 27), N.
+    pub forces: [f64; 3],
+    /// dy/dθ at the encoders' angles, m/rad.
+    pub moment_arms: [f64; 3],
+}
+
 /// The observers and cylinder controllers of the three axes.
 #[derive(Clone, Copy, Debug)]
 pub struct AxisControllers {
@@ -125,12 +136,12 @@ impl AxisControllers {
     }
 
     /// The measured piston positions and ram forces: y = f(θ), F from the load pin or the
-    /// chamber pressures (eq. 27).
-    pub fn measure<M: Machine>(m: &M, sensors: &Sensors) -> ([f64; 3], [f64; 3]) {
+    /// chamber pressures (eq. 27); and the moment arms at the measured pose.
+    pub fn measure<M: Machine>(m: &M, sensors: &Sensors) -> Measurement {
         let p = m.parameters();
         let q = nalgebra::Vector3::from(sensors.joint_angles);
-        let y = m.cylinder_positions(&q);
-        let force = [0, 1, 2].map(|i| {
+        let (y, arms) = m.cylinder_kinematics(&q);
+        let forces = [0, 1, 2].map(|i| {
             let c = &p.cylinders[i];
             if c.load_pin {
                 sensors.ram_forces[i]
@@ -138,7 +149,7 @@ impl AxisControllers {
                 c.head_area * sensors.head_pressures[i] - c.annulus_area * sensors.rod_pressures[i]
             }
         });
-        ([y[0], y[1], y[2]], force)
+        Measurement { positions: y.into(), forces, moment_arms: arms.into() }
     }
 
     /// The observers' half of a sample: the equivalent masses from the pose, and one update
@@ -149,9 +160,9 @@ impl AxisControllers {
 
     /// [`AxisControllers::observe`] with the sample's [`AxisControllers::measure`] already
     /// taken (the cascade takes it once for both halves of the sample).
-    pub fn observe_measured<M: Machine>(&mut self, m: &M, sensors: &Sensors, measured: &([f64; 3], [f64; 3])) {
+    pub fn observe_measured<M: Machine>(&mut self, m: &M, sensors: &Sensors, measured: &Measurement) {
         let p = m.parameters();
-        let (y, force) = *measured;
+        let Measurement { positions: y, forces: force, moment_arms: arms } = *measured;
         if !self.started {
             for i in 0..3 {
                 self.observers[i].reset(y[i], force[i]);
@@ -162,7 +173,6 @@ impl AxisControllers {
         // which changes twentyfold over the bucket's range; the spec's moving mass bounds it.
         let q = nalgebra::Vector3::from(sensors.joint_angles);
         let d = m.inertia_matrix(&q);
-        let arms = m.moment_arms(&q);
         for i in 0..3 {
             let nominal = p.cylinders[i].moving_mass;
             let reflected = d[(i, i)] / (arms[i] * arms[i]).max(f64::MIN_POSITIVE);
@@ -183,8 +193,8 @@ impl AxisControllers {
 
     /// [`AxisControllers::control`] with the sample's [`AxisControllers::measure`] already
     /// taken.
-    pub fn control_measured(&mut self, sensors: &Sensors, measured: &([f64; 3], [f64; 3])) -> AxisOutput {
-        let (y, force) = *measured;
+    pub fn control_measured(&mut self, sensors: &Sensors, measured: &Measurement) -> AxisOutput {
+        let Measurement { positions: y, forces: force, .. } = *measured;
         let Some(mut references) = self.references else { return AxisOutput::default() };
         let mut out = AxisOutput { references, ..AxisOutput::default() };
         for i in 0..3 {

@@ -122,6 +122,12 @@ pub trait Machine {
     /// dy/dθ of each cylinder with respect to its own joint, m/rad.
     fn moment_arms(&self, q: &Vector3<f64>) -> Vector3<f64>;
 
+    /// y = f(θ), m, and dy/dθ, m/rad, together: generated code shares their sines,
+    /// cosines and pin geometry (the axis controllers and the plant need both every sample).
+    fn cylinder_kinematics(&self, q: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        (self.cylinder_positions(q), self.moment_arms(q))
+    }
+
     /// C(θ, θ̇)θ̇.
     fn coriolis_vector(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Vector3<f64> {
         self.coriolis_matrix(q, qd) * qd
@@ -187,10 +193,9 @@ pub trait Machine {
 /// negative of the soil's reaction on the tip. The reaction has the tangential force F_t
 /// (eq. 2) against the cutting direction and the normal force F_n = ψF_t (eq. 3) at a
 /// right angle to it, on the side that pushes the tip up out of the soil.
-/// `cutting_direction` is the angle of the tip's motion through the soil, rad
-/// (counterclockwise from +x). Both act at O₄, so they exert no moment about it.
-pub fn soil_load(tangential: f64, normal: f64, cutting_direction: f64) -> Vector3<f64> {
-    let (s, c) = crate::math::sin_cos(cutting_direction);
+/// `(c, s)` is the unit vector (cos, sin) of the tip's motion through the soil (its angle
+/// counterclockwise from +x). Both act at O₄, so they exert no moment about it.
+pub fn soil_load(tangential: f64, normal: f64, (c, s): (f64, f64)) -> Vector3<f64> {
     // The unit normal with a non-negative z component.
     let (nx, nz) = if c <= 0.0 { (s, -c) } else { (-s, c) };
     // Reaction R = −F_t(c, s) + F_n(nx, nz); F_e = −R.

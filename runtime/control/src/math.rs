@@ -16,9 +16,28 @@ pub fn exp(x: f64) -> f64 {
     libm::exp(x)
 }
 
+/// tanh, for the observers' injection (eq. 31) and the fuzzy term (eq. 41), which take
+/// ten of them per axis sample: twice as fast as libm's, whose every branch goes through
+/// `expm1`, and within 3 ulp of it (tested). Below |x| = 0.55, where (1 − e^{−2|x|})
+/// would cancel, the [9/8] Padé approximant of Lambert's continued fraction (truncation
+/// error under 1e-18 there); above, (1 − e)/(1 + e) with e = e^{−2|x|} ≤ 1/3; beyond 19.5
+/// tanh is ±1 to double precision.
 #[inline]
 pub fn tanh(x: f64) -> f64 {
-    libm::tanh(x)
+    let a = x.abs();
+    if a <= 0.55 {
+        let x2 = x * x;
+        let numerator = 2_027_025.0 + x2 * (270_270.0 + x2 * (6930.0 + x2 * 36.0));
+        let denominator = 2_027_025.0 + x2 * (945_945.0 + x2 * (51_975.0 + x2 * (630.0 + x2)));
+        x * numerator / denominator
+    } else if a < 19.5 {
+        let e = libm::exp(-2.0 * a);
+        libm::copysign((1.0 - e) / (1.0 + e), x)
+    } else if a.is_nan() {
+        x
+    } else {
+        libm::copysign(1.0, x)
+    }
 }
 
 #[inline]
@@ -71,4 +90,42 @@ pub fn wrap_into(theta: f64, lower: f64, upper: f64) -> f64 {
         }
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The distance in units in the last place of `b`.
+    fn ulps(a: f64, b: f64) -> f64 {
+        if a == b { 0.0 } else { ((a - b) / (b.abs().max(f64::MIN_POSITIVE) * f64::EPSILON)).abs() }
+    }
+
+    #[test]
+    fn tanh_is_within_three_ulp_of_libm_everywhere() {
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut worst = (0.0, 0.0);
+        for k in 0..2_000_000u32 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            // Uniform over ±30, and over ±0.6 around the branch, and down to 1e-300.
+            let x = match k % 3 {
+                0 => 60.0 * u - 30.0,
+                1 => 1.2 * u - 0.6,
+                _ => libm::pow(10.0, -300.0 * u) * if state & 1 == 0 { 1.0 } else { -1.0 },
+            };
+            let e = ulps(tanh(x), libm::tanh(x));
+            if e > worst.0 {
+                worst = (e, x);
+            }
+        }
+        assert!(worst.0 <= 3.0, "{} ulp at x = {}", worst.0, worst.1);
+        for x in [0.0, -0.0, 0.55, -0.55, 19.5, -19.5, 1e300, -1e300, f64::INFINITY, f64::NEG_INFINITY] {
+            assert!(ulps(tanh(x), libm::tanh(x)) <= 3.0, "x = {x}");
+        }
+        assert!(tanh(f64::NAN).is_nan());
+        assert_eq!(tanh(-0.0).to_bits(), (-0.0f64).to_bits());
+    }
 }

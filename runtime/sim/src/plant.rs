@@ -7,7 +7,7 @@
 //! are advanced with the forces of the current state, then pressures and angles with the
 //! new velocities, which keeps the oil-spring oscillation stable and non-dissipative. The
 //! rigid-body terms (D, Cθ̇, G, J, the moment arms) change with the pose, slowly next to
-//! the hydraulics; they are re-evaluated every `rigid_body_refresh` steps and held in
+//! the hydraulics; they are re-evaluated every `rigid_body_period` (1 ms) and held in
 //! between, with the cylinder positions and the tip pose updated to first order.
 //!
 //! The soil is rigid-plastic with an elastic start (a Prandtl element): the tip drags an
@@ -26,8 +26,9 @@ use crate::soil::{Ground, Soil};
 pub struct PlantConfig {
     /// The integration step, s.
     pub step: f64,
-    /// Steps that share one evaluation of the rigid-body terms.
-    pub rigid_body_refresh: usize,
+    /// How long one evaluation of the rigid-body terms is held, s (rounded to whole
+    /// steps, at least one).
+    pub rigid_body_period: f64,
     /// Below this pressure drop the valve's orifice flow is laminar (linear in Δp), Pa:
     /// the turbulent √Δp of eq. 25 has an infinite slope at zero, which no fixed step
     /// survives.
@@ -45,8 +46,8 @@ pub struct PlantConfig {
 impl Default for PlantConfig {
     fn default() -> Self {
         PlantConfig {
-            step: 2.5e-4,
-            rigid_body_refresh: 4,
+            step: 5e-4,
+            rigid_body_period: 1e-3,
             orifice_transition: 1e5,
             friction_smoothing: 1e-3,
             soil_elastic_displacement: 1e-2,
@@ -162,6 +163,21 @@ fn orifice_root(dp: f64, transition: f64) -> f64 {
     if dp.abs() >= transition { dp.signum() * dp.abs().sqrt() } else { dp / transition.sqrt() }
 }
 
+/// The inverse of a symmetric 3×3 matrix if it is positive definite (Sylvester: every
+/// leading minor positive), by its adjugate: a fifth of the cost of a general Cholesky
+/// factorisation and inverse, once per rigid-body refresh.
+fn spd_inverse(d: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let (a, b, c) = (d[(0, 0)], d[(0, 1)], d[(0, 2)]);
+    let (e, f, i) = (d[(1, 1)], d[(1, 2)], d[(2, 2)]);
+    let cofactors = [e * i - f * f, c * f - b * i, b * f - c * e, a * i - c * c, b * c - a * f, a * e - b * b];
+    let det = a * cofactors[0] + b * cofactors[1] + c * cofactors[2];
+    let positive = a > 0.0 && cofactors[5] > 0.0 && det > 0.0 && det.is_finite();
+    positive.then(|| {
+        let [m00, m01, m02, m11, m12, m22] = cofactors.map(|x| x / det);
+        Matrix3::new(m00, m01, m02, m01, m11, m12, m02, m12, m22)
+    })
+}
+
 /// The plant over a machine model `M` (the reference model of the plant's own, possibly
 /// perturbed, spec).
 #[derive(Clone, Debug)]
@@ -237,8 +253,11 @@ impl<M: Machine> Plant<M> {
         Ok(plant)
     }
 
-    /// A step for the oil column at the end of the stroke: a tenth of its period over 2π,
-    /// with the smallest inertia the cylinder sees over `poses`.
+    /// A step for the oil column at the end of the stroke, its fastest mode ω over `poses`
+    /// (with the smallest inertia the cylinder sees there): ωh = 0.25, 25 steps per period.
+    /// Symplectic Euler keeps that oscillation's amplitude (it is stable up to ωh = 2) and
+    /// puts its frequency (ωh)²/24 = 0.26 % high; halving the step changes the closed-loop
+    /// results less than changing the noise seed does (docs/results.md §4).
     pub fn stable_step(machine: &M, poses: &[Vector3<f64>]) -> f64 {
         let p = machine.parameters();
         let h = &p.hydraulics;
@@ -254,7 +273,7 @@ impl<M: Machine> Plant<M> {
                 fastest = fastest.max((stiffness / mass).sqrt());
             }
         }
-        if fastest > 0.0 { (0.1 / fastest).clamp(1e-5, 1e-3) } else { 1e-3 }
+        if fastest > 0.0 { (0.25 / fastest).clamp(1e-5, 1e-3) } else { 1e-3 }
     }
 
     /// The tip pose now (first order from the last refresh).
@@ -327,18 +346,9 @@ impl<M: Machine> Plant<M> {
             gravity += gp;
             bias += jp.transpose() * drift * mass + gp;
         }
-        let d_inv = d.cholesky().ok_or(PlantError::SingularInertia { time: self.state.time })?.inverse();
-        self.frozen = Frozen {
-            q,
-            d_inv,
-            bias,
-            j: terms.jacobian,
-            tip: terms.tip,
-            y: m.cylinder_positions(&q),
-            arms: m.moment_arms(&q),
-            gravity,
-            d,
-        };
+        let d_inv = spd_inverse(&d).ok_or(PlantError::SingularInertia { time: self.state.time })?;
+        let (y, arms) = m.cylinder_kinematics(&q);
+        self.frozen = Frozen { q, d_inv, bias, j: terms.jacobian, tip: terms.tip, y, arms, gravity, d };
         self.steps_since_refresh = 0;
         Ok(())
     }
@@ -375,13 +385,18 @@ impl<M: Machine> Plant<M> {
         let tip = [x[0], x[1]];
         let anchor = self.state.soil_anchor.unwrap_or(tip);
         let stretch = [tip[0] - anchor[0], tip[1] - anchor[1]];
-        let length = stretch[0].hypot(stretch[1]);
-        // The resistance is the same in every direction of cut; the rake angle (for the
-        // FEE) is that of the bucket's pin-to-tip line against the cut.
-        let direction = if length > 0.0 { stretch[1].atan2(stretch[0]) } else { x[2] };
-        let back = (-x[2].cos(), -x[2].sin());
-        let rake = if length > 0.0 {
-            (-(back.0 * stretch[0] + back.1 * stretch[1]) / length).clamp(-1.0, 1.0).acos()
+        let length = (stretch[0] * stretch[0] + stretch[1] * stretch[1]).sqrt();
+        // The resistance is the same in every direction of cut: the direction is that of the
+        // stretch, as a unit vector (cos, sin); at zero stretch, along the bucket.
+        let direction =
+            if length > 0.0 { (stretch[0] / length, stretch[1] / length) } else { (x[2].cos(), x[2].sin()) };
+        // The rake angle (for the FEE only) is that of the bucket's pin-to-tip line
+        // against the cut.
+        let rake = if !soil.uses_rake() {
+            0.0
+        } else if length > 0.0 {
+            let back = (-x[2].cos(), -x[2].sin());
+            (-(back.0 * direction.0 + back.1 * direction.1)).clamp(-1.0, 1.0).acos()
         } else {
             0.8
         };
@@ -396,7 +411,7 @@ impl<M: Machine> Plant<M> {
             (anchor, 0.0)
         };
         let elastic_stretch = [tip[0] - anchor[0], tip[1] - anchor[1]];
-        let stretched = elastic_stretch[0].hypot(elastic_stretch[1]);
+        let stretched = (elastic_stretch[0] * elastic_stretch[0] + elastic_stretch[1] * elastic_stretch[1]).sqrt();
         // The damper acts on the stretching rate while the soil is elastic; in plastic flow
         // the spring is at its limit and the flow itself dissipates.
         let rate = if cut == 0.0 && stretched > 0.0 {
@@ -412,7 +427,8 @@ impl<M: Machine> Plant<M> {
 
     /// Advances by `duration` with the valve commands `u` (V) held.
     pub fn advance(&mut self, u: &[f64; 3], duration: f64) -> Result<(), PlantError> {
-        let n = (duration / self.config.step).round().max(1.0) as usize;
+        // Whole steps no longer than the configured one (less a rounding tolerance).
+        let n = (duration / self.config.step * (1.0 - 1e-9)).ceil().max(1.0) as usize;
         let h = duration / n as f64;
         // The spool lag's discrete pole for this step, the same for every step of the call.
         let lag = self
@@ -426,7 +442,7 @@ impl<M: Machine> Plant<M> {
     }
 
     fn step(&mut self, u: &[f64; 3], h: f64, lag: &[f64; 3]) -> Result<(), PlantError> {
-        if self.steps_since_refresh >= self.config.rigid_body_refresh {
+        if self.steps_since_refresh as f64 >= (self.config.rigid_body_period / h).round() {
             self.refresh()?;
         }
         self.steps_since_refresh += 1;
@@ -547,5 +563,30 @@ impl<M: Machine> Plant<M> {
     /// Dumps the payload (the task's dump phase): it flows out at `rate` kg/s.
     pub fn dump(&mut self, rate: f64, dt: f64) {
         self.state.payload = (self.state.payload - rate * dt).max(0.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Rng;
+
+    #[test]
+    fn the_adjugate_inverse_is_the_cholesky_inverse_and_refuses_what_is_not_positive_definite() {
+        let mut rng = Rng::new(3);
+        for _ in 0..1000 {
+            let a = Matrix3::from_fn(|_, _| rng.gaussian());
+            let d = a * a.transpose() + Matrix3::identity() * 1e-3;
+            let reference = d.cholesky().map(|c| c.inverse());
+            let ours = spd_inverse(&d);
+            let (Some(reference), Some(ours)) = (reference, ours) else { panic!("{d} was refused") };
+            assert!((ours - reference).norm() <= 1e-9 * reference.norm(), "{ours} vs {reference}");
+        }
+        let indefinite = Matrix3::new(1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+        assert!(spd_inverse(&indefinite).is_none());
+        assert!(spd_inverse(&(-Matrix3::<f64>::identity())).is_none());
+        assert!(spd_inverse(&Matrix3::from_element(f64::NAN)).is_none());
+        // Positive determinant, negative definite in the first two coordinates.
+        assert!(spd_inverse(&Matrix3::from_diagonal(&Vector3::new(-1.0, -1.0, 1.0))).is_none());
     }
 }

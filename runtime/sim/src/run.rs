@@ -79,7 +79,8 @@ impl Controller {
     }
 }
 
-/// One recorded sample.
+/// One recorded sample: the plant's state and what the controller decided (the parts of
+/// its diagnostics the reports use; the whole of them is ten times as large).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
     pub time: f64,
@@ -95,7 +96,20 @@ pub struct Sample {
     pub cylinder_velocities: Vector3<f64>,
     /// The rod forces (what the load pins measure, before noise), N.
     pub ram_forces: [f64; 3],
-    pub output: Output,
+    /// u_v, V, as sent to the valves.
+    pub valve_voltages: [f64; 3],
+    /// The cylinder controller's command was clipped to the valve's range.
+    pub valve_saturated: [bool; 3],
+    /// The axis controllers' references y_r, m, and F_r, N.
+    pub cylinder_references: [f64; 3],
+    pub ram_force_references: [f64; 3],
+    /// The observers' v̂, m/s, and F̂_L, N (eqs. 29–31).
+    pub velocity_estimates: [f64; 3],
+    pub load_force_estimates: [f64; 3],
+    /// The cylinder controllers' sliding surfaces S, m/s² (eq. 36, mass-normalised).
+    pub cylinder_surfaces: [f64; 3],
+    /// The outer law's F̂_e.
+    pub tip_force_estimate: Vector3<f64>,
     pub sliding: Vector3<f64>,
     pub head_pressures: [f64; 3],
     pub rod_pressures: [f64; 3],
@@ -144,6 +158,7 @@ pub fn run<C: Machine, P: Machine>(
         }
         let readings = sensors.read(plant, &mut rng);
         let output = controller.step(controller_machine, &reference, &readings);
+        let d = &output.diagnostics;
         samples.push(Sample {
             time,
             phase,
@@ -151,11 +166,18 @@ pub fn run<C: Machine, P: Machine>(
             tip: plant.tip(),
             joint_angles: plant.state.q,
             joint_velocities: plant.state.qd,
-            joint_reference: output.diagnostics.joint_command.position,
+            joint_reference: d.joint_command.position,
             cylinder_positions: plant.cylinder_positions(),
             cylinder_velocities: plant.cylinder_velocities(),
             ram_forces: plant.rod_forces(),
-            output,
+            valve_voltages: output.valve_voltages,
+            valve_saturated: d.flags.valve_saturated,
+            cylinder_references: d.references.map(|r| r.position),
+            ram_force_references: d.references.map(|r| r.force),
+            velocity_estimates: d.states.map(|x| x.velocity),
+            load_force_estimates: d.states.map(|x| x.load_force),
+            cylinder_surfaces: d.commands.map(|c| c.surface),
+            tip_force_estimate: d.tip_force,
             sliding: controller.impedance_sliding(),
             head_pressures: plant.state.p1,
             rod_pressures: plant.state.p2,

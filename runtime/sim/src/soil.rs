@@ -142,6 +142,11 @@ fn n_factors(alpha: f64, beta: f64, phi: f64, delta: f64) -> Option<[f64; 4]> {
 }
 
 impl Soil {
+    /// Whether the resistance depends on the rake angle (the FEE does, eq. 2 does not).
+    pub fn uses_rake(&self) -> bool {
+        matches!(self.model, ResistanceModel::Fundamental { .. })
+    }
+
     /// F_t for a cut of depth `h` (m) by a bucket of width `width` (m) with rake angle
     /// `rake` (rad, used by the FEE only), N.
     pub fn tangential_force(&self, h: f64, width: f64, rake: f64) -> f64 {

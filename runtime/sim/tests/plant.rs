@@ -120,7 +120,7 @@ fn a_supply_pressure_drop_to_zero_in_closed_loop_stays_finite() {
     let rec = run(&model, &mut p.controller, &mut p.plant, &p.task, &s.sensors, &p.gains, 3.0, 2, |_| {})
         .unwrap_or_else(|e| panic!("{e}"));
     finite_and_bounded(&p.plant);
-    assert!(rec.samples.iter().all(|x| x.output.valve_voltages.iter().all(|u| u.is_finite())));
+    assert!(rec.samples.iter().all(|x| x.valve_voltages.iter().all(|u| u.is_finite())));
     // Without supply the arm cannot hold itself up: the cylinders drain and it sinks.
     let last = rec.samples.last().map(|x| x.joint_angles).unwrap_or_default();
     assert!(last[0] < rec.samples[0].joint_angles[0], "the boom did not sink without supply pressure");
@@ -141,7 +141,11 @@ fn the_integrator_converges_at_first_order_when_the_step_is_halved() {
         }
         (plant.state.q, plant.state.p1[1])
     };
-    let h = 2.5e-4;
+    // The step of the default run, as `advance` divides the 1 ms sample into whole steps.
+    let model = ReferenceModel::new(&spec);
+    let chosen =
+        scenario::prepare(&model, &spec, &Scenario::default()).unwrap_or_else(|e| panic!("{e}")).plant.config.step;
+    let h = 1e-3 / (1e-3 / chosen).ceil();
     let (q_ref, p_ref) = motion(h / 16.0);
     let errors: Vec<(f64, f64)> = [1.0, 2.0, 4.0]
         .iter()

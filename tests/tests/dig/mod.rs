@@ -142,7 +142,7 @@ fn judge(
     };
     for x in s {
         finite &= x.tip.iter().chain(x.joint_angles.iter()).chain(x.joint_velocities.iter()).all(|v| v.is_finite())
-            && x.head_pressures.iter().chain(&x.rod_pressures).chain(&x.output.valve_voltages).all(|v| v.is_finite())
+            && x.head_pressures.iter().chain(&x.rod_pressures).chain(&x.valve_voltages).all(|v| v.is_finite())
             && x.reference.pose.iter().all(|v| v.is_finite());
         let f_e = Vector3::from(x.contact.load) + x.reference.force;
         let acc = step * (f_e - damping * ed - stiffness * (e + ed * dt));
@@ -164,11 +164,11 @@ fn judge(
             free_max = free_max.max(err);
         }
         d.peak_digging_force = d.peak_digging_force.max(x.contact.tangential.abs());
-        if x.output.diagnostics.flags.valve_saturated.iter().any(|v| *v) {
+        if x.valve_saturated.iter().any(|v| *v) {
             d.saturated += dt;
         }
         for i in 0..3 {
-            d.valve_rms[i] += (x.output.valve_voltages[i] / limits[i]).powi(2);
+            d.valve_rms[i] += (x.valve_voltages[i] / limits[i]).powi(2);
         }
     }
     let rms = |sum: f64, n: usize| if n > 0 { (sum / n as f64).sqrt() } else { 0.0 };

@@ -46,24 +46,24 @@ fn columns() -> Vec<Column> {
     per_cylinder(&mut c, "q_ref", "rad", |s, i| s.joint_reference[i]);
     per_cylinder(&mut c, "q", "rad", |s, i| s.joint_angles[i]);
     per_cylinder(&mut c, "qd", "rad/s", |s, i| s.joint_velocities[i]);
-    per_cylinder(&mut c, "y_ref", "m", |s, i| s.output.diagnostics.references[i].position);
+    per_cylinder(&mut c, "y_ref", "m", |s, i| s.cylinder_references[i]);
     per_cylinder(&mut c, "y", "m", |s, i| s.cylinder_positions[i]);
     per_cylinder(&mut c, "v", "m/s", |s, i| s.cylinder_velocities[i]);
-    per_cylinder(&mut c, "v_hat", "m/s", |s, i| s.output.diagnostics.states[i].velocity);
-    per_cylinder(&mut c, "ram_force_ref", "N", |s, i| s.output.diagnostics.references[i].force);
+    per_cylinder(&mut c, "v_hat", "m/s", |s, i| s.velocity_estimates[i]);
+    per_cylinder(&mut c, "ram_force_ref", "N", |s, i| s.ram_force_references[i]);
     per_cylinder(&mut c, "ram_force", "N", |s, i| s.ram_forces[i]);
-    per_cylinder(&mut c, "load_force_hat", "N", |s, i| s.output.diagnostics.states[i].load_force);
+    per_cylinder(&mut c, "load_force_hat", "N", |s, i| s.load_force_estimates[i]);
     per_cylinder(&mut c, "p_head", "Pa", |s, i| s.head_pressures[i]);
     per_cylinder(&mut c, "p_rod", "Pa", |s, i| s.rod_pressures[i]);
-    per_cylinder(&mut c, "u", "V", |s, i| s.output.valve_voltages[i]);
-    per_cylinder(&mut c, "cylinder_surface", "m/s^2", |s, i| s.output.diagnostics.commands[i].surface);
+    per_cylinder(&mut c, "u", "V", |s, i| s.valve_voltages[i]);
+    per_cylinder(&mut c, "cylinder_surface", "m/s^2", |s, i| s.cylinder_surfaces[i]);
     c.extend([
         column("sliding_x", "m/s", |s| s.sliding[0]),
         column("sliding_z", "m/s", |s| s.sliding[1]),
         column("sliding_theta", "rad/s", |s| s.sliding[2]),
-        column("tip_force_hat_x", "N", |s| s.output.diagnostics.tip_force[0]),
-        column("tip_force_hat_z", "N", |s| s.output.diagnostics.tip_force[1]),
-        column("tip_moment_hat", "N m", |s| s.output.diagnostics.tip_force[2]),
+        column("tip_force_hat_x", "N", |s| s.tip_force_estimate[0]),
+        column("tip_force_hat_z", "N", |s| s.tip_force_estimate[1]),
+        column("tip_moment_hat", "N m", |s| s.tip_force_estimate[2]),
         column("soil_tangential", "N", |s| s.contact.tangential),
         column("soil_normal", "N", |s| s.contact.normal),
         column("depth", "m", |s| s.contact.depth),

@@ -159,11 +159,11 @@ pub fn summarize(rec: &Recording) -> Summary {
     summary.hydraulic_energy = last.supply_energy;
     for x in s {
         summary.peak_digging_force = summary.peak_digging_force.max(x.contact.tangential.abs());
-        if x.output.diagnostics.flags.valve_saturated.iter().any(|v| *v) {
+        if x.valve_saturated.iter().any(|v| *v) {
             summary.valve_saturation_time += dt;
         }
         for i in 0..3 {
-            summary.valve_rms[i] += x.output.valve_voltages[i].powi(2);
+            summary.valve_rms[i] += x.valve_voltages[i].powi(2);
             summary.peak_ram_force[i] = summary.peak_ram_force[i].max(x.ram_forces[i].abs());
         }
     }

@@ -123,14 +123,14 @@ pub fn figures(rec: &Recording) -> Vec<Figure> {
                 "arm cylinder position",
                 "position [m]",
                 vec![
-                    series("reference y_r", s, true, |x| (x.time, x.output.diagnostics.references[1].position)),
+                    series("reference y_r", s, true, |x| (x.time, x.cylinder_references[1])),
                     series("actual y", s, false, |x| (x.time, x.cylinder_positions[1])),
                 ],
             ),
             time_panel(
                 "arm servovalve voltage",
                 "voltage [V]",
-                vec![series("u", s, false, |x| (x.time, x.output.valve_voltages[1]))],
+                vec![series("u", s, false, |x| (x.time, x.valve_voltages[1]))],
             ),
         ],
     });
@@ -146,7 +146,7 @@ pub fn figures(rec: &Recording) -> Vec<Figure> {
             "bucket ram force",
             "force [kN]",
             vec![
-                series("reference F_r", s, true, |x| (x.time, x.output.diagnostics.references[2].force / 1e3)),
+                series("reference F_r", s, true, |x| (x.time, x.ram_force_references[2] / 1e3)),
                 series("actual F", s, false, |x| (x.time, x.ram_forces[2] / 1e3)),
             ],
         )],

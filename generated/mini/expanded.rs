@@ -154,6 +154,11 @@ pub mod machine {
         #[inline]
         pub fn boom_cylinder_kinematics(theta: f64) -> (f64, f64) {
             let (s, c) = sin_cos(theta);
+            Self::boom_cylinder_kinematics_of(s, c)
+        }
+        /// [`Self::boom_cylinder_kinematics`] from (sin α, cos α) of the boom joint's angle α to its parent (shared with the chain).
+        #[inline]
+        pub fn boom_cylinder_kinematics_of(s: f64, c: f64) -> (f64, f64) {
             /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
             /// from the joint).
             let dx = 1.025 * c - 0.278 * s - 0.13499999999999995;
@@ -248,6 +253,11 @@ pub mod machine {
         #[inline]
         pub fn arm_cylinder_kinematics(theta: f64) -> (f64, f64) {
             let (s, c) = sin_cos(theta);
+            Self::arm_cylinder_kinematics_of(s, c)
+        }
+        /// [`Self::arm_cylinder_kinematics`] from (sin α, cos α) of the arm joint's angle α to its parent (shared with the chain).
+        #[inline]
+        pub fn arm_cylinder_kinematics_of(s: f64, c: f64) -> (f64, f64) {
             /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
             /// from the joint).
             let dx = -0.251 * c - 0.158 * s + 1.073;
@@ -388,6 +398,11 @@ pub mod machine {
         #[inline]
         pub fn bucket_cylinder_kinematics(theta: f64) -> (f64, f64) {
             let (s, c) = sin_cos(theta);
+            Self::bucket_cylinder_kinematics_of(s, c)
+        }
+        /// [`Self::bucket_cylinder_kinematics`] from (sin α, cos α) of the bucket joint's angle α to its parent (shared with the chain).
+        #[inline]
+        pub fn bucket_cylinder_kinematics_of(s: f64, c: f64) -> (f64, f64) {
             /// K − O = R(α)·K (the bucket-link pin, from the bucket joint O).
             let (rkx, rkz) = (-0.014 * c - 0.164 * s, -0.014 * s + 0.164 * c);
             let (kx, kz) = (1.05 + rkx, rkz);
@@ -885,6 +900,42 @@ pub mod machine {
             let (y4, a4) = Self::bucket_cylinder_kinematics(q[2]);
             (Vector3::new(y2, y3, y4), Vector3::new(a2, a3, a4))
         }
+        /// y, dy/dθ and D from one set of sines and cosines (the axis controllers' terms).
+        #[inline]
+        fn cylinder_kinematics_and_inertia(
+            &self,
+            q: &Vector3<f64>,
+        ) -> (Vector3<f64>, Vector3<f64>, Matrix3<f64>) {
+            /// α₂ = θ₂, the boom frame's angle to the base frame.
+            let (s2, c2) = sin_cos(q[0]);
+            /// α₃ = θ₃, the arm frame's angle to the boom frame.
+            let (s3, c3) = sin_cos(q[1]);
+            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
+            let (s4, c4) = sin_cos(q[2]);
+            /// α₃ + α₄, the bucket's angle to the boom (D depends on it).
+            let s34 = s3 * c4 + c3 * s4;
+            let c34 = c3 * c4 - s3 * s4;
+            /// eq. 1: D = Σ mᵢ J_vᵢᵀ J_vᵢ + Iᵢ J_ωᵢᵀ J_ωᵢ, expanded in the relative angles.
+            let d22 = 1220.6089022249998 + 348.2034675 * c3 - 121.10547609999999 * s3
+                + 32.1657 * c4 - 18.4758 * s4 + 62.799699999999994 * c34
+                - 36.071799999999996 * s34;
+            let d23 = 110.891165942 + 174.10173375 * c3 - 60.552738049999995 * s3
+                + 32.1657 * c4 - 18.4758 * s4 + 31.399849999999997 * c34
+                - 18.035899999999998 * s34;
+            let d24 = 8.908081 + 16.08285 * c4 - 9.2379 * s4 + 31.399849999999997 * c34
+                - 18.035899999999998 * s34;
+            let d33 = 110.891165942 + 32.1657 * c4 - 18.4758 * s4;
+            let d34 = 8.908081 + 16.08285 * c4 - 9.2379 * s4;
+            let d44 = 8.908081;
+            let (boom_y, boom_arm) = Self::boom_cylinder_kinematics_of(s2, c2);
+            let (arm_y, arm_arm) = Self::arm_cylinder_kinematics_of(s3, c3);
+            let (bucket_y, bucket_arm) = Self::bucket_cylinder_kinematics_of(s4, c4);
+            (
+                Vector3::new(boom_y, arm_y, bucket_y),
+                Vector3::new(boom_arm, arm_arm, bucket_arm),
+                Matrix3::new(d22, d23, d24, d23, d33, d34, d24, d34, d44),
+            )
+        }
         /// τ = Dθ̈ + Cθ̇ + G (eq. 1), sharing the trigonometry.
         #[inline]
         fn inverse_dynamics(
@@ -1130,7 +1181,12 @@ pub mod machine {
             let g3 = 833.14049175 * c23 - 289.76700501000005 * s23 + 150.25977 * c234
                 - 86.30838000000001 * s234;
             let g4 = 150.25977 * c234 - 86.30838000000001 * s234;
+            let (boom_y, boom_arm) = Self::boom_cylinder_kinematics_of(s2, c2);
+            let (arm_y, arm_arm) = Self::arm_cylinder_kinematics_of(s3, c3);
+            let (bucket_y, bucket_arm) = Self::bucket_cylinder_kinematics_of(s4, c4);
             DynamicsTerms {
+                cylinder_positions: Vector3::new(boom_y, arm_y, bucket_y),
+                moment_arms: Vector3::new(boom_arm, arm_arm, bucket_arm),
                 inertia: Matrix3::new(d22, d23, d24, d23, d33, d34, d24, d34, d44),
                 coriolis: Vector3::new(coriolis2, coriolis3, coriolis4),
                 gravity: Vector3::new(g2, g3, g4),
@@ -2761,6 +2817,14 @@ mod generated_tests {
                 m.cylinder_kinematics(& q), (m.cylinder_positions(& q), m.moment_arms(&
                 q)), "{}", at("y, dy/dθ")
             );
+            let (y, arms, d) = m.cylinder_kinematics_and_inertia(&q);
+            assert_eq!(
+                (y, arms), m.cylinder_kinematics(& q), "{}", at("y, dy/dθ with D")
+            );
+            assert!(
+                close(& d, & r.inertia_matrix(& q), RELATIVE), "{}",
+                at("D with y, dy/dθ")
+            );
             assert!(
                 close(& m.actuation_matrix(& q), & r.actuation_matrix(& q), RELATIVE),
                 "{}", at("Ã")
@@ -2779,6 +2843,10 @@ mod generated_tests {
                 .jacobian, RELATIVE), "{}", at("terms")
             );
             assert!(close(& a.tip, & b.tip, RELATIVE), "{}", at("terms"));
+            assert_eq!(
+                (a.cylinder_positions, a.moment_arms), m.cylinder_kinematics(& q), "{}",
+                at("terms: y, dy/dθ")
+            );
             assert!(
                 close(& a.jacobian_derivative_times_velocity, & b
                 .jacobian_derivative_times_velocity, RELATIVE), "{}", at("terms")

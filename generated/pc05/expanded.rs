@@ -154,6 +154,11 @@ pub mod machine {
         #[inline]
         pub fn boom_cylinder_kinematics(theta: f64) -> (f64, f64) {
             let (s, c) = sin_cos(theta);
+            Self::boom_cylinder_kinematics_of(s, c)
+        }
+        /// [`Self::boom_cylinder_kinematics`] from (sin α, cos α) of the boom joint's angle α to its parent (shared with the chain).
+        #[inline]
+        pub fn boom_cylinder_kinematics_of(s: f64, c: f64) -> (f64, f64) {
             /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
             /// from the joint).
             let dx = 0.9225 * c - 0.2502 * s - 0.1215;
@@ -248,6 +253,11 @@ pub mod machine {
         #[inline]
         pub fn arm_cylinder_kinematics(theta: f64) -> (f64, f64) {
             let (s, c) = sin_cos(theta);
+            Self::arm_cylinder_kinematics_of(s, c)
+        }
+        /// [`Self::arm_cylinder_kinematics`] from (sin α, cos α) of the arm joint's angle α to its parent (shared with the chain).
+        #[inline]
+        pub fn arm_cylinder_kinematics_of(s: f64, c: f64) -> (f64, f64) {
             /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
             /// from the joint).
             let dx = -0.2259 * c - 0.1422 * s + 0.9657;
@@ -388,6 +398,11 @@ pub mod machine {
         #[inline]
         pub fn bucket_cylinder_kinematics(theta: f64) -> (f64, f64) {
             let (s, c) = sin_cos(theta);
+            Self::bucket_cylinder_kinematics_of(s, c)
+        }
+        /// [`Self::bucket_cylinder_kinematics`] from (sin α, cos α) of the bucket joint's angle α to its parent (shared with the chain).
+        #[inline]
+        pub fn bucket_cylinder_kinematics_of(s: f64, c: f64) -> (f64, f64) {
             /// K − O = R(α)·K (the bucket-link pin, from the bucket joint O).
             let (rkx, rkz) = (-0.0126 * c - 0.1476 * s, -0.0126 * s + 0.1476 * c);
             let (kx, kz) = (0.945 + rkx, rkz);
@@ -885,6 +900,42 @@ pub mod machine {
             let (y4, a4) = Self::bucket_cylinder_kinematics(q[2]);
             (Vector3::new(y2, y3, y4), Vector3::new(a2, a3, a4))
         }
+        /// y, dy/dθ and D from one set of sines and cosines (the axis controllers' terms).
+        #[inline]
+        fn cylinder_kinematics_and_inertia(
+            &self,
+            q: &Vector3<f64>,
+        ) -> (Vector3<f64>, Vector3<f64>, Matrix3<f64>) {
+            /// α₂ = θ₂, the boom frame's angle to the base frame.
+            let (s2, c2) = sin_cos(q[0]);
+            /// α₃ = θ₃, the arm frame's angle to the boom frame.
+            let (s3, c3) = sin_cos(q[1]);
+            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
+            let (s4, c4) = sin_cos(q[2]);
+            /// α₃ + α₄, the bucket's angle to the boom (D depends on it).
+            let s34 = s3 * c4 + c3 * s4;
+            let c34 = c3 * c4 - s3 * s4;
+            /// eq. 1: D = Σ mᵢ J_vᵢᵀ J_vᵢ + Iᵢ J_ωᵢᵀ J_ωᵢ, expanded in the relative angles.
+            let d22 = 720.9160901 + 205.686873 * c3 - 71.436924 * s3
+                + 18.968040000000002 * c4 - 10.870146 * s4 + 37.03284 * c34
+                - 21.222666 * s34;
+            let d23 = 65.4771761 + 102.8434365 * c3 - 35.718462 * s3
+                + 18.968040000000002 * c4 - 10.870146 * s4 + 18.51642 * c34
+                - 10.611333 * s34;
+            let d24 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4 + 18.51642 * c34
+                - 10.611333 * s34;
+            let d33 = 65.4771761 + 18.968040000000002 * c4 - 10.870146 * s4;
+            let d34 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4;
+            let d44 = 5.2463186;
+            let (boom_y, boom_arm) = Self::boom_cylinder_kinematics_of(s2, c2);
+            let (arm_y, arm_arm) = Self::arm_cylinder_kinematics_of(s3, c3);
+            let (bucket_y, bucket_arm) = Self::bucket_cylinder_kinematics_of(s4, c4);
+            (
+                Vector3::new(boom_y, arm_y, bucket_y),
+                Vector3::new(boom_arm, arm_arm, bucket_arm),
+                Matrix3::new(d22, d23, d24, d23, d33, d34, d24, d34, d44),
+            )
+        }
         /// τ = Dθ̈ + Cθ̇ + G (eq. 1), sharing the trigonometry.
         #[inline]
         fn inverse_dynamics(
@@ -1130,7 +1181,12 @@ pub mod machine {
             let g3 = 546.826077 * c23 - 189.91767600000003 * s23
                 + 98.45316000000001 * c234 - 56.421234 * s234;
             let g4 = 98.45316000000001 * c234 - 56.421234 * s234;
+            let (boom_y, boom_arm) = Self::boom_cylinder_kinematics_of(s2, c2);
+            let (arm_y, arm_arm) = Self::arm_cylinder_kinematics_of(s3, c3);
+            let (bucket_y, bucket_arm) = Self::bucket_cylinder_kinematics_of(s4, c4);
             DynamicsTerms {
+                cylinder_positions: Vector3::new(boom_y, arm_y, bucket_y),
+                moment_arms: Vector3::new(boom_arm, arm_arm, bucket_arm),
                 inertia: Matrix3::new(d22, d23, d24, d23, d33, d34, d24, d34, d44),
                 coriolis: Vector3::new(coriolis2, coriolis3, coriolis4),
                 gravity: Vector3::new(g2, g3, g4),
@@ -2761,6 +2817,14 @@ mod generated_tests {
                 m.cylinder_kinematics(& q), (m.cylinder_positions(& q), m.moment_arms(&
                 q)), "{}", at("y, dy/dθ")
             );
+            let (y, arms, d) = m.cylinder_kinematics_and_inertia(&q);
+            assert_eq!(
+                (y, arms), m.cylinder_kinematics(& q), "{}", at("y, dy/dθ with D")
+            );
+            assert!(
+                close(& d, & r.inertia_matrix(& q), RELATIVE), "{}",
+                at("D with y, dy/dθ")
+            );
             assert!(
                 close(& m.actuation_matrix(& q), & r.actuation_matrix(& q), RELATIVE),
                 "{}", at("Ã")
@@ -2779,6 +2843,10 @@ mod generated_tests {
                 .jacobian, RELATIVE), "{}", at("terms")
             );
             assert!(close(& a.tip, & b.tip, RELATIVE), "{}", at("terms"));
+            assert_eq!(
+                (a.cylinder_positions, a.moment_arms), m.cylinder_kinematics(& q), "{}",
+                at("terms: y, dy/dθ")
+            );
             assert!(
                 close(& a.jacobian_derivative_times_velocity, & b
                 .jacobian_derivative_times_velocity, RELATIVE), "{}", at("terms")

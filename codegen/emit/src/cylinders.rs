@@ -109,6 +109,7 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
     let moment_arm = ident(&format!("{name}_moment_arm"));
     let angle = ident(&format!("{name}_joint_angle"));
     let kinematics = ident(&format!("{name}_cylinder_kinematics"));
+    let kinematics_of = ident(&format!("{name}_cylinder_kinematics_of"));
     // Each map is a prelude (the sines, cosines and pins at θ, ending in `length`) and the
     // arm's closing expression: y, dy/dθ and both at once share the prelude.
     let (prelude, arm_tail, inverse_body, what) = match &map.kind {
@@ -121,7 +122,6 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
             let (dx, dz) =
                 (sub(&Val::expr(rvx), &Val::Const(u.x)).tokens(), sub(&Val::expr(rvz), &Val::Const(u.y)).tokens());
             let rotated = quote! {
-                let (s, c) = sin_cos(#alpha);
                 /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
                 /// from the joint).
                 let dx = #dx;
@@ -166,7 +166,6 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
             );
             let (ghx, ghz) = (sub(&var("h_x"), &gx).tokens(), sub(&var("h_z"), &gz).tokens());
             let pins = quote! {
-                let (s, c) = sin_cos(#alpha);
                 /// K − O = R(α)·K (the bucket-link pin, from the bucket joint O).
                 let (rkx, rkz) = (#rkx, #rkz);
                 let (kx, kz) = (#kx, #kz);
@@ -220,6 +219,9 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
     let doc_position = format!(" y = f(θ) of the {name} cylinder, m; θ in rad.");
     let doc_arm = format!(" dy/dθ of the {name} cylinder, m/rad, its entry of Ã (eq. 1): {what}.");
     let doc_kinematics = format!(" y = f(θ), m, and dy/dθ, m/rad, of the {name} cylinder from one prelude; θ in rad.");
+    let doc_kinematics_of = format!(
+        " [`Self::{kinematics}`] from (sin α, cos α) of the {name} joint's angle α to its parent (shared with the chain)."
+    );
     let doc_angle = format!(" θ = f⁻¹(y) of the {name} cylinder, rad, wrapped into the joint's range.");
     let force_model = ident(&format!("{name}_force_model"));
     let pressure_rates = ident(&format!("{name}_pressure_rates"));
@@ -235,6 +237,7 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
         #[doc = #doc_position]
         #[inline]
         pub fn #position(theta: f64) -> f64 {
+            let (s, c) = sin_cos(#alpha);
             #prelude
             length - #retracted
         }
@@ -242,6 +245,7 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
         #[doc = #doc_arm]
         #[inline]
         pub fn #moment_arm(theta: f64) -> f64 {
+            let (s, c) = sin_cos(#alpha);
             #prelude
             #arm_tail
         }
@@ -249,6 +253,13 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
         #[doc = #doc_kinematics]
         #[inline]
         pub fn #kinematics(theta: f64) -> (f64, f64) {
+            let (s, c) = sin_cos(#alpha);
+            Self::#kinematics_of(s, c)
+        }
+
+        #[doc = #doc_kinematics_of]
+        #[inline]
+        pub fn #kinematics_of(s: f64, c: f64) -> (f64, f64) {
             #prelude
             (length - #retracted, #arm_tail)
         }

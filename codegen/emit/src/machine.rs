@@ -4,7 +4,7 @@ use proc_macro2::{Ident, TokenStream};
 use quote::quote;
 
 use crate::Context;
-use crate::chain::{ChainScope, results};
+use crate::chain::{ChainScope, JOINT_NUMBERS, results};
 use crate::constants::{self, LinkageConstants};
 use crate::cylinders::{CYLINDERS, cylinder_functions};
 use crate::expr::ident;
@@ -46,7 +46,7 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
     let coriolis_matrix = s.body(r.coriolis_matrix.clone());
     let coriolis_vector = s.body(r.coriolis_vector.clone());
     let gravity = s.body(r.gravity.clone());
-    let Results2 { inverse_dynamics, cartesian, terms } = shared_bodies(&cs, &r);
+    let Results2 { inverse_dynamics, cartesian, terms, axis_terms } = shared_bodies(&cs, &r);
     let (ik, elbow) = inverse_kinematics(cx, &linkage);
     let cylinders = (0..3).map(|i| cylinder_functions(cx, i));
     let [y2, y3, y4] = per_cylinder("cylinder_position", "q");
@@ -161,6 +161,12 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
                     (Vector3::new(y2, y3, y4), Vector3::new(a2, a3, a4))
                 }
 
+                /// y, dy/dθ and D from one set of sines and cosines (the axis controllers' terms).
+                #[inline]
+                fn cylinder_kinematics_and_inertia(&self, q: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, Matrix3<f64>) {
+                    #axis_terms
+                }
+
                 /// τ = Dθ̈ + Cθ̇ + G (eq. 1), sharing the trigonometry.
                 #[inline]
                 fn inverse_dynamics(&self, q: &Vector3<f64>, qd: &Vector3<f64>, qdd: &Vector3<f64>) -> Vector3<f64> {
@@ -186,6 +192,7 @@ struct Results2 {
     inverse_dynamics: TokenStream,
     cartesian: TokenStream,
     terms: TokenStream,
+    axis_terms: TokenStream,
 }
 
 fn shared_bodies(cs: &ChainScope, r: &crate::chain::Results) -> Results2 {
@@ -204,8 +211,27 @@ fn shared_bodies(cs: &ChainScope, r: &crate::chain::Results) -> Results2 {
         })
     });
     let (tip, jdot_qd) = (&r.tip, &r.jacobian_derivative_times_velocity);
+    // The cylinder maps from the chain's own sines and cosines of α₂, α₃, α₄.
+    let [k2, k3, k4] = [0usize, 1, 2].map(|i| {
+        let f = ident(&format!("{}_cylinder_kinematics_of", CYLINDERS[i]));
+        let n = JOINT_NUMBERS[i];
+        let (s, c) = (ident(&format!("s{n}")), ident(&format!("c{n}")));
+        quote!(Self::#f(#s, #c))
+    });
+    let cylinders = quote! {
+        let (boom_y, boom_arm) = #k2;
+        let (arm_y, arm_arm) = #k3;
+        let (bucket_y, bucket_arm) = #k4;
+    };
+    let axis_terms = s.body(quote! {
+        #cylinders
+        (Vector3::new(boom_y, arm_y, bucket_y), Vector3::new(boom_arm, arm_arm, bucket_arm), #inertia)
+    });
     let terms = s.body(quote! {
+        #cylinders
         DynamicsTerms {
+            cylinder_positions: Vector3::new(boom_y, arm_y, bucket_y),
+            moment_arms: Vector3::new(boom_arm, arm_arm, bucket_arm),
             inertia: #inertia,
             coriolis: #coriolis,
             gravity: #gravity,
@@ -214,5 +240,5 @@ fn shared_bodies(cs: &ChainScope, r: &crate::chain::Results) -> Results2 {
             jacobian_derivative_times_velocity: #jdot_qd,
         }
     });
-    Results2 { inverse_dynamics, cartesian, terms }
+    Results2 { inverse_dynamics, cartesian, terms, axis_terms }
 }

@@ -175,12 +175,16 @@ pub fn module(cx: &Context, name: &Ident, spec_path: &str) -> TokenStream {
                     assert!(close(&m.moment_arms(&q), &r.moment_arms(&q), RELATIVE), "{}", at("dy/dθ"));
                     // The fused map is the two separate ones, to the bit.
                     assert_eq!(m.cylinder_kinematics(&q), (m.cylinder_positions(&q), m.moment_arms(&q)), "{}", at("y, dy/dθ"));
+                    let (y, arms, d) = m.cylinder_kinematics_and_inertia(&q);
+                    assert_eq!((y, arms), m.cylinder_kinematics(&q), "{}", at("y, dy/dθ with D"));
+                    assert!(close(&d, &r.inertia_matrix(&q), RELATIVE), "{}", at("D with y, dy/dθ"));
                     assert!(close(&m.actuation_matrix(&q), &r.actuation_matrix(&q), RELATIVE), "{}", at("Ã"));
                     assert!(close(&m.inverse_dynamics(&q, &qd, &qdd), &r.inverse_dynamics(&q, &qd, &qdd), RELATIVE), "{}", at("τ"));
                     let (a, b) = (m.dynamics_terms(&q, &qd), r.dynamics_terms(&q, &qd));
                     assert!(close(&a.inertia, &b.inertia, RELATIVE) && close(&a.coriolis, &b.coriolis, RELATIVE), "{}", at("terms"));
                     assert!(close(&a.gravity, &b.gravity, RELATIVE) && close(&a.jacobian, &b.jacobian, RELATIVE), "{}", at("terms"));
                     assert!(close(&a.tip, &b.tip, RELATIVE), "{}", at("terms"));
+                    assert_eq!((a.cylinder_positions, a.moment_arms), m.cylinder_kinematics(&q), "{}", at("terms: y, dy/dθ"));
                     assert!(close(&a.jacobian_derivative_times_velocity, &b.jacobian_derivative_times_velocity, RELATIVE), "{}", at("terms"));
                     let (a, b) = (m.cartesian_dynamics(&q, &qd), r.cartesian_dynamics(&q, &qd));
                     let (Some(a), Some(b)) = (a, b) else { panic!("{}", at("a singular J")) };

@@ -63,7 +63,7 @@ fn axis_controllers<M: Machine>(b: Bencher, m: &M, gains: &ControllerGains) {
     // As the cascade runs them: one measurement for both halves of the sample.
     b.with_inputs(|| c).bench_local_refs(|c| {
         let measured = AxisControllers::measure(black_box(m), black_box(&s));
-        c.axes.observe_measured(m, &s, &measured);
+        c.axes.observe_measured(m, &measured);
         c.axes.control_measured(&s, &measured)
     });
 }

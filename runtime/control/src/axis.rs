@@ -51,6 +51,8 @@ pub struct Measurement {
     pub forces: [f64; 3],
     /// dy/dθ at the encoders' angles, m/rad.
     pub moment_arms: [f64; 3],
+    /// The diagonal of D(θ) there, kg·m².
+    pub joint_inertias: [f64; 3],
 }
 
 /// The observers and cylinder controllers of the three axes.
@@ -140,7 +142,7 @@ impl AxisControllers {
     pub fn measure<M: Machine>(m: &M, sensors: &Sensors) -> Measurement {
         let p = m.parameters();
         let q = nalgebra::Vector3::from(sensors.joint_angles);
-        let (y, arms) = m.cylinder_kinematics(&q);
+        let (y, arms, d) = m.cylinder_kinematics_and_inertia(&q);
         let forces = [0, 1, 2].map(|i| {
             let c = &p.cylinders[i];
             if c.load_pin {
@@ -149,20 +151,25 @@ impl AxisControllers {
                 c.head_area * sensors.head_pressures[i] - c.annulus_area * sensors.rod_pressures[i]
             }
         });
-        Measurement { positions: y.into(), forces, moment_arms: arms.into() }
+        Measurement {
+            positions: y.into(),
+            forces,
+            moment_arms: arms.into(),
+            joint_inertias: [d[(0, 0)], d[(1, 1)], d[(2, 2)]],
+        }
     }
 
     /// The observers' half of a sample: the equivalent masses from the pose, and one update
     /// with the measurements.
     pub fn observe<M: Machine>(&mut self, m: &M, sensors: &Sensors) {
-        self.observe_measured(m, sensors, &Self::measure(m, sensors));
+        self.observe_measured(m, &Self::measure(m, sensors));
     }
 
     /// [`AxisControllers::observe`] with the sample's [`AxisControllers::measure`] already
     /// taken (the cascade takes it once for both halves of the sample).
-    pub fn observe_measured<M: Machine>(&mut self, m: &M, sensors: &Sensors, measured: &Measurement) {
+    pub fn observe_measured<M: Machine>(&mut self, m: &M, measured: &Measurement) {
         let p = m.parameters();
-        let Measurement { positions: y, forces: force, moment_arms: arms } = *measured;
+        let Measurement { positions: y, forces: force, moment_arms: arms, joint_inertias: d } = *measured;
         if !self.started {
             for i in 0..3 {
                 self.observers[i].reset(y[i], force[i]);
@@ -171,11 +178,9 @@ impl AxisControllers {
         }
         // M of eq. 25 is the arm's inertia reflected through the moment arm, D_ii/(dy/dθ)²,
         // which changes twentyfold over the bucket's range; the spec's moving mass bounds it.
-        let q = nalgebra::Vector3::from(sensors.joint_angles);
-        let d = m.inertia_matrix(&q);
         for i in 0..3 {
             let nominal = p.cylinders[i].moving_mass;
-            let reflected = d[(i, i)] / (arms[i] * arms[i]).max(f64::MIN_POSITIVE);
+            let reflected = d[i] / (arms[i] * arms[i]).max(f64::MIN_POSITIVE);
             let mass = reflected.clamp(MASS_RANGE.0 * nominal, MASS_RANGE.1 * nominal);
             self.observers[i].set_mass(mass);
             self.cylinders[i].set_moving_mass(mass);

@@ -147,7 +147,7 @@ impl<L: OuterLaw> Cascade<L> {
             return Self::safe_output(Flags { invalid_sensor: true, ..Flags::default() });
         }
         let measured = AxisControllers::measure(m, sensors);
-        self.axes.observe_measured(m, sensors, &measured);
+        self.axes.observe_measured(m, &measured);
         let outer_due = self.last.is_none() || self.axis_samples.is_multiple_of(self.outer_period);
         self.axis_samples = self.axis_samples.wrapping_add(1);
         if outer_due {

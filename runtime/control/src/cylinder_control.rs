@@ -23,7 +23,7 @@
 //! phase slow the surface's response down.
 
 use crate::gains::HydraulicGains;
-use crate::hydraulics::force_model;
+use crate::hydraulics::{force_model, valve_gain};
 use crate::math::tanh;
 use crate::parameters::{CylinderParameters, HydraulicParameters};
 
@@ -136,12 +136,17 @@ impl CylinderController {
 
     /// Φ for a valve gain b₁: the spec's, or the sampled-data layer.
     pub fn boundary_layer(&self, b1: f64) -> f64 {
+        self.layer_above(b1, NOISE_FLOOR * crate::math::sqrt(self.surface_noise))
+    }
+
+    /// [`CylinderController::boundary_layer`] with its noise floor, m/s², evaluated.
+    fn layer_above(&self, b1: f64, noise_floor: f64) -> f64 {
         match self.boundary_layer {
             Some(phi) => phi,
             None => {
                 let deadbeat =
                     b1 / self.cylinder.moving_mass * self.sample_time * (self.switching_gain + self.fuzzy_gain);
-                deadbeat.max(NOISE_FLOOR * crate::math::sqrt(self.surface_noise))
+                deadbeat.max(noise_floor)
             }
         }
     }
@@ -179,30 +184,33 @@ impl CylinderController {
         // M·Ṡ = drift + b₁u, from eq. 28: Ḟ = a₁₂v + a₁₃F + a₁₄P₁ + b₁u and
         // v̇ = (F − F̂_L)/M. The a-coefficients do not depend on the flow direction; b₁
         // does (eq. 26), so the direction is found by trying both.
-        let try_direction = |sign: f64| -> Option<(f64, f64, f64, f64)> {
-            let f = force_model(c, &self.hydraulics, s.position, s.head_pressure, s.rod_pressure, sign);
-            // The piston's motion squeezes the oil during the whole coming sample, and the oil
-            // column is stiff (|a₁₂|/M puts the hydraulic resonance near the sample rate):
-            // the flow term uses the velocity predicted for mid-sample.
-            let v_mid = s.velocity + 0.5 * self.sample_time * (s.force - s.load_force) / m;
-            let drift = f.a12 * v_mid + f.a13 * s.force + f.a14 * s.head_pressure - r.force_rate
-                + self.c2 * (s.force - s.load_force)
-                - m * self.c2 * r.acceleration
-                + m * self.c1 * (s.velocity - r.velocity);
+        let h = &self.hydraulics;
+        let f = force_model(c, h, s.position, s.head_pressure, s.rod_pressure, 1.0);
+        // The piston's motion squeezes the oil during the whole coming sample, and the oil
+        // column is stiff (|a₁₂|/M puts the hydraulic resonance near the sample rate): the
+        // flow term uses the velocity predicted for mid-sample.
+        let v_mid = s.velocity + 0.5 * self.sample_time * (s.force - s.load_force) / m;
+        let drift = f.a12 * v_mid + f.a13 * s.force + f.a14 * s.head_pressure - r.force_rate
+            + self.c2 * (s.force - s.load_force)
+            - m * self.c2 * r.acceleration
+            + m * self.c1 * (s.velocity - r.velocity);
+        let noise_floor = NOISE_FLOOR * crate::math::sqrt(self.surface_noise);
+        let try_direction = |sign: f64, b1: f64| -> Option<(f64, f64, f64, f64)> {
             // A valve that cannot pass flow in this direction (a chamber at supply or tank
             // pressure) has no equivalent control.
-            if f.b1 <= f64::EPSILON {
+            if b1 <= f64::EPSILON {
                 return None;
             }
-            let equivalent = -drift / f.b1;
-            let phi = surface / self.boundary_layer(f.b1);
+            let equivalent = -drift / b1;
+            let phi = surface / self.layer_above(b1, noise_floor);
             // eqs. 40–41 (b₁ > 0, so sgn(φ) = sgn(S))
             let switching = -self.switching_gain * sat(phi);
             let fuzzy = -self.fuzzy_gain * tanh(phi);
             let u = equivalent + switching + fuzzy;
             (u * sign >= 0.0).then_some((u, equivalent, switching, fuzzy))
         };
-        let chosen = try_direction(1.0).or_else(|| try_direction(-1.0));
+        let chosen = try_direction(1.0, f.b1)
+            .or_else(|| try_direction(-1.0, valve_gain(c, h, s.position, s.head_pressure, s.rod_pressure, -1.0)));
         let (u, equivalent, switching, fuzzy, degenerate) = match chosen {
             Some((u, eq, sw, ft)) if u.is_finite() => (u, eq, sw, ft, false),
             // Neither direction is consistent (or the gain vanished): the command sits at

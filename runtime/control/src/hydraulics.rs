@@ -71,24 +71,47 @@ pub struct ForceModel {
 /// the flow direction (eq. 26).
 pub fn force_model(c: &CylinderParameters, h: &HydraulicParameters, y: f64, p1: f64, p2: f64, u: f64) -> ForceModel {
     let (a1, a2, beta) = (c.head_area, c.annulus_area, h.bulk_modulus);
+    let (r1, r2) = reciprocal_volumes(c, y);
+    let roots = orifice_roots(h, p1, p2, u);
+    let leakage = beta * h.internal_leakage;
+    let a13 = -(a1 / a2 * r1 + r2) * leakage;
+    let a23 = -(r1 / a2) * leakage;
+    ForceModel {
+        a12: -(a1 * a1 * r1 + a2 * a2 * r2) * beta,
+        a13,
+        a14: a13 * (a2 - a1),
+        a22: -a1 * beta * r1,
+        a23,
+        a24: a23 * (a2 - a1),
+        b1: b1_of(c, h, (r1, r2), roots),
+        b2: beta * c.flow_gain * r1 * roots.0,
+    }
+}
+
+/// b₁ of eq. 28 alone, for the flow direction of `u` (the a-coefficients do not depend on
+/// it: the cylinder controller tries the other direction with this).
+pub fn valve_gain(c: &CylinderParameters, h: &HydraulicParameters, y: f64, p1: f64, p2: f64, u: f64) -> f64 {
+    b1_of(c, h, reciprocal_volumes(c, y), orifice_roots(h, p1, p2, u))
+}
+
+/// 1/V₁, 1/V₂: the controller evaluates eq. 28 every axis sample, with two divisions
+/// instead of ten.
+fn reciprocal_volumes(c: &CylinderParameters, y: f64) -> (f64, f64) {
     let (v1, v2) = chamber_volumes(c, y);
-    let (head_root, rod_root) = if u >= 0.0 {
+    (1.0 / v1, 1.0 / v2)
+}
+
+/// √Δp across the head-side and the rod-side land for the flow direction of `u` (eq. 26).
+fn orifice_roots(h: &HydraulicParameters, p1: f64, p2: f64, u: f64) -> (f64, f64) {
+    if u >= 0.0 {
         (signed_sqrt(h.supply_pressure - p1), signed_sqrt(p2 - h.tank_pressure))
     } else {
         (signed_sqrt(p1 - h.tank_pressure), signed_sqrt(h.supply_pressure - p2))
-    };
-    let a13 = -((a1 / a2) / v1 + 1.0 / v2) * beta * h.internal_leakage;
-    let a23 = -((1.0 / a2) / v1) * beta * h.internal_leakage;
-    ForceModel {
-        a12: -(a1 * a1 * beta / v1 + a2 * a2 * beta / v2),
-        a13,
-        a14: a13 * (a2 - a1),
-        a22: -a1 * beta / v1,
-        a23,
-        a24: a23 * (a2 - a1),
-        b1: beta * c.flow_gain * (a1 / v1 * head_root + a2 / v2 * rod_root),
-        b2: beta * c.flow_gain / v1 * head_root,
     }
+}
+
+fn b1_of(c: &CylinderParameters, h: &HydraulicParameters, (r1, r2): (f64, f64), (head, rod): (f64, f64)) -> f64 {
+    h.bulk_modulus * c.flow_gain * (c.head_area * r1 * head + c.annulus_area * r2 * rod)
 }
 
 #[cfg(test)]

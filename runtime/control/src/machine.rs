@@ -83,6 +83,10 @@ pub struct DynamicsTerms {
     pub tip: Vector3<f64>,
     /// J̇(θ, θ̇)θ̇.
     pub jacobian_derivative_times_velocity: Vector3<f64>,
+    /// y = f(θ), m.
+    pub cylinder_positions: Vector3<f64>,
+    /// dy/dθ, m/rad.
+    pub moment_arms: Vector3<f64>,
 }
 
 /// A machine as controllers, the simulator and the tests see it. All functions are pure,
@@ -126,6 +130,13 @@ pub trait Machine {
     /// cosines and pin geometry (the axis controllers and the plant need both every sample).
     fn cylinder_kinematics(&self, q: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
         (self.cylinder_positions(q), self.moment_arms(q))
+    }
+
+    /// y = f(θ), dy/dθ and D(θ): what the axis controllers need every sample (the masses
+    /// D_ii/(dy/dθ)² reflected to the cylinders); generated code shares their trigonometry.
+    fn cylinder_kinematics_and_inertia(&self, q: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, Matrix3<f64>) {
+        let (y, arms) = self.cylinder_kinematics(q);
+        (y, arms, self.inertia_matrix(q))
     }
 
     /// C(θ, θ̇)θ̇.
@@ -178,7 +189,10 @@ pub trait Machine {
 
     /// Every term a control step needs, at once.
     fn dynamics_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> DynamicsTerms {
+        let (cylinder_positions, moment_arms) = self.cylinder_kinematics(q);
         DynamicsTerms {
+            cylinder_positions,
+            moment_arms,
             inertia: self.inertia_matrix(q),
             coriolis: self.coriolis_vector(q, qd),
             gravity: self.gravity_vector(q),

@@ -2,7 +2,6 @@
 //! (divan): `cargo bench -p excavator-sim --bench simulation`. See docs/performance.md.
 
 use divan::{Bencher, black_box};
-use excavator_control::Machine;
 use excavator_model::ReferenceModel;
 use excavator_sim::plant::Plant;
 use excavator_sim::rng::Rng;
@@ -56,16 +55,21 @@ fn sensors_one_sample(b: Bencher) {
     b.bench_local(|| sensors.read(black_box(&p.plant), &mut rng));
 }
 
-/// One axis sample of the generated impedance controller, averaged over an outer period.
+/// One axis sample of the generated impedance controller, averaged over an outer period,
+/// each measured call from a clone of one state warmed up for 100 samples (the cylinder
+/// controllers' path depends on the state; a state that drifts from call to call would
+/// make the median depend on how many calls divan chose).
 #[divan::bench]
 fn controller_one_sample(b: Bencher) {
     let spec = spec();
     let p = scenario::prepare(&pc05::Pc05, &spec, &Scenario::default()).unwrap_or_else(|e| panic!("{e}"));
     let sensors = Scenario::default().sensors.read(&p.plant, &mut Rng::new(1));
     let reference = p.task.reference(3.0).0;
-    let mut c = p.controller;
-    let _ = pc05::Pc05.parameters();
-    b.counter(divan::counter::ItemsCount::new(10usize)).bench_local(|| {
+    let mut warmed = p.controller;
+    for _ in 0..100 {
+        warmed.step(&pc05::Pc05, &reference, &sensors);
+    }
+    b.counter(divan::counter::ItemsCount::new(10usize)).with_inputs(|| warmed.clone()).bench_local_refs(|c| {
         let mut u = 0.0;
         for _ in 0..10 {
             u += c.step(&pc05::Pc05, black_box(&reference), black_box(&sensors)).valve_voltages[0];

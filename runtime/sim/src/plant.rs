@@ -158,9 +158,15 @@ impl std::fmt::Display for PlantError {
 
 impl std::error::Error for PlantError {}
 
-/// The laminar–turbulent orifice root: sgn(Δp)√|Δp| above the transition, linear below.
-fn orifice_root(dp: f64, transition: f64) -> f64 {
-    if dp.abs() >= transition { dp.signum() * dp.abs().sqrt() } else { dp / transition.sqrt() }
+/// The laminar–turbulent orifice root sgn(Δp)√|Δp| above the transition pressure drop,
+/// linear below (`laminar` = 1/√transition), and its slope d/dΔp (positive).
+fn orifice(dp: f64, transition: f64, laminar: f64) -> (f64, f64) {
+    if dp.abs() >= transition {
+        let root = dp.abs().sqrt();
+        (dp.signum() * root, 0.5 / root)
+    } else {
+        (dp * laminar, laminar)
+    }
 }
 
 /// The inverse of a symmetric 3×3 matrix if it is positive definite (Sylvester: every
@@ -173,7 +179,8 @@ fn spd_inverse(d: &Matrix3<f64>) -> Option<Matrix3<f64>> {
     let det = a * cofactors[0] + b * cofactors[1] + c * cofactors[2];
     let positive = a > 0.0 && cofactors[5] > 0.0 && det > 0.0 && det.is_finite();
     positive.then(|| {
-        let [m00, m01, m02, m11, m12, m22] = cofactors.map(|x| x / det);
+        let scale = 1.0 / det;
+        let [m00, m01, m02, m11, m12, m22] = cofactors.map(|x| x * scale);
         Matrix3::new(m00, m01, m02, m01, m11, m12, m02, m12, m22)
     })
 }
@@ -347,8 +354,17 @@ impl<M: Machine> Plant<M> {
             bias += jp.transpose() * drift * mass + gp;
         }
         let d_inv = spd_inverse(&d).ok_or(PlantError::SingularInertia { time: self.state.time })?;
-        let (y, arms) = m.cylinder_kinematics(&q);
-        self.frozen = Frozen { q, d_inv, bias, j: terms.jacobian, tip: terms.tip, y, arms, gravity, d };
+        self.frozen = Frozen {
+            q,
+            d_inv,
+            bias,
+            j: terms.jacobian,
+            tip: terms.tip,
+            y: terms.cylinder_positions,
+            arms: terms.moment_arms,
+            gravity,
+            d,
+        };
         self.steps_since_refresh = 0;
         Ok(())
     }
@@ -450,7 +466,9 @@ impl<M: Machine> Plant<M> {
         let hy = p.hydraulics;
         let supply = self.supply_pressure;
         let transition = self.config.orifice_transition;
-        let fz = self.frozen;
+        let laminar = 1.0 / transition.sqrt();
+        let half_compliance = 0.5 / hy.bulk_modulus;
+        let fz = &self.frozen;
         let dq = self.state.q - fz.q;
         let y = fz.y + fz.arms.component_mul(&dq);
         let tip = fz.tip + fz.j * dq;
@@ -493,20 +511,32 @@ impl<M: Machine> Plant<M> {
             let (p1, p2) = (self.state.p1[i], self.state.p2[i]);
             let x = self.state.spool[i];
             let k = c.flow_gain * x;
-            let (q1, q2, throttle, from_supply, to_tank) = if x >= 0.0 {
-                let q1 = k * orifice_root(supply - p1, transition);
-                let q2 = k * orifice_root(p2 - hy.tank_pressure, transition);
-                (q1, q2, (supply - p1) * q1 + (p2 - hy.tank_pressure) * q2, q1, q2)
-            } else {
-                let q1 = k * orifice_root(p1 - hy.tank_pressure, transition);
-                let q2 = k * orifice_root(supply - p2, transition);
-                (q1, q2, (p1 - hy.tank_pressure) * -q1 + (supply - p2) * -q2, -q2, -q1)
-            };
+            // Each land's flow and its slope against its own chamber's pressure: the
+            // valve's pressure feedback, stiff near a chamber at supply or tank pressure.
+            let (head_land, rod_land) =
+                if x >= 0.0 { (supply - p1, p2 - hy.tank_pressure) } else { (p1 - hy.tank_pressure, supply - p2) };
+            let ((r1, slope1), (r2, slope2)) =
+                (orifice(head_land, transition, laminar), orifice(rod_land, transition, laminar));
+            let (q1, q2) = (k * r1, k * r2);
             let leak = hy.internal_leakage * (p1 - p2);
             let yi = y[i].clamp(0.0, c.stroke);
             let (v1, v2) = (c.head_area * yi + c.hose_volume, c.annulus_area * (c.stroke - yi) + c.hose_volume);
-            let p1_new = p1 + h * hy.bulk_modulus / v1 * (q1 - leak - c.head_area * v[i]);
-            let p2_new = p2 - h * hy.bulk_modulus / v2 * (q2 - leak - c.annulus_area * v[i]);
+            // Linearly implicit in each chamber's own pressure (the flow at the new pressure
+            // to first order): unconditionally stable for the valve's pressure feedback,
+            // whose rate |k|·β/(2V√Δp) exceeds 2/h near the end of the stroke; the oil
+            // column's coupling to the piston stays symplectic.
+            let (g1, g2) = (h * hy.bulk_modulus / v1, h * hy.bulk_modulus / v2);
+            let (s1, s2) = (k.abs() * slope1, k.abs() * slope2);
+            let dp1 = g1 * (q1 - leak - c.head_area * v[i]) / (1.0 + g1 * s1);
+            let dp2 = -g2 * (q2 - leak - c.annulus_area * v[i]) / (1.0 + g2 * s2);
+            // The flows the step used: Q₁ falls as P₁ rises, Q₂ (out of the rod side) grows.
+            let (q1, q2) = (q1 - s1 * dp1, q2 + s2 * dp2);
+            let (throttle, from_supply, to_tank) = if x >= 0.0 {
+                (head_land * q1 + rod_land * q2, q1, q2)
+            } else {
+                (-(head_land * q1 + rod_land * q2), -q2, -q1)
+            };
+            let (p1_new, p2_new) = (p1 + dp1, p2 + dp2);
             let (c1, c2) = (
                 p1_new.clamp(hy.tank_pressure, hy.relief_pressure),
                 p2_new.clamp(hy.tank_pressure, hy.relief_pressure),
@@ -518,9 +548,8 @@ impl<M: Machine> Plant<M> {
             e.leakage += h * leak * (p1 - p2);
             e.piston += h * piston[i] * v[i];
             // d/dt(VP²/2β) = P(Q − leak − V̇) + V̇P²/(2β) on each chamber.
-            e.compressibility +=
-                h * (c.head_area * v[i] * p1 * p1 - c.annulus_area * v[i] * p2 * p2) / (2.0 * hy.bulk_modulus);
-            e.clamps += (v1 * (p1_new * p1_new - c1 * c1) + v2 * (p2_new * p2_new - c2 * c2)) / (2.0 * hy.bulk_modulus);
+            e.compressibility += h * (c.head_area * v[i] * p1 * p1 - c.annulus_area * v[i] * p2 * p2) * half_compliance;
+            e.clamps += (v1 * (p1_new * p1_new - c1 * c1) + v2 * (p2_new * p2_new - c2 * c2)) * half_compliance;
             e.friction += h * friction[i] * v[i];
             e.end_stops -= h * stop[i] * v[i];
             self.state.p1[i] = c1;

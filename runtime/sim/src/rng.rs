@@ -54,6 +54,13 @@ fn ziggurat() -> &'static Ziggurat {
     })
 }
 
+/// The high 53 bits of `bits` as a number in (0, 1). Through i64, which x86-64 converts
+/// in one instruction (u64 takes a branch); the same value, as the bits fit in 53.
+#[inline]
+fn unit_interval(bits: u64) -> f64 {
+    (((bits >> 11) as i64) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
+}
+
 impl Rng {
     pub fn new(seed: u64) -> Rng {
         let mut x = seed;
@@ -75,7 +82,7 @@ impl Rng {
 
     /// Uniform in (0, 1).
     pub fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        unit_interval(self.next_u64())
     }
 
     /// Standard normal. One 64-bit draw gives the layer (the low 7 bits) and a uniform in
@@ -85,7 +92,7 @@ impl Rng {
         loop {
             let bits = self.next_u64();
             let layer = (bits as usize) & (LAYERS - 1);
-            let u = 2.0 * (((bits >> 11) as f64 + 0.5) / (1u64 << 53) as f64) - 1.0;
+            let u = 2.0 * unit_interval(bits) - 1.0;
             if u.abs() < z.ratio[layer] {
                 return u * z.edge[layer];
             }

@@ -156,7 +156,8 @@ pub fn run<C: Machine, P: Machine>(
         if controller.kind() == ControllerKind::Hybrid && phase == Phase::Digging {
             reference.force = task.contact_force;
         }
-        let readings = sensors.read(plant, &mut rng);
+        let ram_forces = plant.rod_forces();
+        let readings = sensors.read_with_forces(plant, &ram_forces, &mut rng);
         let output = controller.step(controller_machine, &reference, &readings);
         let d = &output.diagnostics;
         samples.push(Sample {
@@ -169,7 +170,7 @@ pub fn run<C: Machine, P: Machine>(
             joint_reference: d.joint_command.position,
             cylinder_positions: plant.cylinder_positions(),
             cylinder_velocities: plant.cylinder_velocities(),
-            ram_forces: plant.rod_forces(),
+            ram_forces,
             valve_voltages: output.valve_voltages,
             valve_saturated: d.flags.valve_saturated,
             cylinder_references: d.references.map(|r| r.position),

@@ -40,9 +40,13 @@ impl SensorModel {
 
     /// One sample of every sensor.
     pub fn read<M: Machine>(&self, plant: &Plant<M>, rng: &mut Rng) -> Sensors {
+        self.read_with_forces(plant, &plant.rod_forces(), rng)
+    }
+
+    /// [`SensorModel::read`] with the plant's rod forces now, N, already evaluated.
+    pub fn read_with_forces<M: Machine>(&self, plant: &Plant<M>, forces: &[f64; 3], rng: &mut Rng) -> Sensors {
         let q = plant.state.q;
         let p = &plant.parameters;
-        let forces = plant.rod_forces();
         let mut s =
             Sensors { joint_angles: [0.0; 3], ram_forces: [0.0; 3], head_pressures: [0.0; 3], rod_pressures: [0.0; 3] };
         for i in 0..3 {

@@ -1,6 +1,7 @@
 //! Helpers shared by the cross-crate integration tests in `tests/tests/`.
 
 pub mod allocations;
+pub mod callgrind;
 pub mod generated;
 
 use std::path::{Path, PathBuf};

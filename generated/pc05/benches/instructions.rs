@@ -5,8 +5,6 @@
 
 mod common;
 
-use std::process::Command;
-
 use common::{FUNCTIONS, Q, QD, function, reference};
 use excavator::{Machine, Vector3};
 
@@ -26,17 +24,7 @@ fn child(name: &str, which: &str, n: u64) {
 
 /// Instructions executed by the whole child process.
 fn instructions(function: &str, which: &str, n: u64) -> Result<u64, String> {
-    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
-    let out = Command::new("valgrind")
-        .args(["--tool=callgrind", "--callgrind-out-file=/dev/null"])
-        .arg(exe)
-        .args(["--child", function, which, &n.to_string()])
-        .output()
-        .map_err(|e| format!("cannot run valgrind: {e}"))?;
-    let err = String::from_utf8_lossy(&out.stderr);
-    err.lines()
-        .find_map(|l| l.split("Collected :").nth(1).and_then(|n| n.trim().parse().ok()))
-        .ok_or_else(|| format!("no instruction count in valgrind's output:\n{err}"))
+    excavator_tests::callgrind::instructions_of_self(&["--child", function, which, &n.to_string()])
 }
 
 fn per_call(function: &str, which: &str) -> Result<f64, String> {

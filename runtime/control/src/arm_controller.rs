@@ -41,6 +41,8 @@ pub struct ArmMeasurement {
 pub struct ArmDecision {
     pub setpoints: [Setpoint; 3],
     pub command: JointCommand,
+    /// x = L(θ) at the measured angles.
+    pub tip: Vector3<f64>,
     /// θ̇ as estimated.
     pub joint_velocities: Vector3<f64>,
     /// F̂_e.
@@ -102,7 +104,7 @@ impl<L: OuterLaw> ArmController<L> {
 
     /// One controller sample.
     pub fn step<M: Machine>(&mut self, m: &M, reference: &TipReference, measured: &ArmMeasurement) -> ArmDecision {
-        let p = *m.parameters();
+        let p = m.parameters();
         let mut flags = Flags::default();
         let q = Vector3::from(measured.joint_angles);
         let (arm, qd) = Self::joint_velocities(&m.moment_arms(&q), &measured.piston_velocities, &mut flags);
@@ -135,6 +137,6 @@ impl<L: OuterLaw> ArmController<L> {
                 force,
             }
         });
-        ArmDecision { setpoints, command, joint_velocities: qd, tip_force, flags }
+        ArmDecision { setpoints, command, tip: state.terms.tip, joint_velocities: qd, tip_force, flags }
     }
 }

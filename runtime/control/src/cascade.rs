@@ -40,7 +40,7 @@ pub struct Sensors {
 /// Everything the cascade computed on the way, for logs, plots and the watchdog.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Diagnostics {
-    /// x = L(θ).
+    /// x = L(θ) at the last outer-law sample's measured angles.
     pub tip: Vector3<f64>,
     /// F̂_e.
     pub tip_force: Vector3<f64>,
@@ -138,12 +138,20 @@ impl<L: OuterLaw> Cascade<L> {
 
     /// One axis sample: the arm controller runs on every `outer_period`-th call.
     pub fn step<M: Machine>(&mut self, m: &M, reference: &TipReference, sensors: &Sensors) -> Output {
-        let p = *m.parameters();
-        let readings = sensors.joint_angles.iter().chain(&sensors.head_pressures).chain(&sensors.rod_pressures);
-        let forces_needed = (0..3).filter(|i| p.cylinders[*i].load_pin).map(|i| sensors.ram_forces[i]);
-        let refs =
-            reference.pose.iter().chain(&reference.velocity).chain(&reference.acceleration).chain(&reference.force);
-        if !readings.copied().chain(forces_needed).chain(refs.copied()).all(f64::is_finite) {
+        let p = m.parameters();
+        // Plain loops over the arrays: a chain of seven iterators cost more than the
+        // observers' arithmetic.
+        let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
+        let forces_finite = (0..3).all(|i| !p.cylinders[i].load_pin || sensors.ram_forces[i].is_finite());
+        let readings_finite = finite(&sensors.joint_angles)
+            && finite(&sensors.head_pressures)
+            && finite(&sensors.rod_pressures)
+            && forces_finite;
+        let reference_finite = finite(reference.pose.as_slice())
+            && finite(reference.velocity.as_slice())
+            && finite(reference.acceleration.as_slice())
+            && finite(reference.force.as_slice());
+        if !(readings_finite && reference_finite) {
             return Self::safe_output(Flags { invalid_sensor: true, ..Flags::default() });
         }
         let measured = AxisControllers::measure(m, sensors);
@@ -166,12 +174,12 @@ impl<L: OuterLaw> Cascade<L> {
         for i in 0..3 {
             flags.valve_saturated[i] = axis.commands[i].saturated;
         }
-        let saturated = flags.force_saturated.iter().chain(&flags.valve_saturated).any(|s| *s);
+        let saturated = flags.force_saturated.iter().any(|s| *s) || flags.valve_saturated.iter().any(|s| *s);
         self.arm.law.saturation_feedback(saturated);
         Output {
             valve_voltages: axis.voltages,
             diagnostics: Diagnostics {
-                tip: m.tip_pose(&Vector3::from(sensors.joint_angles)),
+                tip: decision.tip,
                 tip_force: decision.tip_force,
                 joint_velocities: decision.joint_velocities,
                 joint_command: decision.command,

@@ -159,18 +159,44 @@ impl CylinderController {
         e3 / self.cylinder.moving_mass + self.c2 * e2 + self.c1 * e1
     }
 
-    /// The valve command for one sample.
+    /// u = û + u_sw + u_ft (eqs. 38–41) for the flow direction `sign` with valve gain b₁:
+    /// (u, û, u_sw, u_ft), or `None` if b₁ vanishes or u points the other way.
+    #[inline]
+    fn command_for_direction(
+        &self,
+        sign: f64,
+        b1: f64,
+        drift: f64,
+        surface: f64,
+        noise_floor: f64,
+    ) -> Option<(f64, f64, f64, f64)> {
+        // A valve that cannot pass flow in this direction (a chamber at supply or tank
+        // pressure) has no equivalent control.
+        if b1 <= f64::EPSILON {
+            return None;
+        }
+        let equivalent = -drift / b1;
+        let phi = surface / self.layer_above(b1, noise_floor);
+        // eqs. 40–41 (b₁ > 0, so sgn(φ) = sgn(S))
+        let switching = -self.switching_gain * sat(phi);
+        let fuzzy = -self.fuzzy_gain * tanh(phi);
+        let u = equivalent + switching + fuzzy;
+        (u * sign >= 0.0).then_some((u, equivalent, switching, fuzzy))
+    }
+
     /// The estimated standard deviation of the noise in S, m/s².
     pub fn surface_noise(&self) -> f64 {
         crate::math::sqrt(self.surface_noise)
     }
 
+    /// The valve command for one sample (eqs. 36–41).
+    #[inline]
     pub fn control(&mut self, r: &CylinderReference, s: &CylinderState) -> CylinderCommand {
         let c = &self.cylinder;
         let (lo, hi) = (c.voltage_min, c.voltage_max);
         let inputs = [r.position, r.velocity, r.acceleration, r.force, r.force_rate];
         let states = [s.position, s.force, s.head_pressure, s.rod_pressure, s.velocity, s.load_force];
-        if !inputs.iter().chain(&states).all(|x| x.is_finite()) {
+        if !(inputs.iter().all(|x| x.is_finite()) && states.iter().all(|x| x.is_finite())) {
             return CylinderCommand { degenerate: true, ..CylinderCommand::default() };
         }
         let m = c.moving_mass;
@@ -195,22 +221,10 @@ impl CylinderController {
             - m * self.c2 * r.acceleration
             + m * self.c1 * (s.velocity - r.velocity);
         let noise_floor = NOISE_FLOOR * crate::math::sqrt(self.surface_noise);
-        let try_direction = |sign: f64, b1: f64| -> Option<(f64, f64, f64, f64)> {
-            // A valve that cannot pass flow in this direction (a chamber at supply or tank
-            // pressure) has no equivalent control.
-            if b1 <= f64::EPSILON {
-                return None;
-            }
-            let equivalent = -drift / b1;
-            let phi = surface / self.layer_above(b1, noise_floor);
-            // eqs. 40–41 (b₁ > 0, so sgn(φ) = sgn(S))
-            let switching = -self.switching_gain * sat(phi);
-            let fuzzy = -self.fuzzy_gain * tanh(phi);
-            let u = equivalent + switching + fuzzy;
-            (u * sign >= 0.0).then_some((u, equivalent, switching, fuzzy))
-        };
-        let chosen = try_direction(1.0, f.b1)
-            .or_else(|| try_direction(-1.0, valve_gain(c, h, s.position, s.head_pressure, s.rod_pressure, -1.0)));
+        let chosen = self.command_for_direction(1.0, f.b1, drift, surface, noise_floor).or_else(|| {
+            let b1 = valve_gain(c, h, s.position, s.head_pressure, s.rod_pressure, -1.0);
+            self.command_for_direction(-1.0, b1, drift, surface, noise_floor)
+        });
         let (u, equivalent, switching, fuzzy, degenerate) = match chosen {
             Some((u, eq, sw, ft)) if u.is_finite() => (u, eq, sw, ft, false),
             // Neither direction is consistent (or the gain vanished): the command sits at

@@ -86,12 +86,14 @@ impl Observer {
     }
 
     /// σ of eq. 31.
+    #[inline]
     pub fn injection(&self, measured_position: f64) -> f64 {
         self.gains.mu * tanh((self.position - measured_position) / self.gains.gamma_e)
     }
 
     /// One sample: the measured position y, m, and ram force w, N. Integrates the interval
     /// since the previous sample.
+    #[inline]
     pub fn update(&mut self, measured_position: f64, measured_force: f64) {
         if !(measured_position.is_finite() && measured_force.is_finite()) {
             return;

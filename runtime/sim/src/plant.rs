@@ -172,6 +172,7 @@ fn orifice(dp: f64, transition: f64, laminar: f64) -> (f64, f64) {
 /// The inverse of a symmetric 3×3 matrix if it is positive definite (Sylvester: every
 /// leading minor positive), by its adjugate: a fifth of the cost of a general Cholesky
 /// factorisation and inverse, once per rigid-body refresh.
+#[inline]
 fn spd_inverse(d: &Matrix3<f64>) -> Option<Matrix3<f64>> {
     let (a, b, c) = (d[(0, 0)], d[(0, 1)], d[(0, 2)]);
     let (e, f, i) = (d[(1, 1)], d[(1, 2)], d[(2, 2)]);
@@ -204,6 +205,8 @@ pub struct Plant<M> {
     frozen: Frozen,
     steps_since_refresh: usize,
     last_contact: Contact,
+    /// (h, τ per valve, the spool lag's pole per valve) of the last step.
+    lag_cache: Option<(f64, [f64; 3], [f64; 3])>,
 }
 
 impl<M: Machine> Plant<M> {
@@ -255,6 +258,7 @@ impl<M: Machine> Plant<M> {
             frozen,
             steps_since_refresh: 0,
             last_contact: Contact::default(),
+            lag_cache: None,
         };
         plant.refresh()?;
         Ok(plant)
@@ -441,16 +445,31 @@ impl<M: Machine> Plant<M> {
         (Contact { depth, tangential, normal, load: [load[0], load[1], load[2]] }, Some(anchor), cut)
     }
 
+    /// The spool lag's discrete pole 1 − e^{−h/τ} per valve for a step h, the same for every
+    /// step of a run: kept with the h and τ it was computed for.
+    fn spool_lag(&mut self, h: f64) -> [f64; 3] {
+        let tau = self.parameters.cylinders.map(|c| c.spool_time_constant);
+        match self.lag_cache {
+            Some((step, time_constants, lag)) if step == h && time_constants == tau => lag,
+            _ => {
+                let lag = tau.map(|t| if t > 0.0 { 1.0 - (-h / t).exp() } else { 1.0 });
+                self.lag_cache = Some((h, tau, lag));
+                lag
+            }
+        }
+    }
+
+    /// How [`Plant::advance`] divides `duration`: into whole steps no longer than the
+    /// configured one (less a rounding tolerance), and their length, s.
+    pub fn steps_in(&self, duration: f64) -> (usize, f64) {
+        let n = (duration / self.config.step * (1.0 - 1e-9)).ceil().max(1.0) as usize;
+        (n, duration / n as f64)
+    }
+
     /// Advances by `duration` with the valve commands `u` (V) held.
     pub fn advance(&mut self, u: &[f64; 3], duration: f64) -> Result<(), PlantError> {
-        // Whole steps no longer than the configured one (less a rounding tolerance).
-        let n = (duration / self.config.step * (1.0 - 1e-9)).ceil().max(1.0) as usize;
-        let h = duration / n as f64;
-        // The spool lag's discrete pole for this step, the same for every step of the call.
-        let lag = self
-            .parameters
-            .cylinders
-            .map(|c| if c.spool_time_constant > 0.0 { 1.0 - (-h / c.spool_time_constant).exp() } else { 1.0 });
+        let (n, h) = self.steps_in(duration);
+        let lag = self.spool_lag(h);
         for _ in 0..n {
             self.step(u, h, &lag)?;
         }
@@ -462,8 +481,8 @@ impl<M: Machine> Plant<M> {
             self.refresh()?;
         }
         self.steps_since_refresh += 1;
-        let p = self.parameters;
-        let hy = p.hydraulics;
+        let p = &self.parameters;
+        let hy = &p.hydraulics;
         let supply = self.supply_pressure;
         let transition = self.config.orifice_transition;
         let laminar = 1.0 / transition.sqrt();
@@ -565,8 +584,11 @@ impl<M: Machine> Plant<M> {
             let fill = soil.density * b.width * contact.depth * cut;
             self.state.payload = (self.state.payload + fill).min(b.capacity * soil.density);
         }
-        let finite = self.state.q.iter().chain(self.state.qd.iter()).all(|x| x.is_finite())
-            && self.state.p1.iter().chain(&self.state.p2).all(|x| x.is_finite());
+        let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
+        let finite = finite(self.state.q.as_slice())
+            && finite(self.state.qd.as_slice())
+            && finite(&self.state.p1)
+            && finite(&self.state.p2);
         if finite { Ok(()) } else { Err(PlantError::Diverged { time: self.state.time }) }
     }
 

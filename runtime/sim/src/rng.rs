@@ -10,6 +10,8 @@ use std::sync::OnceLock;
 #[derive(Clone, Debug)]
 pub struct Rng {
     s: [u64; 4],
+    /// The ziggurat's tables, looked up once.
+    tables: &'static Ziggurat,
 }
 
 fn splitmix(x: &mut u64) -> u64 {
@@ -29,6 +31,7 @@ const LAYER_AREA: f64 = 9.912_563_035_262_17e-3;
 
 /// The layers' right edges x₀ > x₁ = R > … > x₁₂₈ = 0 (x₀ is the base layer's equivalent
 /// width, area / f(R)), and the ratios x_{i+1}/x_i below which a point is inside at once.
+#[derive(Debug)]
 struct Ziggurat {
     edge: [f64; LAYERS + 1],
     ratio: [f64; LAYERS],
@@ -64,7 +67,7 @@ fn unit_interval(bits: u64) -> f64 {
 impl Rng {
     pub fn new(seed: u64) -> Rng {
         let mut x = seed;
-        Rng { s: [splitmix(&mut x), splitmix(&mut x), splitmix(&mut x), splitmix(&mut x)] }
+        Rng { s: [splitmix(&mut x), splitmix(&mut x), splitmix(&mut x), splitmix(&mut x)], tables: ziggurat() }
     }
 
     pub fn next_u64(&mut self) -> u64 {
@@ -88,7 +91,7 @@ impl Rng {
     /// Standard normal. One 64-bit draw gives the layer (the low 7 bits) and a uniform in
     /// (−1, 1) (the high 53); 98.8 % of samples return after one comparison.
     pub fn gaussian(&mut self) -> f64 {
-        let z = ziggurat();
+        let z = self.tables;
         loop {
             let bits = self.next_u64();
             let layer = (bits as usize) & (LAYERS - 1);

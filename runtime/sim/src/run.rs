@@ -202,6 +202,6 @@ pub fn run<C: Machine, P: Machine>(
         samples,
         sample_time,
         controller_sample_time: gains.sample_time,
-        plant_step: plant.config.step,
+        plant_step: plant.steps_in(sample_time).1,
     })
 }

@@ -143,9 +143,8 @@ fn the_integrator_converges_at_first_order_when_the_step_is_halved() {
     };
     // The step of the default run, as `advance` divides the 1 ms sample into whole steps.
     let model = ReferenceModel::new(&spec);
-    let chosen =
-        scenario::prepare(&model, &spec, &Scenario::default()).unwrap_or_else(|e| panic!("{e}")).plant.config.step;
-    let h = 1e-3 / (1e-3 / chosen).ceil();
+    let h =
+        scenario::prepare(&model, &spec, &Scenario::default()).unwrap_or_else(|e| panic!("{e}")).plant.steps_in(1e-3).1;
     let (q_ref, p_ref) = motion(h / 16.0);
     let errors: Vec<(f64, f64)> = [1.0, 2.0, 4.0]
         .iter()

@@ -399,8 +399,7 @@ impl<P: Machine, A: Machine, C: Codec> MachineNode<P, A, C> {
         if let Some(task) = &self.world
             && task.reference(now as f64 * 1e-6).1 == Phase::Dumping
         {
-            let full = self.plant.bucket.map_or(0.0, |b| b.capacity * self.plant.soil.map_or(0.0, |s| s.density));
-            self.plant.dump(full, dt);
+            self.plant.dump(dt);
         }
         Ok(Actuation { voltages, hold, axis })
     }

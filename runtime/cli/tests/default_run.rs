@@ -19,15 +19,16 @@ fn the_default_digging_run_stays_inside_its_bands() {
     let s = summarize(&rec);
     eprintln!("{s:#?}");
     assert_eq!(rec.samples.len(), 12_000);
-    // At 2026-12-14: 51.6 mm, 140.6 mm (free); 160.3 mm, 226.3 mm (in the soil, the target
-    // impedance's K_t = 10 kN/m yielding to about 2 kN of soil).
+    // Set at 51.6 mm, 140.6 mm (free); 160.3 mm, 226.3 mm (in the soil, the target
+    // impedance's K_t = 10 kN/m yielding to about 2 kN of soil). With the 0.5 ms plant step
+    // and the ziggurat noise (2026-12-14): 50.9, 140.6; 161.7, 226.4 mm.
     within("free-motion RMS tip error [m]", s.free.rms, 0.02, 0.08);
     within("free-motion max tip error [m]", s.free.max, 0.05, 0.25);
     within("in-soil RMS tip error [m]", s.contact.rms, 0.10, 0.22);
     within("in-soil max tip error [m]", s.contact.max, 0.15, 0.30);
     let t = s.transient.unwrap_or_else(|| panic!("the tip never entered the soil"));
     within("first contact [s]", t.time, 2.2, 2.8);
-    // 2.26 kN: eq. 2 at the depth the compliant tip reaches (the planned 0.2 m gives 3.0 kN).
+    // 2.25 kN: eq. 2 at the depth the compliant tip reaches (the planned 0.2 m gives 3.0 kN).
     within("peak soil force [N]", s.peak_digging_force, 1500.0, 3500.0);
     within("payload [kg]", s.payload, 30.0, 42.5);
     within("hydraulic energy [J]", s.hydraulic_energy, 14e3, 28e3);

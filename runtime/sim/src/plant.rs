@@ -611,9 +611,14 @@ impl<M: Machine> Plant<M> {
         self.frozen.gravity
     }
 
-    /// Dumps the payload (the task's dump phase): it flows out at `rate` kg/s.
-    pub fn dump(&mut self, rate: f64, dt: f64) {
-        self.state.payload = (self.state.payload - rate * dt).max(0.0);
+    /// The task's dump phase, for `dt` seconds: the bucket, turned over, empties a full
+    /// load per second, but only out of the soil (a bucket still buried keeps its load).
+    pub fn dump(&mut self, dt: f64) {
+        if self.last_contact.depth > 0.0 {
+            return;
+        }
+        let full = self.bucket.map_or(0.0, |b| b.capacity * self.soil.map_or(0.0, |s| s.density));
+        self.state.payload = (self.state.payload - full * dt).max(0.0);
     }
 }
 

@@ -188,9 +188,7 @@ pub fn run<C: Machine, P: Machine>(
         });
         plant.advance(&output.valve_voltages, sample_time)?;
         if phase == Phase::Dumping {
-            // The bucket empties over a second once it is turned over.
-            let full = plant.bucket.map_or(0.0, |b| b.capacity * plant.soil.map_or(0.0, |s| s.density));
-            plant.dump(full, sample_time);
+            plant.dump(sample_time);
         }
         if k % 1000 == 0 {
             progress(time / duration);

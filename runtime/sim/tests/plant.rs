@@ -108,6 +108,34 @@ fn a_buried_bucket_stays_finite() {
     assert!(plant.contact().depth > 0.5, "the bucket is not buried: {:?}", plant.contact());
 }
 
+/// The dump phase empties a bucket out of the soil (a full load per second) and leaves a
+/// buried one full.
+#[test]
+fn only_a_bucket_out_of_the_soil_empties() {
+    let spec = pc05();
+    let mut plant = at_rest(&spec);
+    plant.soil = soil::preset("sandy-loam");
+    let bucket = excavator_sim::plant::BucketGeometry { width: 0.3, capacity: 0.025, payload_offset: [0.0; 2] };
+    plant.bucket = Some(bucket);
+    let full = bucket.capacity * plant.soil.map_or(0.0, |s| s.density);
+    // Buried: the ground a metre above the tip.
+    plant.ground = Ground::flat(plant.tip()[1] + 1.0);
+    plant.state.payload = full;
+    plant.advance(&[0.0; 3], 1e-3).unwrap_or_else(|e| panic!("{e}"));
+    assert!(plant.contact().depth > 0.5);
+    let before = plant.state.payload;
+    plant.dump(0.5);
+    assert_eq!(plant.state.payload, before, "a buried bucket lost its load");
+    // In the air: the ground a metre below the tip.
+    plant.ground = Ground::flat(plant.tip()[1] - 1.0);
+    plant.advance(&[0.0; 3], 1e-3).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(plant.contact().depth, 0.0);
+    plant.dump(0.5);
+    assert!((plant.state.payload - (before - 0.5 * full)).abs() < 1e-9, "{} left of {before}", plant.state.payload);
+    plant.dump(1.0);
+    assert_eq!(plant.state.payload, 0.0);
+}
+
 #[test]
 fn a_supply_pressure_drop_to_zero_in_closed_loop_stays_finite() {
     let spec = pc05();

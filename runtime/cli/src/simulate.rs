@@ -51,8 +51,8 @@ pub struct RunArgs {
     /// (mass, inertia, friction, bulk-modulus, valve-gain).
     #[arg(long, default_value = "")]
     pub perturb: String,
-    /// The plant's integration step, s (default: a tenth of the fastest oil-column period
-    /// over 2π).
+    /// The plant's longest integration step, s (default: ωh = 0.25 for the fastest
+    /// oil-column mode; the axis sample is divided into whole steps no longer than this).
     #[arg(long, allow_negative_numbers = true)]
     pub plant_step: Option<f64>,
     /// Where the CSV, the figures and the summary go.

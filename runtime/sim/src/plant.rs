@@ -5,7 +5,8 @@
 //! Integration: symplectic (semi-implicit) Euler with a fixed step chosen from the stiffest
 //! mode, the oil column at the end of the stroke (see [`Plant::stable_step`]): velocities
 //! are advanced with the forces of the current state, then pressures and angles with the
-//! new velocities, which keeps the oil-spring oscillation stable and non-dissipative. The
+//! new velocities, which keeps the oil-spring oscillation stable and non-dissipative; each
+//! chamber's valve pressure feedback is taken linearly implicitly (stable at any step). The
 //! rigid-body terms (D, Cθ̇, G, J, the moment arms) change with the pose, slowly next to
 //! the hydraulics; they are re-evaluated every `rigid_body_period` (1 ms) and held in
 //! between, with the cylinder positions and the tip pose updated to first order.

@@ -80,7 +80,7 @@ impl Controller {
 }
 
 /// One recorded sample: the plant's state and what the controller decided (the parts of
-/// its diagnostics the reports use; the whole of them is ten times as large).
+/// its diagnostics the reports use, 170 of their 616 bytes: a run records 12 000 samples).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
     pub time: f64,

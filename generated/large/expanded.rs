@@ -135,24 +135,12 @@ pub mod machine {
         /// y = f(θ) of the boom cylinder, m; θ in rad.
         #[inline]
         pub fn boom_cylinder_position(theta: f64) -> f64 {
-            let (s, c) = sin_cos(theta);
-            /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
-            /// from the joint).
-            let dx = 2.7148 * c - 1.9747 * s - 0.9;
-            let dz = 2.7148 * s + 1.9747 * c + 0.22499999999999998;
-            let length = sqrt(dx * dx + dz * dz);
-            length - 2.576
+            Self::boom_cylinder_kinematics(theta).0
         }
         /// dy/dθ of the boom cylinder, m/rad, its entry of Ã (eq. 1): a two-pin cylinder; dy/dθ = sign·(u·v sin α + u×v cos α)/|R(α)v − u|.
         #[inline]
         pub fn boom_moment_arm(theta: f64) -> f64 {
-            let (s, c) = sin_cos(theta);
-            /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
-            /// from the joint).
-            let dx = 2.7148 * c - 1.9747 * s - 0.9;
-            let dz = 2.7148 * s + 1.9747 * c + 0.22499999999999998;
-            let length = sqrt(dx * dx + dz * dz);
-            (1.9990125 * s + 2.38806 * c) / length
+            Self::boom_cylinder_kinematics(theta).1
         }
         /// y = f(θ), m, and dy/dθ, m/rad, of the boom cylinder from one prelude; θ in rad.
         #[inline]
@@ -234,24 +222,12 @@ pub mod machine {
         /// y = f(θ) of the arm cylinder, m; θ in rad.
         #[inline]
         pub fn arm_cylinder_position(theta: f64) -> f64 {
-            let (s, c) = sin_cos(theta);
-            /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
-            /// from the joint).
-            let dx = -0.8242 * c - 0.6334 * s + 3.1972000000000005;
-            let dz = -0.8242 * s + 0.6334 * c - 2.4023;
-            let length = sqrt(dx * dx + dz * dz);
-            length - 3.112
+            Self::arm_cylinder_kinematics(theta).0
         }
         /// dy/dθ of the arm cylinder, m/rad, its entry of Ã (eq. 1): a two-pin cylinder; dy/dθ = sign·(u·v sin α + u×v cos α)/|R(α)v − u|.
         #[inline]
         pub fn arm_moment_arm(theta: f64) -> f64 {
-            let (s, c) = sin_cos(theta);
-            /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
-            /// from the joint).
-            let dx = -0.8242 * c - 0.6334 * s + 3.1972000000000005;
-            let dz = -0.8242 * s + 0.6334 * c - 2.4023;
-            let length = sqrt(dx * dx + dz * dz);
-            (4.15674906 * s - 0.04513082000000024 * c) / length
+            Self::arm_cylinder_kinematics(theta).1
         }
         /// y = f(θ), m, and dy/dθ, m/rad, of the arm cylinder from one prelude; θ in rad.
         #[inline]
@@ -333,70 +309,12 @@ pub mod machine {
         /// y = f(θ) of the bucket cylinder, m; θ in rad.
         #[inline]
         pub fn bucket_cylinder_position(theta: f64) -> f64 {
-            let (s, c) = sin_cos(theta);
-            /// K − O = R(α)·K (the bucket-link pin, from the bucket joint O).
-            let (rkx, rkz) = (-0.1639 * c - 0.6641 * s, -0.1639 * s + 0.6641 * c);
-            let (kx, kz) = (2.9732 + rkx, rkz);
-            /// H: where the H-link (about J) meets the bucket link (about K).
-            let (h_dx, h_dz) = (kx - 2.2332, kz - 0.147);
-            let h_dist = sqrt(h_dx * h_dx + h_dz * h_dz);
-            let (h_ex, h_ez) = (h_dx / h_dist, h_dz / h_dist);
-            let h_along = (0.30318251000000007 + h_dist * h_dist) / (2.0 * h_dist);
-            let h_h2 = 0.815409 - h_along * h_along;
-            let h_h = if h_h2 >= 0.0 { sqrt(h_h2) } else { 0.0 };
-            let (h_x, h_z, h_meets) = if h_dist == 0.0 {
-                (2.2332, 0.147, false)
-            } else {
-                (
-                    2.2332 + h_ex * h_along - h_ez * h_h,
-                    0.147 + h_ez * h_along + h_ex * h_h,
-                    h_h2 >= 0.0,
-                )
-            };
-            let (gh_x, gh_z) = (h_x - 0.1579, h_z - 0.8446);
-            let length = sqrt(gh_x * gh_x + gh_z * gh_z);
-            length - 2.07
+            Self::bucket_cylinder_kinematics(theta).0
         }
         /// dy/dθ of the bucket cylinder, m/rad, its entry of Ã (eq. 1): the bucket's four-bar; dy/dθ from the rate at which H turns about J.
         #[inline]
         pub fn bucket_moment_arm(theta: f64) -> f64 {
-            let (s, c) = sin_cos(theta);
-            /// K − O = R(α)·K (the bucket-link pin, from the bucket joint O).
-            let (rkx, rkz) = (-0.1639 * c - 0.6641 * s, -0.1639 * s + 0.6641 * c);
-            let (kx, kz) = (2.9732 + rkx, rkz);
-            /// H: where the H-link (about J) meets the bucket link (about K).
-            let (h_dx, h_dz) = (kx - 2.2332, kz - 0.147);
-            let h_dist = sqrt(h_dx * h_dx + h_dz * h_dz);
-            let (h_ex, h_ez) = (h_dx / h_dist, h_dz / h_dist);
-            let h_along = (0.30318251000000007 + h_dist * h_dist) / (2.0 * h_dist);
-            let h_h2 = 0.815409 - h_along * h_along;
-            let h_h = if h_h2 >= 0.0 { sqrt(h_h2) } else { 0.0 };
-            let (h_x, h_z, h_meets) = if h_dist == 0.0 {
-                (2.2332, 0.147, false)
-            } else {
-                (
-                    2.2332 + h_ex * h_along - h_ez * h_h,
-                    0.147 + h_ez * h_along + h_ex * h_h,
-                    h_h2 >= 0.0,
-                )
-            };
-            let (gh_x, gh_z) = (h_x - 0.1579, h_z - 0.8446);
-            let length = sqrt(gh_x * gh_x + gh_z * gh_z);
-            {
-                /// K moves along perp(K − O) at dθ; H turns about J at the rate that keeps
-                /// |H − K| fixed.
-                let (dk_x, dk_z) = (-rkz, rkx);
-                let (hk_x, hk_z) = (h_x - kx, h_z - kz);
-                /// perp(H − J).
-                let (pj_x, pj_z) = (0.147 - h_z, h_x - 2.2332);
-                let along = hk_x * pj_x + hk_z * pj_z;
-                let omega_h = if along == 0.0 {
-                    0.0
-                } else {
-                    (hk_x * dk_x + hk_z * dk_z) / along
-                };
-                (gh_x * pj_x * omega_h + gh_z * pj_z * omega_h) / length
-            }
+            Self::bucket_cylinder_kinematics(theta).1
         }
         /// y = f(θ), m, and dy/dθ, m/rad, of the bucket cylinder from one prelude; θ in rad.
         #[inline]

@@ -131,24 +131,12 @@ pub mod machine {
         /// y = f(θ) of the boom cylinder, m; θ in rad.
         #[inline]
         pub fn boom_cylinder_position(theta: f64) -> f64 {
-            let (s, c) = sin_cos(theta);
-            /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
-            /// from the joint).
-            let dx = 0.9225 * c - 0.2502 * s - 0.1215;
-            let dz = 0.9225 * s + 0.2502 * c + 0.23760000000000003;
-            let length = sqrt(dx * dx + dz * dz);
-            length - 0.8145
+            Self::boom_cylinder_kinematics(theta).0
         }
         /// dy/dθ of the boom cylinder, m/rad, its entry of Ã (eq. 1): a two-pin cylinder; dy/dθ = sign·(u·v sin α + u×v cos α)/|R(α)v − u|.
         #[inline]
         pub fn boom_moment_arm(theta: f64) -> f64 {
-            let (s, c) = sin_cos(theta);
-            /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
-            /// from the joint).
-            let dx = 0.9225 * c - 0.2502 * s - 0.1215;
-            let dz = 0.9225 * s + 0.2502 * c + 0.23760000000000003;
-            let length = sqrt(dx * dx + dz * dz);
-            (0.05263622999999999 * s + 0.2495853 * c) / length
+            Self::boom_cylinder_kinematics(theta).1
         }
         /// y = f(θ), m, and dy/dθ, m/rad, of the boom cylinder from one prelude; θ in rad.
         #[inline]
@@ -230,24 +218,12 @@ pub mod machine {
         /// y = f(θ) of the arm cylinder, m; θ in rad.
         #[inline]
         pub fn arm_cylinder_position(theta: f64) -> f64 {
-            let (s, c) = sin_cos(theta);
-            /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
-            /// from the joint).
-            let dx = -0.2259 * c - 0.1422 * s + 0.9657;
-            let dz = -0.2259 * s + 0.1422 * c - 0.6633;
-            let length = sqrt(dx * dx + dz * dz);
-            length - 0.9414
+            Self::arm_cylinder_kinematics(theta).0
         }
         /// dy/dθ of the arm cylinder, m/rad, its entry of Ã (eq. 1): a two-pin cylinder; dy/dθ = sign·(u·v sin α + u×v cos α)/|R(α)v − u|.
         #[inline]
         pub fn arm_moment_arm(theta: f64) -> f64 {
-            let (s, c) = sin_cos(theta);
-            /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
-            /// from the joint).
-            let dx = -0.2259 * c - 0.1422 * s + 0.9657;
-            let dz = -0.2259 * s + 0.1422 * c - 0.6633;
-            let length = sqrt(dx * dx + dz * dz);
-            (0.31247289 * s + 0.01251693000000001 * c) / length
+            Self::arm_cylinder_kinematics(theta).1
         }
         /// y = f(θ), m, and dy/dθ, m/rad, of the arm cylinder from one prelude; θ in rad.
         #[inline]
@@ -329,70 +305,12 @@ pub mod machine {
         /// y = f(θ) of the bucket cylinder, m; θ in rad.
         #[inline]
         pub fn bucket_cylinder_position(theta: f64) -> f64 {
-            let (s, c) = sin_cos(theta);
-            /// K − O = R(α)·K (the bucket-link pin, from the bucket joint O).
-            let (rkx, rkz) = (-0.0126 * c - 0.1476 * s, -0.0126 * s + 0.1476 * c);
-            let (kx, kz) = (0.945 + rkx, rkz);
-            /// H: where the H-link (about J) meets the bucket link (about K).
-            let (h_dx, h_dz) = (kx - 0.792, kz);
-            let h_dist = sqrt(h_dx * h_dx + h_dz * h_dz);
-            let (h_ex, h_ez) = (h_dx / h_dist, h_dz / h_dist);
-            let h_along = (h_dist * h_dist) / (2.0 * h_dist);
-            let h_h2 = 0.046655999999999996 - h_along * h_along;
-            let h_h = if h_h2 >= 0.0 { sqrt(h_h2) } else { 0.0 };
-            let (h_x, h_z, h_meets) = if h_dist == 0.0 {
-                (0.792, 0.0, false)
-            } else {
-                (
-                    0.792 + h_ex * h_along - h_ez * h_h,
-                    h_ez * h_along + h_ex * h_h,
-                    h_h2 >= 0.0,
-                )
-            };
-            let (gh_x, gh_z) = (h_x + 0.1206, h_z - 0.288);
-            let length = sqrt(gh_x * gh_x + gh_z * gh_z);
-            length - 0.756
+            Self::bucket_cylinder_kinematics(theta).0
         }
         /// dy/dθ of the bucket cylinder, m/rad, its entry of Ã (eq. 1): the bucket's four-bar; dy/dθ from the rate at which H turns about J.
         #[inline]
         pub fn bucket_moment_arm(theta: f64) -> f64 {
-            let (s, c) = sin_cos(theta);
-            /// K − O = R(α)·K (the bucket-link pin, from the bucket joint O).
-            let (rkx, rkz) = (-0.0126 * c - 0.1476 * s, -0.0126 * s + 0.1476 * c);
-            let (kx, kz) = (0.945 + rkx, rkz);
-            /// H: where the H-link (about J) meets the bucket link (about K).
-            let (h_dx, h_dz) = (kx - 0.792, kz);
-            let h_dist = sqrt(h_dx * h_dx + h_dz * h_dz);
-            let (h_ex, h_ez) = (h_dx / h_dist, h_dz / h_dist);
-            let h_along = (h_dist * h_dist) / (2.0 * h_dist);
-            let h_h2 = 0.046655999999999996 - h_along * h_along;
-            let h_h = if h_h2 >= 0.0 { sqrt(h_h2) } else { 0.0 };
-            let (h_x, h_z, h_meets) = if h_dist == 0.0 {
-                (0.792, 0.0, false)
-            } else {
-                (
-                    0.792 + h_ex * h_along - h_ez * h_h,
-                    h_ez * h_along + h_ex * h_h,
-                    h_h2 >= 0.0,
-                )
-            };
-            let (gh_x, gh_z) = (h_x + 0.1206, h_z - 0.288);
-            let length = sqrt(gh_x * gh_x + gh_z * gh_z);
-            {
-                /// K moves along perp(K − O) at dθ; H turns about J at the rate that keeps
-                /// |H − K| fixed.
-                let (dk_x, dk_z) = (-rkz, rkx);
-                let (hk_x, hk_z) = (h_x - kx, h_z - kz);
-                /// perp(H − J).
-                let (pj_x, pj_z) = (-h_z, h_x - 0.792);
-                let along = hk_x * pj_x + hk_z * pj_z;
-                let omega_h = if along == 0.0 {
-                    0.0
-                } else {
-                    (hk_x * dk_x + hk_z * dk_z) / along
-                };
-                (gh_x * pj_x * omega_h + gh_z * pj_z * omega_h) / length
-            }
+            Self::bucket_cylinder_kinematics(theta).1
         }
         /// y = f(θ), m, and dy/dθ, m/rad, of the bucket cylinder from one prelude; θ in rad.
         #[inline]

@@ -110,8 +110,10 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
     let angle = ident(&format!("{name}_joint_angle"));
     let kinematics = ident(&format!("{name}_cylinder_kinematics"));
     let kinematics_of = ident(&format!("{name}_cylinder_kinematics_of"));
-    // Each map is a prelude (the sines, cosines and pins at θ, ending in `length`) and the
-    // arm's closing expression: y, dy/dθ and both at once share the prelude.
+    // Each map is a prelude (the pins from sin α and cos α, ending in `length`) and the arm's
+    // closing expression, in one function of (sin α, cos α) that the chain's dynamics terms
+    // call with their own sines and cosines; y and dy/dθ alone take its halves (the
+    // optimiser drops the other).
     let (prelude, arm_tail, inverse_body, what) = match &map.kind {
         MapKind::TwoPin { u, v, branch } => {
             let (uv_dot, uv_cross) = (u.dot(v), u.x * v.y - u.y * v.x);
@@ -237,17 +239,13 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
         #[doc = #doc_position]
         #[inline]
         pub fn #position(theta: f64) -> f64 {
-            let (s, c) = sin_cos(#alpha);
-            #prelude
-            length - #retracted
+            Self::#kinematics(theta).0
         }
 
         #[doc = #doc_arm]
         #[inline]
         pub fn #moment_arm(theta: f64) -> f64 {
-            let (s, c) = sin_cos(#alpha);
-            #prelude
-            #arm_tail
+            Self::#kinematics(theta).1
         }
 
         #[doc = #doc_kinematics]

@@ -24,14 +24,10 @@ pub fn chamber_volumes(c: &CylinderParameters, y: f64) -> (f64, f64) {
 /// The valve flows (Q₁ into the head side, Q₂ out of the rod side), m³/s, for the spool
 /// command `u` in volts (eqs. 24–26: s(x_v) may be evaluated on u since K_v > 0).
 pub fn valve_flows(c: &CylinderParameters, h: &HydraulicParameters, u: f64, p1: f64, p2: f64) -> (f64, f64) {
+    // For u < 0, k < 0: both flows change sign (head side → tank, supply → rod side).
     let k = c.flow_gain * u;
-    if u >= 0.0 {
-        // Supply → head side, rod side → tank.
-        (k * signed_sqrt(h.supply_pressure - p1), k * signed_sqrt(p2 - h.tank_pressure))
-    } else {
-        // Head side → tank, supply → rod side (k < 0, so both flows change sign).
-        (k * signed_sqrt(p1 - h.tank_pressure), k * signed_sqrt(h.supply_pressure - p2))
-    }
+    let (head, rod) = orifice_roots(h, p1, p2, u);
+    (k * head, k * rod)
 }
 
 /// Ṗ₁, Ṗ₂ of eq. 25, Pa/s, with the rod side *gaining* the leakage C_ip(P₁ − P₂) that
@@ -101,7 +97,8 @@ fn reciprocal_volumes(c: &CylinderParameters, y: f64) -> (f64, f64) {
     (1.0 / v1, 1.0 / v2)
 }
 
-/// √Δp across the head-side and the rod-side land for the flow direction of `u` (eq. 26).
+/// √Δp across the head-side and the rod-side land for the flow direction of `u` (eq. 26):
+/// supply → head side and rod side → tank for u ≥ 0, the other lands for u < 0.
 fn orifice_roots(h: &HydraulicParameters, p1: f64, p2: f64, u: f64) -> (f64, f64) {
     if u >= 0.0 {
         (signed_sqrt(h.supply_pressure - p1), signed_sqrt(p2 - h.tank_pressure))

@@ -2,7 +2,8 @@
 //! `cargo bench -p excavator-sim --bench instructions`. The figure is the difference of
 //! two runs of the default scenario, 12 s and 2 s long, over the 10 000 samples between
 //! them, so that start-up, preparation and the first seconds cancel out; unlike the
-//! wall-clock benchmark it is the same on every run (docs/performance.md).
+//! wall-clock benchmark it is the same on every run (docs/performance.md). The loop's
+//! thread and the recording's collector thread are counted apart.
 
 use excavator_sim::scenario::{self, Scenario};
 
@@ -21,14 +22,16 @@ fn main() {
         return;
     }
     let (long, short) = (12.0, 2.0);
-    let count = |d: f64| excavator_tests::callgrind::instructions_of_self(&["--child", &d.to_string()]);
+    let count = |d: f64| excavator_tests::callgrind::instructions_by_thread_of_self(&["--child", &d.to_string()]);
     match (count(long), count(short)) {
         (Ok(a), Ok(b)) => {
             let samples = (long - short) / 1e-3;
-            println!(
-                "default run (PC05 dig): {:.0} instructions per 1 ms sample",
+            let per_sample = |i: usize| {
+                let (a, b) = (a.get(i).copied().unwrap_or(0), b.get(i).copied().unwrap_or(0));
                 a.saturating_sub(b) as f64 / samples
-            );
+            };
+            println!("default run (PC05 dig): {:.0} instructions per 1 ms sample in the loop's thread", per_sample(0));
+            println!("                        {:.0} in the recording's collector (on the other core)", per_sample(1));
         }
         (Err(e), _) | (_, Err(e)) => println!("{e}"),
     }

@@ -70,6 +70,7 @@ impl Rng {
         Rng { s: [splitmix(&mut x), splitmix(&mut x), splitmix(&mut x), splitmix(&mut x)], tables: ziggurat() }
     }
 
+    #[inline]
     pub fn next_u64(&mut self) -> u64 {
         let s = &mut self.s;
         let result = s[0].wrapping_add(s[3]).rotate_left(23).wrapping_add(s[0]);
@@ -89,16 +90,30 @@ impl Rng {
     }
 
     /// Standard normal. One 64-bit draw gives the layer (the low 7 bits) and a uniform in
-    /// (−1, 1) (the high 53); 98.8 % of samples return after one comparison.
+    /// (−1, 1) (the high 53); 98.8 % of samples return after one comparison, here, inline;
+    /// the rest continue out of line.
+    #[inline]
     pub fn gaussian(&mut self) -> f64 {
+        let (layer, u) = self.layer_and_uniform();
+        if u.abs() < self.tables.ratio[layer] {
+            return u * self.tables.edge[layer];
+        }
+        self.gaussian_outside_the_core(layer, u)
+    }
+
+    #[inline]
+    fn layer_and_uniform(&mut self) -> (usize, f64) {
+        let bits = self.next_u64();
+        ((bits as usize) & (LAYERS - 1), 2.0 * unit_interval(bits) - 1.0)
+    }
+
+    /// The rest of [`Rng::gaussian`] for a draw outside its layer's core: the tail, the
+    /// wedge between the layer's inner and outer edge, or a rejection and a new draw.
+    #[cold]
+    #[inline(never)]
+    fn gaussian_outside_the_core(&mut self, mut layer: usize, mut u: f64) -> f64 {
         let z = self.tables;
         loop {
-            let bits = self.next_u64();
-            let layer = (bits as usize) & (LAYERS - 1);
-            let u = 2.0 * unit_interval(bits) - 1.0;
-            if u.abs() < z.ratio[layer] {
-                return u * z.edge[layer];
-            }
             if layer == 0 {
                 return self.gaussian_tail(u < 0.0);
             }
@@ -108,6 +123,10 @@ impl Rng {
             let inner = density(z.edge[layer + 1]);
             if outer + self.uniform() * (inner - outer) < density(x) {
                 return x;
+            }
+            (layer, u) = self.layer_and_uniform();
+            if u.abs() < z.ratio[layer] {
+                return u * z.edge[layer];
             }
         }
     }

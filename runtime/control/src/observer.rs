@@ -29,6 +29,8 @@ use crate::math::tanh;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Observer {
     gains: ObserverGains,
+    /// 1/γ_e, 1/m: the injection's argument is a product, not a quotient, in the loop.
+    inverse_gamma_e: f64,
     /// The cylinder's equivalent moving mass M, kg.
     mass: f64,
     /// Substeps per sample and their length, s.
@@ -55,6 +57,7 @@ impl Observer {
         let substeps = if n.is_finite() && n >= 1.0 { n.min(1000.0) as u32 } else { 1 };
         Observer {
             gains,
+            inverse_gamma_e: 1.0 / gains.gamma_e,
             mass,
             substeps,
             dt: sample_time / f64::from(substeps),
@@ -88,7 +91,7 @@ impl Observer {
     /// σ of eq. 31.
     #[inline]
     pub fn injection(&self, measured_position: f64) -> f64 {
-        self.gains.mu * tanh((self.position - measured_position) / self.gains.gamma_e)
+        self.gains.mu * tanh((self.position - measured_position) * self.inverse_gamma_e)
     }
 
     /// One sample: the measured position y, m, and ram force w, N. Integrates the interval
@@ -101,15 +104,16 @@ impl Observer {
         let (y0, w0) = self.previous.unwrap_or((measured_position, measured_force));
         self.previous = Some((measured_position, measured_force));
         let ObserverGains { l1, l2, .. } = self.gains;
-        let n = f64::from(self.substeps);
+        let fraction = 1.0 / f64::from(self.substeps);
+        let inverse_mass = 1.0 / self.mass;
         for k in 1..=self.substeps {
             // The measurements at the end of this substep, by linear interpolation.
-            let f = f64::from(k) / n;
+            let f = f64::from(k) * fraction;
             let y = y0 + f * (measured_position - y0);
             let w = w0 + f * (measured_force - w0);
             let sigma = self.injection(y);
             let y_dot = self.velocity - sigma;
-            let v_dot = (w - self.load_force) / self.mass + l1 * sigma;
+            let v_dot = (w - self.load_force) * inverse_mass + l1 * sigma;
             let f_dot = l2 * self.mass * sigma;
             self.position += self.dt * y_dot;
             self.velocity += self.dt * v_dot;

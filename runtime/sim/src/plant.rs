@@ -471,14 +471,17 @@ impl<M: Machine> Plant<M> {
     pub fn advance(&mut self, u: &[f64; 3], duration: f64) -> Result<(), PlantError> {
         let (n, h) = self.steps_in(duration);
         let lag = self.spool_lag(h);
+        let refresh_every = (self.config.rigid_body_period / h).round();
         for _ in 0..n {
-            self.step(u, h, &lag)?;
+            self.step(u, h, &lag, refresh_every)?;
         }
         Ok(())
     }
 
-    fn step(&mut self, u: &[f64; 3], h: f64, lag: &[f64; 3]) -> Result<(), PlantError> {
-        if self.steps_since_refresh as f64 >= (self.config.rigid_body_period / h).round() {
+    /// One step of `h` seconds; the rigid-body terms are refreshed first once they are
+    /// `refresh_every` steps old.
+    fn step(&mut self, u: &[f64; 3], h: f64, lag: &[f64; 3], refresh_every: f64) -> Result<(), PlantError> {
+        if self.steps_since_refresh as f64 >= refresh_every {
             self.refresh()?;
         }
         self.steps_since_refresh += 1;
@@ -545,10 +548,11 @@ impl<M: Machine> Plant<M> {
             // to first order): unconditionally stable for the valve's pressure feedback,
             // whose rate |k|·β/(2V√Δp) exceeds 2/h near the end of the stroke; the oil
             // column's coupling to the piston stays symplectic.
-            let (g1, g2) = (h * hy.bulk_modulus / v1, h * hy.bulk_modulus / v2);
+            // With g = hβ/V: ΔP = g·(net inflow)/(1 + g·s) = hβ·(net inflow)/(V + hβ·s).
+            let h_beta = h * hy.bulk_modulus;
             let (s1, s2) = (k.abs() * slope1, k.abs() * slope2);
-            let dp1 = g1 * (q1 - leak - c.head_area * v[i]) / (1.0 + g1 * s1);
-            let dp2 = -g2 * (q2 - leak - c.annulus_area * v[i]) / (1.0 + g2 * s2);
+            let dp1 = h_beta * (q1 - leak - c.head_area * v[i]) / (v1 + h_beta * s1);
+            let dp2 = -h_beta * (q2 - leak - c.annulus_area * v[i]) / (v2 + h_beta * s2);
             // The flows the step used: Q₁ falls as P₁ rises, Q₂ (out of the rod side) grows.
             let (q1, q2) = (q1 - s1 * dp1, q2 + s2 * dp2);
             let (throttle, from_supply, to_tank) = if x >= 0.0 {

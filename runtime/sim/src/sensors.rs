@@ -51,11 +51,38 @@ impl SensorModel {
             Sensors { joint_angles: [0.0; 3], ram_forces: [0.0; 3], head_pressures: [0.0; 3], rod_pressures: [0.0; 3] };
         for i in 0..3 {
             let step = self.encoder_step(p.joint_upper[i] - p.joint_lower[i]);
-            s.joint_angles[i] = (q[i] / step).round() * step;
+            s.joint_angles[i] = nearest_whole(q[i] / step) * step;
             s.ram_forces[i] = forces[i] + self.load_pin_noise * rng.gaussian();
             s.head_pressures[i] = plant.state.p1[i] + self.pressure_noise * rng.gaussian();
             s.rod_pressures[i] = plant.state.p2[i] + self.pressure_noise * rng.gaussian();
         }
         s
+    }
+}
+
+/// `x` rounded to the nearest whole number, ties to even. Baseline x86-64 has no rounding
+/// instruction (SSE4.1), so `f64::round` is a call into libm, a tenth of the sensors'
+/// cost; below 2⁵¹ in magnitude, adding and taking away 1.5·2⁵² leaves no fraction bits,
+/// and above it every double is whole already.
+#[inline]
+fn nearest_whole(x: f64) -> f64 {
+    const SHIFT: f64 = 6_755_399_441_055_744.0;
+    if x.abs() < 2_251_799_813_685_248.0 { (x + SHIFT) - SHIFT } else { x }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nearest_whole;
+
+    #[test]
+    fn nearest_whole_rounds_like_round_ties_even() {
+        let mut cases =
+            vec![0.0, -0.0, 0.5, 1.5, 2.5, -0.5, -1.5, 0.49999999999999994, 4095.5, -4095.49, 1e300, -1e300];
+        cases.extend([2f64.powi(51) - 0.5, 2f64.powi(51), 2f64.powi(52) + 1.0, f64::INFINITY, f64::NEG_INFINITY]);
+        cases.extend((0..20_000).map(|i| (i as f64 - 10_000.0) * 0.137));
+        for x in cases {
+            assert_eq!(nearest_whole(x), x.round_ties_even(), "{x}");
+        }
+        assert!(nearest_whole(f64::NAN).is_nan());
     }
 }

@@ -3,14 +3,16 @@
 //! A run records 12 000 samples of 584 bytes: 7 MB of fresh memory, whose first touch
 //! costs a page fault each (about 2.5 µs a page on the virtual machines this is measured
 //! on, 1 700 pages: a quarter of the default run's time). The loop writes each sample into
-//! a small chunk that stays in its cache and, once warm, in its pages; full chunks go to a
+//! a chunk whose pages, once the chunk is recycled, are already mapped; full chunks go to a
 //! collector thread, which appends them to the recording (taking the faults and the copy
 //! on the other core) and sends the emptied chunk back to be filled again.
 
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::thread;
 
-/// Samples per chunk: 256 × 584 B = 150 kB, well inside a core's L2 cache.
+/// Samples per chunk: 256 × 584 B = 150 kB, 37 pages for the loop to fault in for each
+/// chunk it has to allocate before recycled ones come back. (1024-sample chunks, with a
+/// quarter of the hand-overs, were no faster in 25 interleaved cold runs.)
 const CHUNK: usize = 256;
 
 /// Chunks in flight at once: enough that the loop does not wait for the collector in the

@@ -55,6 +55,18 @@ pub struct Measurement {
     pub joint_inertias: [f64; 3],
 }
 
+/// The pose-dependent part of a [`Measurement`] and the encoder angles it was taken at. The
+/// encoders are quantised, so consecutive axis samples often read the same angles (69 % of
+/// the default simulated run's samples), and y, dy/dθ and D(θ)'s diagonal are then the
+/// same: [`AxisControllers::measure_reusing`] keeps the last one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct PoseMeasurement {
+    joint_angles: [f64; 3],
+    positions: [f64; 3],
+    moment_arms: [f64; 3],
+    joint_inertias: [f64; 3],
+}
+
 /// The observers and cylinder controllers of the three axes.
 #[derive(Clone, Copy, Debug)]
 pub struct AxisControllers {
@@ -68,6 +80,7 @@ pub struct AxisControllers {
     /// interval's mean ram force, not a snapshot that aliases the axis loops' fast forces.
     force_sum: [f64; 3],
     force_samples: u32,
+    last_pose: Option<PoseMeasurement>,
 }
 
 impl AxisControllers {
@@ -83,6 +96,7 @@ impl AxisControllers {
             started: false,
             force_sum: [0.0; 3],
             force_samples: 0,
+            last_pose: None,
         }
     }
 
@@ -91,6 +105,7 @@ impl AxisControllers {
         self.started = false;
         self.force_sum = [0.0; 3];
         self.force_samples = 0;
+        self.last_pose = None;
     }
 
     /// The mean ram force since the last call (or, before any sample, zero), N; starts the
@@ -140,9 +155,35 @@ impl AxisControllers {
     /// The measured piston positions and ram forces: y = f(θ), F from the load pin or the
     /// chamber pressures (eq. 27); and the moment arms at the measured pose.
     pub fn measure<M: Machine>(m: &M, sensors: &Sensors) -> Measurement {
+        Self::with_forces(m, sensors, &Self::measure_pose(m, &sensors.joint_angles))
+    }
+
+    /// [`AxisControllers::measure`], with the pose-dependent part taken over from the last
+    /// call when the encoders read the same angles (bit for bit the same result).
+    pub fn measure_reusing<M: Machine>(&mut self, m: &M, sensors: &Sensors) -> Measurement {
+        let pose = match self.last_pose {
+            Some(last) if last.joint_angles == sensors.joint_angles => last,
+            _ => {
+                let pose = Self::measure_pose(m, &sensors.joint_angles);
+                self.last_pose = Some(pose);
+                pose
+            }
+        };
+        Self::with_forces(m, sensors, &pose)
+    }
+
+    fn measure_pose<M: Machine>(m: &M, joint_angles: &[f64; 3]) -> PoseMeasurement {
+        let (y, arms, d) = m.cylinder_kinematics_and_inertia(&nalgebra::Vector3::from(*joint_angles));
+        PoseMeasurement {
+            joint_angles: *joint_angles,
+            positions: y.into(),
+            moment_arms: arms.into(),
+            joint_inertias: [d[(0, 0)], d[(1, 1)], d[(2, 2)]],
+        }
+    }
+
+    fn with_forces<M: Machine>(m: &M, sensors: &Sensors, pose: &PoseMeasurement) -> Measurement {
         let p = m.parameters();
-        let q = nalgebra::Vector3::from(sensors.joint_angles);
-        let (y, arms, d) = m.cylinder_kinematics_and_inertia(&q);
         let forces = [0, 1, 2].map(|i| {
             let c = &p.cylinders[i];
             if c.load_pin {
@@ -152,17 +193,18 @@ impl AxisControllers {
             }
         });
         Measurement {
-            positions: y.into(),
+            positions: pose.positions,
             forces,
-            moment_arms: arms.into(),
-            joint_inertias: [d[(0, 0)], d[(1, 1)], d[(2, 2)]],
+            moment_arms: pose.moment_arms,
+            joint_inertias: pose.joint_inertias,
         }
     }
 
     /// The observers' half of a sample: the equivalent masses from the pose, and one update
     /// with the measurements.
     pub fn observe<M: Machine>(&mut self, m: &M, sensors: &Sensors) {
-        self.observe_measured(m, &Self::measure(m, sensors));
+        let measured = self.measure_reusing(m, sensors);
+        self.observe_measured(m, &measured);
     }
 
     /// [`AxisControllers::observe`] with the sample's [`AxisControllers::measure`] already
@@ -193,7 +235,8 @@ impl AxisControllers {
     /// The controllers' half of a sample: the valve commands for the current set-points
     /// (moved on since they arrived). Without set-points yet, the valves stay closed.
     pub fn control<M: Machine>(&mut self, m: &M, sensors: &Sensors) -> AxisOutput {
-        self.control_measured(sensors, &Self::measure(m, sensors))
+        let measured = self.measure_reusing(m, sensors);
+        self.control_measured(sensors, &measured)
     }
 
     /// [`AxisControllers::control`] with the sample's [`AxisControllers::measure`] already

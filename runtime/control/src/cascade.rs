@@ -154,7 +154,7 @@ impl<L: OuterLaw> Cascade<L> {
         if !(readings_finite && reference_finite) {
             return Self::safe_output(Flags { invalid_sensor: true, ..Flags::default() });
         }
-        let measured = AxisControllers::measure(m, sensors);
+        let measured = self.axes.measure_reusing(m, sensors);
         self.axes.observe_measured(m, &measured);
         let outer_due = self.last.is_none() || self.axis_samples.is_multiple_of(self.outer_period);
         self.axis_samples = self.axis_samples.wrapping_add(1);

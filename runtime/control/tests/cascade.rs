@@ -134,3 +134,31 @@ proptest! {
         }
     }
 }
+
+/// The measurement that reuses the last pose's y, dy/dθ and D(θ)'s diagonal while the
+/// encoders read the same angles is, sample for sample, the one computed afresh: over a
+/// sequence that repeats angles, changes one by a single ulp and by a nanoradian, changes
+/// the forces alone, and goes back to an earlier pose.
+#[test]
+fn the_reused_pose_measurement_is_the_fresh_one() {
+    use excavator_control::axis::AxisControllers;
+    let (m, _, gains) = pc05();
+    let mut axes = AxisControllers::new(&m, &gains);
+    let q = Vector3::new(0.4, -1.3, -0.9);
+    let base = static_sensors(&m, &q);
+    let mut ulp = base;
+    ulp.joint_angles[1] = f64::from_bits(base.joint_angles[1].to_bits() + 1);
+    let mut nudged = base;
+    nudged.joint_angles[1] += 1e-9;
+    let mut loaded = base;
+    loaded.ram_forces = [1e4, -2e3, 5e2];
+    let other = static_sensors(&m, &Vector3::new(0.2, -1.0, -1.4));
+    for (k, s) in [base, base, ulp, nudged, nudged, loaded, other, base, other, other].iter().enumerate() {
+        let reused = axes.measure_reusing(&m, s);
+        assert_eq!(reused, AxisControllers::measure(&m, s), "sample {k}");
+    }
+    // The nudge moves y: a reuse keyed on anything coarser than the angles would fail above.
+    assert_ne!(AxisControllers::measure(&m, &nudged).positions, AxisControllers::measure(&m, &base).positions);
+    axes.reset();
+    assert_eq!(axes.measure_reusing(&m, &loaded), AxisControllers::measure(&m, &loaded));
+}

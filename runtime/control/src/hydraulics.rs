@@ -64,7 +64,9 @@ pub struct ForceModel {
 }
 
 /// Eq. 28, corrected: a₂₂ = −A₁β_e/V₁ and b₂ = β_eK/V₁[…] (no extra A₁). `u` only selects
-/// the flow direction (eq. 26).
+/// the flow direction (eq. 26). Inline: the cylinder controller uses four of the eight
+/// coefficients, and the rest then cost nothing.
+#[inline]
 pub fn force_model(c: &CylinderParameters, h: &HydraulicParameters, y: f64, p1: f64, p2: f64, u: f64) -> ForceModel {
     let (a1, a2, beta) = (c.head_area, c.annulus_area, h.bulk_modulus);
     let (r1, r2) = reciprocal_volumes(c, y);
@@ -86,6 +88,7 @@ pub fn force_model(c: &CylinderParameters, h: &HydraulicParameters, y: f64, p1: 
 
 /// b₁ of eq. 28 alone, for the flow direction of `u` (the a-coefficients do not depend on
 /// it: the cylinder controller tries the other direction with this).
+#[inline]
 pub fn valve_gain(c: &CylinderParameters, h: &HydraulicParameters, y: f64, p1: f64, p2: f64, u: f64) -> f64 {
     b1_of(c, h, reciprocal_volumes(c, y), orifice_roots(h, p1, p2, u))
 }

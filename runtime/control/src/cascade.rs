@@ -139,18 +139,20 @@ impl<L: OuterLaw> Cascade<L> {
     /// One axis sample: the arm controller runs on every `outer_period`-th call.
     pub fn step<M: Machine>(&mut self, m: &M, reference: &TipReference, sensors: &Sensors) -> Output {
         let p = m.parameters();
-        // Plain loops over the arrays: as one chain of seven iterators this check took about
-        // 400 instructions a sample, nearly as much as the three observers.
-        let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
-        let forces_finite = (0..3).all(|i| !p.cylinders[i].load_pin || sensors.ram_forces[i].is_finite());
+        // Every value tested, without a branch between the tests (`math::all_finite`): as one
+        // chain of seven iterators this check took about 400 instructions a sample, nearly as
+        // much as the three observers.
+        let finite = crate::math::all_finite;
+        let forces_finite =
+            (0..3).fold(true, |ok, i| ok & (!p.cylinders[i].load_pin | sensors.ram_forces[i].is_finite()));
         let readings_finite = finite(&sensors.joint_angles)
-            && finite(&sensors.head_pressures)
-            && finite(&sensors.rod_pressures)
-            && forces_finite;
+            & finite(&sensors.head_pressures)
+            & finite(&sensors.rod_pressures)
+            & forces_finite;
         let reference_finite = finite(reference.pose.as_slice())
-            && finite(reference.velocity.as_slice())
-            && finite(reference.acceleration.as_slice())
-            && finite(reference.force.as_slice());
+            & finite(reference.velocity.as_slice())
+            & finite(reference.acceleration.as_slice())
+            & finite(reference.force.as_slice());
         if !(readings_finite && reference_finite) {
             return Self::safe_output(Flags { invalid_sensor: true, ..Flags::default() });
         }

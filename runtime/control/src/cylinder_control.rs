@@ -24,7 +24,7 @@
 
 use crate::gains::HydraulicGains;
 use crate::hydraulics::{force_model, valve_gain};
-use crate::math::tanh;
+use crate::math::{all_finite, tanh};
 use crate::parameters::{CylinderParameters, HydraulicParameters};
 
 /// What the cylinder should do this sample.
@@ -196,7 +196,7 @@ impl CylinderController {
         let (lo, hi) = (c.voltage_min, c.voltage_max);
         let inputs = [r.position, r.velocity, r.acceleration, r.force, r.force_rate];
         let states = [s.position, s.force, s.head_pressure, s.rod_pressure, s.velocity, s.load_force];
-        if !(inputs.iter().all(|x| x.is_finite()) && states.iter().all(|x| x.is_finite())) {
+        if !(all_finite(&inputs) & all_finite(&states)) {
             return CylinderCommand { degenerate: true, ..CylinderCommand::default() };
         }
         let m = c.moving_mass;

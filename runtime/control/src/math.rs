@@ -40,6 +40,14 @@ pub fn tanh(x: f64) -> f64 {
     }
 }
 
+/// Whether every value is finite, testing them all rather than stopping at the first that
+/// is not: no branch between the tests, for the checks every sample makes of values that
+/// are almost always finite.
+#[inline]
+pub fn all_finite(xs: &[f64]) -> bool {
+    xs.iter().fold(true, |finite, x| finite & x.is_finite())
+}
+
 #[inline]
 pub fn atan2(y: f64, x: f64) -> f64 {
     libm::atan2(y, x)
@@ -95,6 +103,19 @@ pub fn wrap_into(theta: f64, lower: f64, upper: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn all_finite_finds_a_non_finite_value_anywhere() {
+        assert!(all_finite(&[]));
+        assert!(all_finite(&[0.0, -0.0, f64::MAX, f64::MIN_POSITIVE, -1e300]));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for at in 0..5 {
+                let mut xs = [1.0, -2.0, 3.0, 0.0, 5.0];
+                xs[at] = bad;
+                assert!(!all_finite(&xs), "{bad} at {at}");
+            }
+        }
+    }
 
     /// The distance in units in the last place of `b`.
     fn ulps(a: f64, b: f64) -> f64 {

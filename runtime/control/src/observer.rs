@@ -106,7 +106,8 @@ impl Observer {
         let ObserverGains { l1, l2, .. } = self.gains;
         let fraction = 1.0 / f64::from(self.substeps);
         let inverse_mass = 1.0 / self.mass;
-        for k in 1..=self.substeps {
+        // (An exclusive range: `1..=n` iterates with an extra test per step.)
+        for k in 1..self.substeps + 1 {
             // The measurements at the end of this substep, by linear interpolation.
             let f = f64::from(k) * fraction;
             let y = y0 + f * (measured_position - y0);

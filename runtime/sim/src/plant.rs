@@ -589,11 +589,11 @@ impl<M: Machine> Plant<M> {
             let fill = soil.density * b.width * contact.depth * cut;
             self.state.payload = (self.state.payload + fill).min(b.capacity * soil.density);
         }
-        let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
+        let finite = excavator_control::math::all_finite;
         let finite = finite(self.state.q.as_slice())
-            && finite(self.state.qd.as_slice())
-            && finite(&self.state.p1)
-            && finite(&self.state.p2);
+            & finite(self.state.qd.as_slice())
+            & finite(&self.state.p1)
+            & finite(&self.state.p2);
         if finite { Ok(()) } else { Err(PlantError::Diverged { time: self.state.time }) }
     }
 

@@ -33,6 +33,7 @@ impl Default for SensorModel {
 
 impl SensorModel {
     /// The encoder's angle quantum for a joint of range `span` (rad), rad.
+    #[inline]
     pub fn encoder_step(&self, span: f64) -> f64 {
         let counts = f64::from(1u32 << self.encoder_bits.min(31));
         if self.encoder_spans_joint_range { span / counts } else { std::f64::consts::TAU / counts }

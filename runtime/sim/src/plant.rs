@@ -573,7 +573,10 @@ impl<M: Machine> Plant<M> {
             e.piston += h * piston[i] * v[i];
             // d/dt(VP²/2β) = P(Q − leak − V̇) + V̇P²/(2β) on each chamber.
             e.compressibility += h * (c.head_area * v[i] * p1 * p1 - c.annulus_area * v[i] * p2 * p2) * half_compliance;
-            e.clamps += (v1 * (p1_new * p1_new - c1 * c1) + v2 * (p2_new * p2_new - c2 * c2)) * half_compliance;
+            if (c1, c2) != (p1_new, p2_new) {
+                // Zero (exactly) unless a pressure was clamped, which it rarely is.
+                e.clamps += (v1 * (p1_new * p1_new - c1 * c1) + v2 * (p2_new * p2_new - c2 * c2)) * half_compliance;
+            }
             e.friction += h * friction[i] * v[i];
             e.end_stops -= h * stop[i] * v[i];
             self.state.p1[i] = c1;

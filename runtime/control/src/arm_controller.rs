@@ -104,10 +104,23 @@ impl<L: OuterLaw> ArmController<L> {
 
     /// One controller sample.
     pub fn step<M: Machine>(&mut self, m: &M, reference: &TipReference, measured: &ArmMeasurement) -> ArmDecision {
+        let arms = m.moment_arms(&Vector3::from(measured.joint_angles));
+        self.step_with_moment_arms(m, reference, measured, &arms)
+    }
+
+    /// [`ArmController::step`] with dy/dθ at the measured angles already evaluated (the
+    /// cascade has them from the axis controllers' measurement of the same sample).
+    pub fn step_with_moment_arms<M: Machine>(
+        &mut self,
+        m: &M,
+        reference: &TipReference,
+        measured: &ArmMeasurement,
+        moment_arms: &Vector3<f64>,
+    ) -> ArmDecision {
         let p = m.parameters();
         let mut flags = Flags::default();
         let q = Vector3::from(measured.joint_angles);
-        let (arm, qd) = Self::joint_velocities(&m.moment_arms(&q), &measured.piston_velocities, &mut flags);
+        let (arm, qd) = Self::joint_velocities(moment_arms, &measured.piston_velocities, &mut flags);
         // T̂_L from the momentum observer on the ram forces' torques ÃF; F̂_e = J⁻ᵀT̂_L.
         let joint_torque = Vector3::from_fn(|i, _| arm[i] * measured.ram_forces[i]);
         let terms = PoseTerms::new(m, &q, &qd);

@@ -161,12 +161,15 @@ impl<L: OuterLaw> Cascade<L> {
         let outer_due = self.last.is_none() || self.axis_samples.is_multiple_of(self.outer_period);
         self.axis_samples = self.axis_samples.wrapping_add(1);
         if outer_due {
-            let measured = ArmMeasurement {
+            let arm_measured = ArmMeasurement {
                 joint_angles: sensors.joint_angles,
                 ram_forces: self.axes.take_mean_forces(),
                 piston_velocities: self.axes.velocities(),
             };
-            let decision = self.arm.step(m, reference, &measured);
+            // The moment arms at these very angles, from the axis controllers' measurement
+            // (the PC of the CAN split evaluates its own).
+            let arms = Vector3::from(measured.moment_arms);
+            let decision = self.arm.step_with_moment_arms(m, reference, &arm_measured, &arms);
             self.axes.set_setpoints(&decision.setpoints);
             self.last = Some(decision);
         }

@@ -139,6 +139,27 @@ struct Frozen {
     d: Matrix3<f64>,
 }
 
+/// What a [`StepPlan`] depends on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct PlanKey {
+    duration: f64,
+    step: f64,
+    rigid_body_period: f64,
+    spool_time_constants: [f64; 3],
+}
+
+/// One `advance`'s division into steps.
+#[derive(Clone, Copy, Debug)]
+struct StepPlan {
+    steps: usize,
+    /// The step, s.
+    h: f64,
+    /// The spool lag's discrete pole per valve for that step.
+    lag: [f64; 3],
+    /// Steps per rigid-body refresh.
+    refresh_every: f64,
+}
+
 /// Why the plant cannot continue.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PlantError {
@@ -206,8 +227,8 @@ pub struct Plant<M> {
     frozen: Frozen,
     steps_since_refresh: usize,
     last_contact: Contact,
-    /// (h, τ per valve, the spool lag's pole per valve) of the last step.
-    lag_cache: Option<(f64, [f64; 3], [f64; 3])>,
+    /// The last [`Plant::advance`]'s division into steps, and what it was made for.
+    plan_cache: Option<(PlanKey, StepPlan)>,
 }
 
 impl<M: Machine> Plant<M> {
@@ -259,7 +280,7 @@ impl<M: Machine> Plant<M> {
             frozen,
             steps_since_refresh: 0,
             last_contact: Contact::default(),
-            lag_cache: None,
+            plan_cache: None,
         };
         plant.refresh()?;
         Ok(plant)
@@ -446,16 +467,29 @@ impl<M: Machine> Plant<M> {
         (Contact { depth, tangential, normal, load: [load[0], load[1], load[2]] }, Some(anchor), cut)
     }
 
-    /// The spool lag's discrete pole 1 − e^{−h/τ} per valve for a step h, the same for every
-    /// step of a run: kept with the h and τ it was computed for.
-    fn spool_lag(&mut self, h: f64) -> [f64; 3] {
-        let tau = self.parameters.cylinders.map(|c| c.spool_time_constant);
-        match self.lag_cache {
-            Some((step, time_constants, lag)) if step == h && time_constants == tau => lag,
+    /// How [`Plant::advance`] divides `duration`, the same for every sample of a run: kept
+    /// with the duration and the settings it was made for (the step, the refresh period, the
+    /// spool time constants; all public, so they are compared, not assumed).
+    fn step_plan(&mut self, duration: f64) -> StepPlan {
+        let key = PlanKey {
+            duration,
+            step: self.config.step,
+            rigid_body_period: self.config.rigid_body_period,
+            spool_time_constants: self.parameters.cylinders.map(|c| c.spool_time_constant),
+        };
+        match self.plan_cache {
+            Some((cached, plan)) if cached == key => plan,
             _ => {
-                let lag = tau.map(|t| if t > 0.0 { 1.0 - (-h / t).exp() } else { 1.0 });
-                self.lag_cache = Some((h, tau, lag));
-                lag
+                let (steps, h) = self.steps_in(duration);
+                let plan = StepPlan {
+                    steps,
+                    h,
+                    // The spool lag's discrete pole 1 − e^{−h/τ} per valve.
+                    lag: key.spool_time_constants.map(|t| if t > 0.0 { 1.0 - (-h / t).exp() } else { 1.0 }),
+                    refresh_every: (self.config.rigid_body_period / h).round(),
+                };
+                self.plan_cache = Some((key, plan));
+                plan
             }
         }
     }
@@ -469,11 +503,9 @@ impl<M: Machine> Plant<M> {
 
     /// Advances by `duration` with the valve commands `u` (V) held.
     pub fn advance(&mut self, u: &[f64; 3], duration: f64) -> Result<(), PlantError> {
-        let (n, h) = self.steps_in(duration);
-        let lag = self.spool_lag(h);
-        let refresh_every = (self.config.rigid_body_period / h).round();
-        for _ in 0..n {
-            self.step(u, h, &lag, refresh_every)?;
+        let plan = self.step_plan(duration);
+        for _ in 0..plan.steps {
+            self.step(u, plan.h, &plan.lag, plan.refresh_every)?;
         }
         Ok(())
     }
@@ -634,6 +666,33 @@ impl<M: Machine> Plant<M> {
 mod tests {
     use super::*;
     use crate::rng::Rng;
+
+    /// `advance` keeps its division into steps between calls; a change of the step, the
+    /// refresh period or a spool time constant between calls is honoured: the plant ends
+    /// bit for bit where the same plant with its kept division thrown away does, and not
+    /// where the old settings lead.
+    #[test]
+    fn a_changed_step_or_spool_lag_between_samples_is_honoured() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../machine-specs/pc05.yaml");
+        let spec = excavator_spec::load(&path, "pc05.yaml").unwrap_or_else(|d| panic!("{d}")).spec;
+        let model = excavator_model::ReferenceModel::new(&spec);
+        let q = Vector3::new(0.5, -1.5, -1.0);
+        let mut plant = Plant::at_rest(model, PlantConfig::default(), q).unwrap_or_else(|e| panic!("{e}"));
+        let u = [2.0, -3.0, 4.0];
+        plant.advance(&u, 1e-3).unwrap_or_else(|e| panic!("{e}"));
+        let mut unchanged = plant.clone();
+        plant.config.step = 2.5e-4;
+        plant.config.rigid_body_period = 5e-4;
+        plant.parameters.cylinders[1].spool_time_constant = 0.02;
+        let mut rebuilt = plant.clone();
+        rebuilt.plan_cache = None;
+        for p in [&mut plant, &mut rebuilt, &mut unchanged] {
+            p.advance(&u, 1e-3).unwrap_or_else(|e| panic!("{e}"));
+        }
+        assert_eq!(plant.state, rebuilt.state);
+        assert_ne!(plant.state, unchanged.state);
+        assert_eq!(plant.plan_cache.map(|(_, plan)| (plan.steps, plan.h)), Some((4, 2.5e-4)));
+    }
 
     #[test]
     fn the_adjugate_inverse_is_the_cholesky_inverse_and_refuses_what_is_not_positive_definite() {

@@ -230,8 +230,11 @@ fn sil_and_reference<M: Machine + Clone>(
     codec: &AnyCodec,
     options: SilOptions,
 ) -> Result<(SilRun, excavator_sim::run::Recording), Failure> {
-    let run = sil::run(m, spec, s, codec, options).map_err(|e| Failure::Run(e.to_string()))?;
-    let reference = scenario::simulate(m, spec, s, |_| {}).map_err(|e| Failure::Run(e.to_string()))?;
+    let run = sil::run(m, spec, s, codec, options).map_err(|e| match e {
+        sil::SilError::Scenario(e) => crate::simulate::scenario_failure(e),
+        e => Failure::Run(e.to_string()),
+    })?;
+    let reference = scenario::simulate(m, spec, s, |_| {}).map_err(crate::simulate::scenario_failure)?;
     Ok((run, reference))
 }
 

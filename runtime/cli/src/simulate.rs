@@ -41,7 +41,8 @@ pub struct RunArgs {
     /// The soil below the ground (z = 0), or `none`.
     #[arg(long, default_value = "sandy-loam")]
     pub soil: String,
-    /// The run's length, s (default: the task's length).
+    /// The run's length, s (default: the task's length; at most what 4 GiB of recording
+    /// holds, about 2 h at a 1 ms axis sample).
     #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Seeds the sensor noise; a run is reproducible bit for bit for a given seed.
@@ -223,7 +224,16 @@ fn simulate_with<M: Machine + Clone>(
     s: &Scenario,
     tick: &mut dyn FnMut(f64),
 ) -> Result<Recording, Failure> {
-    scenario::simulate(m, spec, s, tick).map_err(|e| Failure::Run(e.to_string()))
+    scenario::simulate(m, spec, s, tick).map_err(scenario_failure)
+}
+
+/// A scenario that cannot run, as the command line reports it: a duration or step it
+/// cannot take is a bad argument (exit 2), the rest a failed run (exit 1).
+pub(crate) fn scenario_failure(e: scenario::ScenarioError) -> Failure {
+    match e {
+        scenario::ScenarioError::Settings(m) => Failure::Usage(m),
+        e => Failure::Run(e.to_string()),
+    }
 }
 
 fn create_dir(dir: &Path) -> Result<(), Failure> {

@@ -53,7 +53,10 @@ pub fn record<T: Copy + Send, R>(expected: usize, body: impl FnOnce(&mut Recorde
     let (empty_tx, empty_rx) = sync_channel::<Vec<T>>(IN_FLIGHT);
     thread::scope(|scope| {
         let collector = scope.spawn(move || {
-            let mut all = Vec::with_capacity(expected);
+            let mut all = Vec::new();
+            // Reserved up front when it can be (no reallocation and copy as it grows); a
+            // caller asking for more than can be had gets a growing vector, not an abort.
+            let _ = all.try_reserve_exact(expected);
             for mut chunk in full_rx {
                 all.extend_from_slice(&chunk);
                 chunk.clear();

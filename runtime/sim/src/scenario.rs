@@ -164,6 +164,30 @@ impl std::fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
+/// The most a run may record, bytes: a recording is kept in memory whole (for the
+/// reports, which look back over it), and one that cannot be allocated would abort the
+/// process instead of saying why.
+pub const MAX_RECORDING_BYTES: usize = 4 << 30;
+
+/// Whether a run of `duration` s at `sample_time` s per sample fits in
+/// [`MAX_RECORDING_BYTES`].
+fn recording_fits(duration: f64, sample_time: f64) -> Result<(), ScenarioError> {
+    let bytes_per_sample = std::mem::size_of::<crate::run::Sample>();
+    let samples = duration / sample_time;
+    let limit = (MAX_RECORDING_BYTES / bytes_per_sample) as f64;
+    if samples <= limit {
+        return Ok(());
+    }
+    let gib = |bytes: f64| bytes / f64::from(1u32 << 30);
+    Err(ScenarioError::Settings(format!(
+        "the duration of {duration} s would record {samples:.0} samples of {bytes_per_sample} bytes ({:.1} GiB) at \
+         the {sample_time} s axis sample time; a run records at most {:.0} s ({:.0} GiB)",
+        gib(samples * bytes_per_sample as f64),
+        limit * sample_time,
+        gib(MAX_RECORDING_BYTES as f64),
+    )))
+}
+
 /// A scenario made concrete for one machine, ready to run; `P` is the model the plant's
 /// rigid-body terms come from.
 pub struct Prepared<P = ReferenceModel> {
@@ -222,6 +246,7 @@ pub fn prepare_with<C: Machine, P: Machine>(
             "the duration must be a positive number of seconds (got {duration})"
         )));
     }
+    recording_fits(duration, gains.axis_sample_time)?;
     let step = match scenario.plant_step {
         Some(step) if step.is_finite() && step > 0.0 => step,
         Some(step) => {

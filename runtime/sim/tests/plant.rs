@@ -188,3 +188,20 @@ fn the_integrator_converges_at_first_order_when_the_step_is_halved() {
     }
     assert!(errors[0].0 < 1e-3, "at the default step the angles are off by {} rad", errors[0].0);
 }
+
+/// A recording that could not be allocated would abort the process: a run longer than
+/// `MAX_RECORDING_BYTES` holds is refused with the reason, one just inside it is prepared.
+#[test]
+fn a_run_too_long_to_record_is_refused_with_the_reason() {
+    let spec = pc05();
+    let model = ReferenceModel::new(&spec);
+    let limit = (scenario::MAX_RECORDING_BYTES / std::mem::size_of::<excavator_sim::run::Sample>()) as f64 * 1e-3;
+    let inside = Scenario { duration: Some(limit.floor()), ..Scenario::default() };
+    assert!(scenario::prepare(&model, &spec, &inside).is_ok());
+    let outside = Scenario { duration: Some(limit.ceil()), ..Scenario::default() };
+    match scenario::prepare(&model, &spec, &outside) {
+        Err(scenario::ScenarioError::Settings(m)) => assert!(m.contains("would record"), "{m}"),
+        Err(e) => panic!("refused for another reason: {e}"),
+        Ok(_) => panic!("a {} s run was prepared", limit.ceil()),
+    }
+}

@@ -169,11 +169,17 @@ impl std::error::Error for ScenarioError {}
 /// process instead of saying why.
 pub const MAX_RECORDING_BYTES: usize = 4 << 30;
 
-/// Whether a run of `duration` s at `sample_time` s per sample fits in
-/// [`MAX_RECORDING_BYTES`].
+/// Whether a run of `duration` s at `sample_time` s per sample records anything and fits
+/// in [`MAX_RECORDING_BYTES`].
 fn recording_fits(duration: f64, sample_time: f64) -> Result<(), ScenarioError> {
     let bytes_per_sample = std::mem::size_of::<crate::run::Sample>();
     let samples = duration / sample_time;
+    if samples.round() < 1.0 {
+        return Err(ScenarioError::Settings(format!(
+            "the duration of {duration} s is shorter than half the {sample_time} s axis sample time: the run would \
+             record nothing"
+        )));
+    }
     let limit = (MAX_RECORDING_BYTES / bytes_per_sample) as f64;
     if samples <= limit {
         return Ok(());

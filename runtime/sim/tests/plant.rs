@@ -190,7 +190,8 @@ fn the_integrator_converges_at_first_order_when_the_step_is_halved() {
 }
 
 /// A recording that could not be allocated would abort the process: a run longer than
-/// `MAX_RECORDING_BYTES` holds is refused with the reason, one just inside it is prepared.
+/// `MAX_RECORDING_BYTES` holds is refused with the reason, one just inside it is prepared;
+/// so is a run too short to record one sample.
 #[test]
 fn a_run_too_long_to_record_is_refused_with_the_reason() {
     let spec = pc05();
@@ -204,4 +205,7 @@ fn a_run_too_long_to_record_is_refused_with_the_reason() {
         Err(e) => panic!("refused for another reason: {e}"),
         Ok(_) => panic!("a {} s run was prepared", limit.ceil()),
     }
+    let nothing = Scenario { duration: Some(4e-4), ..Scenario::default() };
+    assert!(matches!(scenario::prepare(&model, &spec, &nothing), Err(scenario::ScenarioError::Settings(_))));
+    assert!(scenario::prepare(&model, &spec, &Scenario { duration: Some(6e-4), ..Scenario::default() }).is_ok());
 }

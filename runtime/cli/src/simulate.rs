@@ -52,8 +52,9 @@ pub struct RunArgs {
     /// (mass, inertia, friction, bulk-modulus, valve-gain).
     #[arg(long, default_value = "")]
     pub perturb: String,
-    /// The plant's longest integration step, s (default: ωh = 0.25 for the fastest
-    /// oil-column mode; the axis sample is divided into whole steps no longer than this).
+    /// The plant's longest integration step, s, from 1e-6 to 0.01 (default: ωh = 0.25 for
+    /// the fastest oil-column mode; the axis sample is divided into whole steps no longer
+    /// than this).
     #[arg(long, allow_negative_numbers = true)]
     pub plant_step: Option<f64>,
     /// Where the CSV, the figures and the summary go.
@@ -144,10 +145,12 @@ fn scenario(args: &RunArgs, controller: ControllerKind) -> Result<Scenario, Fail
     let soil = soil_arg(&args.soil)?;
     let perturbation = Perturbation::parse(&args.perturb).map_err(|e| Failure::Usage(format!("--perturb: {e}")))?;
     duration_arg(args.duration)?;
+    // Below a microsecond the default run would take hours (12 million steps a simulated
+    // second); the step-halving study goes down to 31 µs.
     if let Some(h) = args.plant_step
-        && !(h.is_finite() && h > 0.0 && h <= 1e-2)
+        && !(h.is_finite() && (1e-6..=1e-2).contains(&h))
     {
-        return Err(Failure::Usage(format!("--plant-step: must be a positive time of at most 0.01 s (got {h})")));
+        return Err(Failure::Usage(format!("--plant-step: must be a time from 1e-6 to 0.01 s (got {h})")));
     }
     Ok(Scenario {
         task: args.task.clone(),

@@ -344,7 +344,7 @@ struct RealtimeReport {
 impl Realtime<'_> {
     fn go<M: Machine + Clone>(self, m: &M) -> Result<RealtimeReport, Failure> {
         let Prepared { task, plant, gains, duration, .. } =
-            scenario::prepare(m, self.spec, self.scenario).map_err(|e| Failure::Run(e.to_string()))?;
+            scenario::prepare(m, self.spec, self.scenario).map_err(crate::simulate::scenario_failure)?;
         let law = AnyLaw::new(self.scenario.controller, &gains)
             .ok_or_else(|| Failure::Run("the controller cannot be built from the spec's gains".into()))?;
         let layout_error = |p: Vec<String>| Failure::Run(format!("the CAN layout does not fit: {}", p.join("; ")));

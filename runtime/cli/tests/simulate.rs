@@ -124,7 +124,7 @@ fn bad_arguments_exit_2_with_a_message() {
         (&["simulate", "--duration", "soon"], "invalid value 'soon' for '--duration"),
         (&["simulate", "--duration", "1e9"], "the duration of 1000000000 s would record 1000000000000 samples"),
         (&["compare", "--duration", "8000", "--no-plots"], "a run records at most 7354 s (4 GiB)"),
-        (&["simulate", "--duration", "1e-9"], "the run would record nothing"),
+        (&["simulate", "--duration", "1e-9"], "the run would take no axis sample"),
         (&["simulate", "--plant-step", "0.5"], "--plant-step: must be a time from 1e-6 to 0.01 s (got 0.5)"),
         (&["simulate", "--plant-step", "1e-9"], "--plant-step: must be a time from 1e-6 to 0.01 s (got 0.000000001)"),
         (&["simulate", "--seed", "-3"], "for '--seed"),

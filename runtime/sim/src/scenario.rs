@@ -169,17 +169,23 @@ impl std::error::Error for ScenarioError {}
 /// process instead of saying why.
 pub const MAX_RECORDING_BYTES: usize = 4 << 30;
 
-/// Whether a run of `duration` s at `sample_time` s per sample records anything and fits
-/// in [`MAX_RECORDING_BYTES`].
-fn recording_fits(duration: f64, sample_time: f64) -> Result<(), ScenarioError> {
+/// A run shorter than half an axis sample would take no sample at all.
+fn takes_a_sample(duration: f64, sample_time: f64) -> Result<(), ScenarioError> {
+    if (duration / sample_time).round() >= 1.0 {
+        return Ok(());
+    }
+    Err(ScenarioError::Settings(format!(
+        "the duration of {duration} s is shorter than half the {sample_time} s axis sample time: the run would take \
+         no axis sample"
+    )))
+}
+
+/// Whether the recording of a run of `duration` s at `sample_time` s per sample fits in
+/// [`MAX_RECORDING_BYTES`]: [`simulate`] and the CAN crate's software-in-the-loop run ask
+/// before they record (a real-time run, which records nothing in memory, does not).
+pub fn recording_fits(duration: f64, sample_time: f64) -> Result<(), ScenarioError> {
     let bytes_per_sample = std::mem::size_of::<crate::run::Sample>();
     let samples = duration / sample_time;
-    if samples.round() < 1.0 {
-        return Err(ScenarioError::Settings(format!(
-            "the duration of {duration} s is shorter than half the {sample_time} s axis sample time: the run would \
-             record nothing"
-        )));
-    }
     let limit = (MAX_RECORDING_BYTES / bytes_per_sample) as f64;
     if samples <= limit {
         return Ok(());
@@ -252,7 +258,7 @@ pub fn prepare_with<C: Machine, P: Machine>(
             "the duration must be a positive number of seconds (got {duration})"
         )));
     }
-    recording_fits(duration, gains.axis_sample_time)?;
+    takes_a_sample(duration, gains.axis_sample_time)?;
     let step = match scenario.plant_step {
         Some(step) if step.is_finite() && step > 0.0 => step,
         Some(step) => {
@@ -306,6 +312,7 @@ fn run_prepared<C: Machine, P: Machine>(
     scenario: &Scenario,
     progress: impl FnMut(f64),
 ) -> Result<Recording, ScenarioError> {
+    recording_fits(p.duration, p.gains.axis_sample_time)?;
     run(
         controller_machine,
         &mut p.controller,

@@ -190,20 +190,21 @@ fn the_integrator_converges_at_first_order_when_the_step_is_halved() {
 }
 
 /// A recording that could not be allocated would abort the process: a run longer than
-/// `MAX_RECORDING_BYTES` holds is refused with the reason, one just inside it is prepared;
-/// so is a run too short to record one sample.
+/// `MAX_RECORDING_BYTES` holds is refused with the reason before it starts, one just inside
+/// it fits; and a run too short to take one axis sample is refused when it is prepared.
 #[test]
 fn a_run_too_long_to_record_is_refused_with_the_reason() {
     let spec = pc05();
     let model = ReferenceModel::new(&spec);
     let limit = (scenario::MAX_RECORDING_BYTES / std::mem::size_of::<excavator_sim::run::Sample>()) as f64 * 1e-3;
-    let inside = Scenario { duration: Some(limit.floor()), ..Scenario::default() };
-    assert!(scenario::prepare(&model, &spec, &inside).is_ok());
+    assert!(scenario::recording_fits(limit.floor(), 1e-3).is_ok());
     let outside = Scenario { duration: Some(limit.ceil()), ..Scenario::default() };
-    match scenario::prepare(&model, &spec, &outside) {
+    // Prepared (a real-time run records nothing in memory), but not simulated.
+    assert!(scenario::prepare(&model, &spec, &outside).is_ok());
+    match scenario::simulate(&model, &spec, &outside, |_| {}) {
         Err(scenario::ScenarioError::Settings(m)) => assert!(m.contains("would record"), "{m}"),
         Err(e) => panic!("refused for another reason: {e}"),
-        Ok(_) => panic!("a {} s run was prepared", limit.ceil()),
+        Ok(_) => panic!("a {} s run was simulated", limit.ceil()),
     }
     let nothing = Scenario { duration: Some(4e-4), ..Scenario::default() };
     assert!(matches!(scenario::prepare(&model, &spec, &nothing), Err(scenario::ScenarioError::Settings(_))));

@@ -170,7 +170,8 @@ pub fn run<M: Machine + Clone, C: Codec + Clone>(
 ) -> Result<SilRun, SilError> {
     let prepared = prepare(controller_machine, spec, scenario).map_err(SilError::Scenario)?;
     let gains = prepared.gains;
-    excavator_sim::scenario::recording_fits(prepared.duration, gains.axis_sample_time).map_err(SilError::Scenario)?;
+    excavator_sim::scenario::recording_fits::<SilSample>(prepared.duration, gains.axis_sample_time)
+        .map_err(SilError::Scenario)?;
     let task = prepared.task;
     let law = AnyLaw::new(scenario.controller, &gains)
         .ok_or_else(|| SilError::Controller("the target impedance's M_t is singular".into()))?;

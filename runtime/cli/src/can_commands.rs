@@ -230,11 +230,13 @@ fn sil_and_reference<M: Machine + Clone>(
     codec: &AnyCodec,
     options: SilOptions,
 ) -> Result<(SilRun, excavator_sim::run::Recording), Failure> {
+    // The in-process reference first: it is the quicker of the two, and its recording the
+    // larger, so a run too long to record is refused before the SIL run, not after it.
+    let reference = scenario::simulate(m, spec, s, |_| {}).map_err(crate::simulate::scenario_failure)?;
     let run = sil::run(m, spec, s, codec, options).map_err(|e| match e {
         sil::SilError::Scenario(e) => crate::simulate::scenario_failure(e),
         e => Failure::Run(e.to_string()),
     })?;
-    let reference = scenario::simulate(m, spec, s, |_| {}).map_err(crate::simulate::scenario_failure)?;
     Ok((run, reference))
 }
 

@@ -180,11 +180,12 @@ fn takes_a_sample(duration: f64, sample_time: f64) -> Result<(), ScenarioError> 
     )))
 }
 
-/// Whether the recording of a run of `duration` s at `sample_time` s per sample fits in
-/// [`MAX_RECORDING_BYTES`]: [`simulate`] and the CAN crate's software-in-the-loop run ask
-/// before they record (a real-time run, which records nothing in memory, does not).
-pub fn recording_fits(duration: f64, sample_time: f64) -> Result<(), ScenarioError> {
-    let bytes_per_sample = std::mem::size_of::<crate::run::Sample>();
+/// Whether the recording of a run of `duration` s, one `T` every `sample_time` s, fits in
+/// [`MAX_RECORDING_BYTES`]: [`simulate`] (its [`crate::run::Sample`]s) and the CAN crate's
+/// software-in-the-loop run (its own samples) ask before they record; a real-time run,
+/// which records nothing in memory, does not.
+pub fn recording_fits<T>(duration: f64, sample_time: f64) -> Result<(), ScenarioError> {
+    let bytes_per_sample = std::mem::size_of::<T>();
     let samples = duration / sample_time;
     let limit = (MAX_RECORDING_BYTES / bytes_per_sample) as f64;
     if samples <= limit {
@@ -312,7 +313,7 @@ fn run_prepared<C: Machine, P: Machine>(
     scenario: &Scenario,
     progress: impl FnMut(f64),
 ) -> Result<Recording, ScenarioError> {
-    recording_fits(p.duration, p.gains.axis_sample_time)?;
+    recording_fits::<crate::run::Sample>(p.duration, p.gains.axis_sample_time)?;
     run(
         controller_machine,
         &mut p.controller,

@@ -197,7 +197,7 @@ fn a_run_too_long_to_record_is_refused_with_the_reason() {
     let spec = pc05();
     let model = ReferenceModel::new(&spec);
     let limit = (scenario::MAX_RECORDING_BYTES / std::mem::size_of::<excavator_sim::run::Sample>()) as f64 * 1e-3;
-    assert!(scenario::recording_fits(limit.floor(), 1e-3).is_ok());
+    assert!(scenario::recording_fits::<excavator_sim::run::Sample>(limit.floor(), 1e-3).is_ok());
     let outside = Scenario { duration: Some(limit.ceil()), ..Scenario::default() };
     // Prepared (a real-time run records nothing in memory), but not simulated.
     assert!(scenario::prepare(&model, &spec, &outside).is_ok());

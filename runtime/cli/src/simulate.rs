@@ -52,9 +52,9 @@ pub struct RunArgs {
     /// (mass, inertia, friction, bulk-modulus, valve-gain).
     #[arg(long, default_value = "")]
     pub perturb: String,
-    /// The plant's longest integration step, s, from 1e-6 to 0.01 (default: ωh = 0.25 for
-    /// the fastest oil-column mode; the axis sample is divided into whole steps no longer
-    /// than this).
+    /// The plant's longest integration step, s, from 1e-6 to 0.01 (default: ωh = 0.5 for
+    /// the fastest oil-column mode, at most 1 ms; the axis sample is divided into whole
+    /// steps no longer than this).
     #[arg(long, allow_negative_numbers = true)]
     pub plant_step: Option<f64>,
     /// Where the CSV, the figures and the summary go.

@@ -6,8 +6,10 @@
 //! mode, the oil column at the end of the stroke (see [`Plant::stable_step`]): velocities
 //! are advanced with the forces of the current state, then pressures and angles with the
 //! new velocities, which keeps the oil-spring oscillation stable and non-dissipative; each
-//! chamber's valve pressure feedback is taken linearly implicitly (stable at any step). The
-//! rigid-body terms (D, Cθ̇, G, J, the moment arms) change with the pose, slowly next to
+//! chamber's valve pressure feedback and each cylinder's friction near standstill are
+//! taken linearly implicitly (stable at any step), and the valve flows use the spool's
+//! mean position over the step (exact for the first-order spool lag of a held command).
+//! The rigid-body terms (D, Cθ̇, G, J, the moment arms) change with the pose, slowly next to
 //! the hydraulics; they are re-evaluated every `rigid_body_period` (1 ms) and held in
 //! between, with the cylinder positions and the tip pose updated to first order.
 //!
@@ -128,7 +130,6 @@ pub struct EnergyLedger {
 #[derive(Clone, Copy, Debug)]
 struct Frozen {
     q: Vector3<f64>,
-    d_inv: Matrix3<f64>,
     bias: Vector3<f64>,
     j: Matrix3<f64>,
     tip: Vector3<f64>,
@@ -154,8 +155,11 @@ struct StepPlan {
     steps: usize,
     /// The step, s.
     h: f64,
-    /// The spool lag's discrete pole per valve for that step.
+    /// The spool lag's discrete pole per valve for that step, 1 − e^{−h/τ}: the fraction of
+    /// the way to a held command the spool moves in one step.
     lag: [f64; 3],
+    /// The fraction it moves on average over the step, 1 − (τ/h)(1 − e^{−h/τ}).
+    mean_lag: [f64; 3],
     /// Steps per rigid-body refresh.
     refresh_every: f64,
 }
@@ -191,20 +195,30 @@ fn orifice(dp: f64, transition: f64, laminar: f64) -> (f64, f64) {
     }
 }
 
-/// The inverse of a symmetric 3×3 matrix if it is positive definite (Sylvester: every
-/// leading minor positive), by its adjugate: a fifth of the cost of a general Cholesky
-/// factorisation and inverse, once per rigid-body refresh.
+/// The cofactors of a symmetric 3×3 matrix (the upper triangle of its adjugate, row by
+/// row), its determinant, and whether it is positive definite (Sylvester: every leading
+/// minor positive).
 #[inline]
-fn spd_inverse(d: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+fn symmetric_cofactors(d: &Matrix3<f64>) -> ([f64; 6], f64, bool) {
     let (a, b, c) = (d[(0, 0)], d[(0, 1)], d[(0, 2)]);
     let (e, f, i) = (d[(1, 1)], d[(1, 2)], d[(2, 2)]);
     let cofactors = [e * i - f * f, c * f - b * i, b * f - c * e, a * i - c * c, b * c - a * f, a * e - b * b];
     let det = a * cofactors[0] + b * cofactors[1] + c * cofactors[2];
-    let positive = a > 0.0 && cofactors[5] > 0.0 && det > 0.0 && det.is_finite();
+    (cofactors, det, a > 0.0 && cofactors[5] > 0.0 && det > 0.0 && det.is_finite())
+}
+
+/// The solution x of D·x = b for a symmetric 3×3 D if D is positive definite, by its
+/// adjugate: a fifth of the cost of a general Cholesky factorisation, once per step.
+#[inline]
+fn spd_solve(d: &Matrix3<f64>, b: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let (m, det, positive) = symmetric_cofactors(d);
     positive.then(|| {
         let scale = 1.0 / det;
-        let [m00, m01, m02, m11, m12, m22] = cofactors.map(|x| x * scale);
-        Matrix3::new(m00, m01, m02, m01, m11, m12, m02, m12, m22)
+        Vector3::new(
+            (m[0] * b[0] + m[1] * b[1] + m[2] * b[2]) * scale,
+            (m[1] * b[0] + m[3] * b[1] + m[4] * b[2]) * scale,
+            (m[2] * b[0] + m[4] * b[1] + m[5] * b[2]) * scale,
+        )
     })
 }
 
@@ -257,7 +271,6 @@ impl<M: Machine> Plant<M> {
             PlantState { time: 0.0, q, qd: Vector3::zeros(), p1, p2, spool: [0.0; 3], payload: 0.0, soil_anchor: None };
         let frozen = Frozen {
             q,
-            d_inv: Matrix3::identity(),
             bias: Vector3::zeros(),
             j: Matrix3::identity(),
             tip: Vector3::zeros(),
@@ -287,10 +300,12 @@ impl<M: Machine> Plant<M> {
     }
 
     /// A step for the oil column at the end of the stroke, its fastest mode ω over `poses`
-    /// (with the smallest inertia the cylinder sees there): ωh = 0.25, 25 steps per period.
-    /// Symplectic Euler keeps that oscillation's amplitude (it is stable up to ωh = 2) and
-    /// puts its frequency (ωh)²/24 = 0.26 % high; halving the step changes the closed-loop
-    /// results less than changing the noise seed does (docs/results.md §4).
+    /// (with the smallest inertia the cylinder sees there): ωh = 0.5, 12.6 steps per period,
+    /// at most 1 ms. Symplectic Euler keeps that oscillation's amplitude (it is stable up to
+    /// ωh = 2) and puts its frequency (ωh)²/24 = 1 % high; the stiffer terms around it (the
+    /// valve's pressure feedback, the friction near standstill) are taken implicitly, and
+    /// the valve flow with the spool's mean over the step. Halving the step changes the
+    /// closed-loop results less than changing the noise seed does (docs/results.md §4).
     pub fn stable_step(machine: &M, poses: &[Vector3<f64>]) -> f64 {
         let p = machine.parameters();
         let h = &p.hydraulics;
@@ -306,7 +321,7 @@ impl<M: Machine> Plant<M> {
                 fastest = fastest.max((stiffness / mass).sqrt());
             }
         }
-        if fastest > 0.0 { (0.25 / fastest).clamp(1e-5, 1e-3) } else { 1e-3 }
+        if fastest > 0.0 { (0.5 / fastest).clamp(1e-5, 1e-3) } else { 1e-3 }
     }
 
     /// The tip pose now (first order from the last refresh).
@@ -379,10 +394,11 @@ impl<M: Machine> Plant<M> {
             gravity += gp;
             bias += jp.transpose() * drift * mass + gp;
         }
-        let d_inv = spd_inverse(&d).ok_or(PlantError::SingularInertia { time: self.state.time })?;
+        if !symmetric_cofactors(&d).2 {
+            return Err(PlantError::SingularInertia { time: self.state.time });
+        }
         self.frozen = Frozen {
             q,
-            d_inv,
             bias,
             j: terms.jacobian,
             tip: terms.tip,
@@ -397,10 +413,21 @@ impl<M: Machine> Plant<M> {
 
     /// Coulomb friction with a Stribeck peak at breakaway, and viscous friction, N.
     fn friction(&self, i: usize, v: f64) -> f64 {
+        self.friction_and_damping(i, v).0
+    }
+
+    /// The friction at piston velocity `v`, N, and the non-negative part of its slope
+    /// against `v`, N·s/m: the smoothed Coulomb sign's and the viscous term's (the Stribeck
+    /// decay's slope is negative and small, and stays explicit).
+    #[inline]
+    fn friction_and_damping(&self, i: usize, v: f64) -> (f64, f64) {
         let c = &self.parameters.cylinders[i];
         let stribeck = (c.breakaway_friction - c.coulomb_friction) * (-v.abs() / c.breakaway_velocity).exp();
-        let sign = v / (v * v + self.config.friction_smoothing * self.config.friction_smoothing).sqrt();
-        (c.coulomb_friction + stribeck) * sign + c.viscous_friction * v
+        let smoothing = self.config.friction_smoothing * self.config.friction_smoothing;
+        let inverse_root = 1.0 / (v * v + smoothing).sqrt();
+        let coulomb = c.coulomb_friction + stribeck;
+        let damping = coulomb * smoothing * inverse_root * inverse_root * inverse_root + c.viscous_friction;
+        (coulomb * v * inverse_root + c.viscous_friction * v, damping)
     }
 
     /// The end stop's force on the piston, N (pushing back into the stroke, never pulling).
@@ -484,8 +511,10 @@ impl<M: Machine> Plant<M> {
                 let plan = StepPlan {
                     steps,
                     h,
-                    // The spool lag's discrete pole 1 − e^{−h/τ} per valve.
                     lag: key.spool_time_constants.map(|t| if t > 0.0 { 1.0 - (-h / t).exp() } else { 1.0 }),
+                    mean_lag: key
+                        .spool_time_constants
+                        .map(|t| if t > 0.0 { 1.0 - t / h * (1.0 - (-h / t).exp()) } else { 1.0 }),
                     refresh_every: (self.config.rigid_body_period / h).round(),
                 };
                 self.plan_cache = Some((key, plan));
@@ -505,15 +534,16 @@ impl<M: Machine> Plant<M> {
     pub fn advance(&mut self, u: &[f64; 3], duration: f64) -> Result<(), PlantError> {
         let plan = self.step_plan(duration);
         for _ in 0..plan.steps {
-            self.step(u, plan.h, &plan.lag, plan.refresh_every)?;
+            self.step(u, &plan)?;
         }
         Ok(())
     }
 
     /// One step of `h` seconds; the rigid-body terms are refreshed first once they are
     /// `refresh_every` steps old.
-    fn step(&mut self, u: &[f64; 3], h: f64, lag: &[f64; 3], refresh_every: f64) -> Result<(), PlantError> {
-        if self.steps_since_refresh as f64 >= refresh_every {
+    fn step(&mut self, u: &[f64; 3], plan: &StepPlan) -> Result<(), PlantError> {
+        let h = plan.h;
+        if self.steps_since_refresh as f64 >= plan.refresh_every {
             self.refresh()?;
         }
         self.steps_since_refresh += 1;
@@ -531,14 +561,19 @@ impl<M: Machine> Plant<M> {
         self.state.soil_anchor = anchor;
         self.last_contact = contact;
 
-        // Valves (eq. 24 with a first-order spool lag).
+        // Valves (eq. 24 with a first-order spool lag, exact for the held command). The
+        // flows of the step use the spool's mean position over it: with the spool's
+        // position at the step's end instead, the valve would lead its lag by about h/2,
+        // which at h = 1 ms is an eighth of the 4 ms lag and shows in the axis loops.
+        let mut spool = [0.0; 3];
         for i in 0..3 {
             let c = &p.cylinders[i];
             let command = u[i].clamp(c.voltage_min, c.voltage_max);
-            self.state.spool[i] = if c.spool_time_constant > 0.0 {
-                self.state.spool[i] + (command - self.state.spool[i]) * lag[i]
+            let start = self.state.spool[i];
+            (spool[i], self.state.spool[i]) = if c.spool_time_constant > 0.0 {
+                (start + (command - start) * plan.mean_lag[i], start + (command - start) * plan.lag[i])
             } else {
-                command
+                (command, command)
             };
         }
 
@@ -546,25 +581,38 @@ impl<M: Machine> Plant<M> {
         let v_old = fz.arms.component_mul(&self.state.qd);
         let mut piston = [0.0; 3];
         let mut friction = [0.0; 3];
+        let mut damping = [0.0; 3];
         let mut stop = [0.0; 3];
         let mut tau = Vector3::zeros();
+        // The friction's velocity dependence is taken linearly implicitly: its slope near
+        // zero velocity (the smoothed Coulomb sign's, F_C/ε) times h over the cylinder's
+        // mass exceeds 2 at a millisecond's step, and explicitly the friction would then
+        // chatter from step to step around a standstill. With c = ∂F/∂v per cylinder and
+        // the moment arms a, (D + h·diag(a²c))·Δθ̇ = h·(τ − bias − Jᵀ F_e).
+        let mut m = fz.d;
         for i in 0..3 {
             let c = &p.cylinders[i];
             piston[i] = c.head_area * self.state.p1[i] - c.annulus_area * self.state.p2[i];
-            friction[i] = self.friction(i, v_old[i]);
+            (friction[i], damping[i]) = self.friction_and_damping(i, v_old[i]);
             stop[i] = self.end_stop(i, y[i], v_old[i]);
             tau[i] = fz.arms[i] * (piston[i] - friction[i] + stop[i]);
+            m[(i, i)] += h * fz.arms[i] * fz.arms[i] * damping[i];
         }
         let load = Vector3::from(contact.load);
-        let qdd = fz.d_inv * (tau - fz.bias - fz.j.transpose() * load);
-        let qd_new = self.state.qd + qdd * h;
+        let dqd = spd_solve(&m, &((tau - fz.bias - fz.j.transpose() * load) * h))
+            .ok_or(PlantError::SingularInertia { time: self.state.time })?;
+        let qd_new = self.state.qd + dqd;
         let v = fz.arms.component_mul(&qd_new);
+        // The friction the step applied.
+        for i in 0..3 {
+            friction[i] += damping[i] * (v[i] - v_old[i]);
+        }
 
         // Chamber pressures (eq. 25, corrected) with the new velocity.
         for i in 0..3 {
             let c = &p.cylinders[i];
             let (p1, p2) = (self.state.p1[i], self.state.p2[i]);
-            let x = self.state.spool[i];
+            let x = spool[i];
             let k = c.flow_gain * x;
             // Each land's flow and its slope against its own chamber's pressure: the
             // valve's pressure feedback, stiff near a chamber at supply or tank pressure.
@@ -695,21 +743,23 @@ mod tests {
     }
 
     #[test]
-    fn the_adjugate_inverse_is_the_cholesky_inverse_and_refuses_what_is_not_positive_definite() {
+    fn the_adjugate_solve_is_the_cholesky_solve_and_refuses_what_is_not_positive_definite() {
         let mut rng = Rng::new(3);
         for _ in 0..1000 {
             let a = Matrix3::from_fn(|_, _| rng.gaussian());
             let d = a * a.transpose() + Matrix3::identity() * 1e-3;
-            let reference = d.cholesky().map(|c| c.inverse());
-            let ours = spd_inverse(&d);
+            let b = Vector3::from_fn(|_, _| rng.gaussian());
+            let reference = d.cholesky().map(|c| c.solve(&b));
+            let ours = spd_solve(&d, &b);
             let (Some(reference), Some(ours)) = (reference, ours) else { panic!("{d} was refused") };
-            assert!((ours - reference).norm() <= 1e-9 * reference.norm(), "{ours} vs {reference}");
+            assert!((ours - reference).norm() <= 1e-9 * reference.norm().max(1.0), "{ours} vs {reference}");
         }
+        let b = Vector3::new(1.0, 2.0, 3.0);
         let indefinite = Matrix3::new(1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0);
-        assert!(spd_inverse(&indefinite).is_none());
-        assert!(spd_inverse(&(-Matrix3::<f64>::identity())).is_none());
-        assert!(spd_inverse(&Matrix3::from_element(f64::NAN)).is_none());
+        assert!(spd_solve(&indefinite, &b).is_none());
+        assert!(spd_solve(&(-Matrix3::<f64>::identity()), &b).is_none());
+        assert!(spd_solve(&Matrix3::from_element(f64::NAN), &b).is_none());
         // Positive determinant, negative definite in the first two coordinates.
-        assert!(spd_inverse(&Matrix3::from_diagonal(&Vector3::new(-1.0, -1.0, 1.0))).is_none());
+        assert!(spd_solve(&Matrix3::from_diagonal(&Vector3::new(-1.0, -1.0, 1.0)), &b).is_none());
     }
 }

@@ -157,7 +157,7 @@ fn a_supply_pressure_drop_to_zero_in_closed_loop_stays_finite() {
 /// The integrator is first order: halving the step halves the error (against a run at a
 /// sixteenth of the step), on an open-loop motion that swings all three cylinders.
 #[test]
-fn the_integrator_converges_at_first_order_when_the_step_is_halved() {
+fn the_integrator_converges_when_the_step_is_halved() {
     let spec = pc05();
     let motion = |step: f64| {
         let mut plant = at_rest(&spec);
@@ -182,11 +182,18 @@ fn the_integrator_converges_at_first_order_when_the_step_is_halved() {
         })
         .collect();
     eprintln!("step h, h/2, h/4 (h = {h} s): |Δθ| and |ΔP₁| of the arm against h/16: {errors:?}");
+    // At least first order in both: each halving takes a quarter of the error or more
+    // away (the angles, whose error at the default step also has a second-order part from
+    // the spool's mean position, converge faster at first).
     for w in errors.windows(2) {
-        let ratio = w[1].0 / w[0].0;
-        assert!((0.3..0.75).contains(&ratio), "halving the step changed the angle error by {ratio}: {errors:?}");
+        let (angle, pressure) = (w[1].0 / w[0].0, w[1].1 / w[0].1);
+        assert!((0.05..0.75).contains(&angle), "halving the step changed the angle error by {angle}: {errors:?}");
+        assert!(
+            (0.05..0.75).contains(&pressure),
+            "halving the step changed the pressure error by {pressure}: {errors:?}"
+        );
     }
-    assert!(errors[0].0 < 1e-3, "at the default step the angles are off by {} rad", errors[0].0);
+    assert!(errors[0].0 < 1e-4, "at the default step the angles are off by {} rad", errors[0].0);
 }
 
 /// A recording that could not be allocated would abort the process: a run longer than
@@ -209,4 +216,51 @@ fn a_run_too_long_to_record_is_refused_with_the_reason() {
     let nothing = Scenario { duration: Some(4e-4), ..Scenario::default() };
     assert!(matches!(scenario::prepare(&model, &spec, &nothing), Err(scenario::ScenarioError::Settings(_))));
     assert!(scenario::prepare(&model, &spec, &Scenario { duration: Some(6e-4), ..Scenario::default() }).is_ok());
+}
+
+/// The closed loop at the default step against a quarter of it, on the default digging
+/// run: every summary measure moves less between the two steps (seed 1) than it moves
+/// between noise seeds 1–5 at the default step (or 1 % of its value, for measures the seed
+/// hardly moves). This is what fails when a stiff term is left explicit at the 1 ms step
+/// (the friction near standstill doubled the bucket's peak acceleration after contact) or
+/// the valve's flow leads its spool lag (the spool's end-of-step position instead of its
+/// mean cut the boom valve's RMS voltage by a sixth).
+#[test]
+fn a_quarter_of_the_step_moves_the_closed_loop_less_than_the_noise_seed_does() {
+    use excavator_sim::report::metrics::{Summary, summarize};
+    let spec = pc05();
+    let run = |seed: u64, plant_step: Option<f64>| {
+        let s = Scenario { seed, plant_step, ..Scenario::default() };
+        summarize(&scenario::simulate(&pc05::Pc05, &spec, &s, |_| {}).unwrap_or_else(|e| panic!("{e}")))
+    };
+    let measures = |s: &Summary| {
+        let t = s.transient.unwrap_or_else(|| panic!("the tip never entered the soil"));
+        let mut m = vec![
+            ("in-soil RMS tip error", s.contact.rms),
+            ("free-motion RMS tip error", s.free.rms),
+            ("hydraulic energy", s.hydraulic_energy),
+            ("peak soil force", s.peak_digging_force),
+        ];
+        for i in 0..3 {
+            m.push(("valve RMS voltage", s.valve_rms[i]));
+            m.push(("peak joint acceleration after contact", t.peak_joint_acceleration[i]));
+            m.push(("oscillation after contact", t.oscillation[i]));
+            m.push(("peak ram force after contact", t.peak_ram_force[i]));
+        }
+        m
+    };
+    let seeds: Vec<_> = (1..=5).map(|seed| measures(&run(seed, None))).collect();
+    let step =
+        scenario::prepare(&pc05::Pc05, &spec, &Scenario::default()).unwrap_or_else(|e| panic!("{e}")).plant.config.step;
+    let fine = measures(&run(1, Some(step / 4.0)));
+    for (k, (name, value)) in fine.iter().enumerate() {
+        let across = seeds.iter().map(|m| m[k].1);
+        let spread = across.clone().fold(f64::MIN, f64::max) - across.fold(f64::MAX, f64::min);
+        let moved = (value - seeds[0][k].1).abs();
+        eprintln!("{name} [{k}]: {:.4} at h, {value:.4} at h/4; seeds spread {spread:.4}", seeds[0][k].1);
+        assert!(
+            moved <= spread.max(0.01 * value.abs()),
+            "{name} [{k}] moved by {moved} from the step {step} s to a quarter of it, more than the seeds' {spread}"
+        );
+    }
 }

@@ -10,8 +10,9 @@
 //! taken linearly implicitly (stable at any step), and the valve flows use the spool's
 //! mean position over the step (exact for the first-order spool lag of a held command).
 //! The rigid-body terms (D, Cθ̇, G, J, the moment arms) change with the pose, slowly next to
-//! the hydraulics; they are re-evaluated every `rigid_body_period` (1 ms) and held in
-//! between, with the cylinder positions and the tip pose updated to first order.
+//! the hydraulics; they are re-evaluated every `rigid_body_period` (2 ms) at the pose
+//! predicted for the middle of that period and held in between, with the cylinder
+//! positions and the tip pose updated to first order from there.
 //!
 //! The soil is rigid-plastic with an elastic start (a Prandtl element): the tip drags an
 //! anchor through the soil by a spring, and the anchor moves (the soil is cut) only when
@@ -30,7 +31,8 @@ pub struct PlantConfig {
     /// The integration step, s.
     pub step: f64,
     /// How long one evaluation of the rigid-body terms is held, s (rounded to whole
-    /// steps, at least one).
+    /// steps, at least one). Evaluated at the middle of the period, the held terms cost
+    /// less accuracy at 2 ms than the 1 ms step does (docs/results.md §4).
     pub rigid_body_period: f64,
     /// Below this pressure drop the valve's orifice flow is laminar (linear in Δp), Pa:
     /// the turbulent √Δp of eq. 25 has an infinite slope at zero, which no fixed step
@@ -50,7 +52,7 @@ impl Default for PlantConfig {
     fn default() -> Self {
         PlantConfig {
             step: 5e-4,
-            rigid_body_period: 1e-3,
+            rigid_body_period: 2e-3,
             orifice_transition: 1e5,
             friction_smoothing: 1e-3,
             soil_elastic_displacement: 1e-2,
@@ -295,7 +297,7 @@ impl<M: Machine> Plant<M> {
             last_contact: Contact::default(),
             plan_cache: None,
         };
-        plant.refresh()?;
+        plant.refresh(0.0)?;
         Ok(plant)
     }
 
@@ -360,9 +362,14 @@ impl<M: Machine> Plant<M> {
         0.5 * self.state.qd.dot(&(self.frozen.d * self.state.qd))
     }
 
-    fn refresh(&mut self) -> Result<(), PlantError> {
+    /// Evaluates the rigid-body terms to be held for the next `hold` seconds, at the pose
+    /// the arm is predicted to pass through in the middle of that time, q + θ̇·hold/2:
+    /// the terms held are then those of the interval's midpoint, not of its start, and
+    /// holding them is second order in `hold` instead of first.
+    fn refresh(&mut self, hold: f64) -> Result<(), PlantError> {
         let m = &self.machine;
-        let (q, qd) = (self.state.q, self.state.qd);
+        let qd = self.state.qd;
+        let q = self.state.q + qd * (0.5 * hold);
         let terms = m.dynamics_terms(&q, &qd);
         let mut d = terms.inertia;
         let mut bias = terms.coriolis + terms.gravity;
@@ -544,7 +551,7 @@ impl<M: Machine> Plant<M> {
     fn step(&mut self, u: &[f64; 3], plan: &StepPlan) -> Result<(), PlantError> {
         let h = plan.h;
         if self.steps_since_refresh as f64 >= plan.refresh_every {
-            self.refresh()?;
+            self.refresh(plan.h * plan.refresh_every)?;
         }
         self.steps_since_refresh += 1;
         let p = &self.parameters;

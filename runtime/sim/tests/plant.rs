@@ -154,14 +154,18 @@ fn a_supply_pressure_drop_to_zero_in_closed_loop_stays_finite() {
     assert!(last[0] < rec.samples[0].joint_angles[0], "the boom did not sink without supply pressure");
 }
 
-/// The integrator is first order: halving the step halves the error (against a run at a
-/// sixteenth of the step), on an open-loop motion that swings all three cylinders.
+/// The integrator converges at least at first order: each halving of the step takes a
+/// quarter or more of the error away (against a run at a sixteenth of the step, the
+/// rigid-body terms held for the default period in all of them), on an open-loop motion
+/// that swings all three cylinders; and holding the terms for that period, evaluated at its
+/// midpoint, adds less error than the step makes.
 #[test]
 fn the_integrator_converges_when_the_step_is_halved() {
     let spec = pc05();
-    let motion = |step: f64| {
+    let motion_refreshed = |step: f64, rigid_body_period: f64| {
         let mut plant = at_rest(&spec);
         plant.config.step = step;
+        plant.config.rigid_body_period = rigid_body_period;
         for k in 0..1500 {
             let t = k as f64 * 1e-3;
             let u = [0, 1, 2].map(|i| 3.0 * (std::f64::consts::TAU * 0.8 * t + i as f64).sin());
@@ -169,6 +173,8 @@ fn the_integrator_converges_when_the_step_is_halved() {
         }
         (plant.state.q, plant.state.p1[1])
     };
+    let period = PlantConfig::default().rigid_body_period;
+    let motion = |step: f64| motion_refreshed(step, period);
     // The step of the default run, as `advance` divides the 1 ms sample into whole steps.
     let model = ReferenceModel::new(&spec);
     let h =
@@ -194,6 +200,16 @@ fn the_integrator_converges_when_the_step_is_halved() {
         );
     }
     assert!(errors[0].0 < 1e-4, "at the default step the angles are off by {} rad", errors[0].0);
+    // The rigid-body terms held for their period: the default step and period against
+    // h/16 with the terms refreshed every step.
+    let (q_fine, p_fine) = motion_refreshed(h / 16.0, h / 16.0);
+    let (q, p) = motion(h);
+    let (held, held_pressure) = ((q - q_fine).norm(), (p - p_fine).abs());
+    eprintln!("held for {period} s: |Δθ| {held:e} rad, |ΔP₁| {held_pressure} Pa against h/16 refreshed every step");
+    assert!(
+        held < 2.0 * errors[0].0,
+        "with the terms held for {period} s the angles are off by {held} rad: {errors:?}"
+    );
 }
 
 /// A recording that could not be allocated would abort the process: a run longer than
@@ -229,9 +245,17 @@ fn a_run_too_long_to_record_is_refused_with_the_reason() {
 fn a_quarter_of_the_step_moves_the_closed_loop_less_than_the_noise_seed_does() {
     use excavator_sim::report::metrics::{Summary, summarize};
     let spec = pc05();
-    let run = |seed: u64, plant_step: Option<f64>| {
-        let s = Scenario { seed, plant_step, ..Scenario::default() };
-        summarize(&scenario::simulate(&pc05::Pc05, &spec, &s, |_| {}).unwrap_or_else(|e| panic!("{e}")))
+    // The fine run also refreshes the rigid-body terms at every one of its steps.
+    let run = |seed: u64, fine: bool| {
+        let s = Scenario { seed, ..Scenario::default() };
+        let mut p = scenario::prepare_with(&pc05::Pc05, pc05::Pc05, &spec, &s).unwrap_or_else(|e| panic!("{e}"));
+        if fine {
+            p.plant.config.step /= 4.0;
+            p.plant.config.rigid_body_period = p.plant.config.step;
+        }
+        let rec =
+            run(&pc05::Pc05, &mut p.controller, &mut p.plant, &p.task, &s.sensors, &p.gains, p.duration, seed, |_| {});
+        summarize(&rec.unwrap_or_else(|e| panic!("{e}")))
     };
     let measures = |s: &Summary| {
         let t = s.transient.unwrap_or_else(|| panic!("the tip never entered the soil"));
@@ -249,10 +273,8 @@ fn a_quarter_of_the_step_moves_the_closed_loop_less_than_the_noise_seed_does() {
         }
         m
     };
-    let seeds: Vec<_> = (1..=5).map(|seed| measures(&run(seed, None))).collect();
-    let step =
-        scenario::prepare(&pc05::Pc05, &spec, &Scenario::default()).unwrap_or_else(|e| panic!("{e}")).plant.config.step;
-    let fine = measures(&run(1, Some(step / 4.0)));
+    let seeds: Vec<_> = (1..=5).map(|seed| measures(&run(seed, false))).collect();
+    let fine = measures(&run(1, true));
     for (k, (name, value)) in fine.iter().enumerate() {
         let across = seeds.iter().map(|m| m[k].1);
         let spread = across.clone().fold(f64::MIN, f64::max) - across.fold(f64::MAX, f64::min);
@@ -260,7 +282,7 @@ fn a_quarter_of_the_step_moves_the_closed_loop_less_than_the_noise_seed_does() {
         eprintln!("{name} [{k}]: {:.4} at h, {value:.4} at h/4; seeds spread {spread:.4}", seeds[0][k].1);
         assert!(
             moved <= spread.max(0.01 * value.abs()),
-            "{name} [{k}] moved by {moved} from the step {step} s to a quarter of it, more than the seeds' {spread}"
+            "{name} [{k}] moved by {moved} from the default step to a quarter of it, more than the seeds' {spread}"
         );
     }
 }

@@ -22,7 +22,8 @@ fn the_default_digging_run_stays_inside_its_bands() {
     // Set at 51.6 mm, 140.6 mm (free); 160.3 mm, 226.3 mm (in the soil, the target
     // impedance's K_t = 10 kN/m yielding to about 2 kN of soil). With the 0.5 ms plant step
     // and the ziggurat noise (2026-12-14): 50.9, 140.6; 161.7, 226.4 mm; with the 1 ms step
-    // (2026-12-17): 51.5, 140.5; 160.4, 226.7 mm.
+    // and the rigid-body terms held 2 ms from their midpoint (2026-12-17): 50.7, 140.8;
+    // 162.0, 226.4 mm.
     within("free-motion RMS tip error [m]", s.free.rms, 0.02, 0.08);
     within("free-motion max tip error [m]", s.free.max, 0.05, 0.25);
     within("in-soil RMS tip error [m]", s.contact.rms, 0.10, 0.22);

@@ -24,25 +24,33 @@ fn default_dig_run(b: Bencher) {
     b.bench_local(|| scenario::simulate(&pc05::Pc05, &spec, &Scenario::default(), |_| {}).map(|r| r.samples.len()));
 }
 
-/// One axis sample of the plant (four integration steps and a rigid-body refresh), its
-/// rigid-body terms from the reference model (as with a perturbed plant).
+/// Two axis samples of the plant (two integration steps of 1 ms and one evaluation of the
+/// rigid-body terms, which are held for 2 ms: one period of the refresh, so that every
+/// measured call does the same work), the terms from the reference model (as with a
+/// perturbed plant).
 #[divan::bench]
-fn plant_one_sample(b: Bencher) {
+fn plant_two_samples(b: Bencher) {
     let spec = spec();
     let model = ReferenceModel::new(&spec);
     let p = scenario::prepare(&model, &spec, &Scenario::default()).unwrap_or_else(|e| panic!("{e}"));
     let mut plant: Plant<ReferenceModel> = p.plant;
-    b.bench_local(|| plant.advance(black_box(&[0.3, -0.2, 0.1]), 1e-3));
+    b.bench_local(|| {
+        plant.advance(black_box(&[0.3, -0.2, 0.1]), 1e-3)?;
+        plant.advance(black_box(&[0.3, -0.2, 0.1]), 1e-3)
+    });
 }
 
 /// The same with the rigid-body terms from the generated PC05 (the unperturbed plant).
 #[divan::bench]
-fn plant_one_sample_generated(b: Bencher) {
+fn plant_two_samples_generated(b: Bencher) {
     let spec = spec();
     let p =
         scenario::prepare_with(&pc05::Pc05, pc05::Pc05, &spec, &Scenario::default()).unwrap_or_else(|e| panic!("{e}"));
     let mut plant: Plant<pc05::Pc05> = p.plant;
-    b.bench_local(|| plant.advance(black_box(&[0.3, -0.2, 0.1]), 1e-3));
+    b.bench_local(|| {
+        plant.advance(black_box(&[0.3, -0.2, 0.1]), 1e-3)?;
+        plant.advance(black_box(&[0.3, -0.2, 0.1]), 1e-3)
+    });
 }
 
 #[divan::bench]

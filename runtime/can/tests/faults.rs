@@ -110,6 +110,7 @@ fn dropping_a_fifth_of_the_sensor_frames_trips_exactly_when_n_in_a_row_are_lost(
             assert!(engaged.iter().all(|s| s.hold.is_none()));
         }
         assert_eq!(r.events.of_kind("fault").count(), dropped, "every drop is in the log");
+        eprintln!("seed {seed}: {dropped} of {offered} sensor frames dropped, trip at {predicted:?} µs");
         outcomes.push(predicted.is_some());
     }
     // Both branches are exercised: some seeds lose N frames in a row, some do not.
@@ -145,6 +146,7 @@ fn frames_delayed_by_two_samples_do_not_trip_the_watchdog() {
     let clean = run(3.5, SilOptions::default());
     let worst = r.samples.iter().zip(&clean.samples).map(|(a, b)| (a.tip - b.tip).norm()).fold(0.0, f64::max);
     assert!(worst < 0.02, "the delay moved the tip {worst} m from the clean run");
+    eprintln!("the delay moved the tip at most {:.2} mm from the clean run", worst * 1e3);
 }
 
 #[test]
@@ -186,6 +188,8 @@ fn flipped_bits_trip_the_watchdog_at_the_first_frame_that_does_not_decode() {
         assert_eq!(r.events.of_kind("fault").count(), flips.len());
         let undecodable = flips.iter().filter(|rec| corrupted(rec).is_some_and(|f| codec.decode(&f).is_err())).count();
         assert_eq!(r.pc.bad_frames, undecodable as u64, "every undecodable frame is counted");
+        let cause = r.trip.as_ref().map(|t| format!("{:?}", t.cause));
+        eprintln!("seed {seed}: {} flips, {undetectable} before the trip at {expected:?} µs: {cause:?}", flips.len());
     }
 }
 

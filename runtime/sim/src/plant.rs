@@ -162,7 +162,7 @@ struct StepPlan {
     lag: [f64; 3],
     /// The fraction it moves on average over the step, 1 − (τ/h)(1 − e^{−h/τ}).
     mean_lag: [f64; 3],
-    /// Steps per rigid-body refresh.
+    /// Steps per rigid-body refresh, at least one (the terms are held for this many steps).
     refresh_every: f64,
 }
 
@@ -522,7 +522,7 @@ impl<M: Machine> Plant<M> {
                     mean_lag: key
                         .spool_time_constants
                         .map(|t| if t > 0.0 { 1.0 - t / h * (1.0 - (-h / t).exp()) } else { 1.0 }),
-                    refresh_every: (self.config.rigid_body_period / h).round(),
+                    refresh_every: (self.config.rigid_body_period / h).round().max(1.0),
                 };
                 self.plan_cache = Some((key, plan));
                 plan
@@ -747,6 +747,27 @@ mod tests {
         assert_eq!(plant.state, rebuilt.state);
         assert_ne!(plant.state, unchanged.state);
         assert_eq!(plant.plan_cache.map(|(_, plan)| (plan.steps, plan.h)), Some((4, 2.5e-4)));
+    }
+
+    /// A refresh period shorter than the step holds the terms for one step, from that
+    /// step's midpoint: the plant ends where one with the period equal to the step does.
+    #[test]
+    fn a_refresh_period_below_the_step_is_one_step() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../machine-specs/pc05.yaml");
+        let spec = excavator_spec::load(&path, "pc05.yaml").unwrap_or_else(|d| panic!("{d}")).spec;
+        let model = excavator_model::ReferenceModel::new(&spec);
+        let q = Vector3::new(0.5, -1.5, -1.0);
+        let config = PlantConfig { step: 1e-3, ..PlantConfig::default() };
+        let mut a = Plant::at_rest(model.clone(), PlantConfig { rigid_body_period: 1e-3, ..config }, q)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let mut b = Plant::at_rest(model, PlantConfig { rigid_body_period: 0.0, ..config }, q)
+            .unwrap_or_else(|e| panic!("{e}"));
+        for k in 0..200 {
+            let u = [3.0, -2.0, 4.0].map(|x| x * (k as f64 * 0.05).sin());
+            a.advance(&u, 1e-3).unwrap_or_else(|e| panic!("{e}"));
+            b.advance(&u, 1e-3).unwrap_or_else(|e| panic!("{e}"));
+        }
+        assert_eq!(a.state, b.state);
     }
 
     #[test]

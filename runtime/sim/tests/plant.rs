@@ -238,9 +238,10 @@ fn a_run_too_long_to_record_is_refused_with_the_reason() {
 /// run: every summary measure moves less between the two steps (seed 1) than it moves
 /// between noise seeds 1–5 at the default step (or 1 % of its value, for measures the seed
 /// hardly moves). This is what fails when a stiff term is left explicit at the 1 ms step
-/// (the friction near standstill doubled the bucket's peak acceleration after contact) or
-/// the valve's flow leads its spool lag (the spool's end-of-step position instead of its
-/// mean cut the boom valve's RMS voltage by a sixth).
+/// (with the friction near standstill explicit, the arm's peak acceleration after contact
+/// moves by half as much again as the seeds move it) or the valve's flow leads its spool
+/// lag (with the spool's end-of-step position instead of its mean, the hydraulic energy
+/// moves by three times the seeds' spread).
 #[test]
 fn a_quarter_of_the_step_moves_the_closed_loop_less_than_the_noise_seed_does() {
     use excavator_sim::report::metrics::{Summary, summarize};

@@ -722,16 +722,20 @@ mod tests {
     use super::*;
     use crate::rng::Rng;
 
+    /// The PC05's reference model and a pose inside its joint box.
+    fn pc05_at_a_pose() -> (excavator_model::ReferenceModel, Vector3<f64>) {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../machine-specs/pc05.yaml");
+        let spec = excavator_spec::load(&path, "pc05.yaml").unwrap_or_else(|d| panic!("{d}")).spec;
+        (excavator_model::ReferenceModel::new(&spec), Vector3::new(0.5, -1.5, -1.0))
+    }
+
     /// `advance` keeps its division into steps between calls; a change of the step, the
     /// refresh period or a spool time constant between calls is honoured: the plant ends
     /// bit for bit where the same plant with its kept division thrown away does, and not
     /// where the old settings lead.
     #[test]
     fn a_changed_step_or_spool_lag_between_samples_is_honoured() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../machine-specs/pc05.yaml");
-        let spec = excavator_spec::load(&path, "pc05.yaml").unwrap_or_else(|d| panic!("{d}")).spec;
-        let model = excavator_model::ReferenceModel::new(&spec);
-        let q = Vector3::new(0.5, -1.5, -1.0);
+        let (model, q) = pc05_at_a_pose();
         let mut plant = Plant::at_rest(model, PlantConfig::default(), q).unwrap_or_else(|e| panic!("{e}"));
         let u = [2.0, -3.0, 4.0];
         plant.advance(&u, 1e-3).unwrap_or_else(|e| panic!("{e}"));
@@ -753,10 +757,7 @@ mod tests {
     /// step's midpoint: the plant ends where one with the period equal to the step does.
     #[test]
     fn a_refresh_period_below_the_step_is_one_step() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../machine-specs/pc05.yaml");
-        let spec = excavator_spec::load(&path, "pc05.yaml").unwrap_or_else(|d| panic!("{d}")).spec;
-        let model = excavator_model::ReferenceModel::new(&spec);
-        let q = Vector3::new(0.5, -1.5, -1.0);
+        let (model, q) = pc05_at_a_pose();
         let config = PlantConfig { step: 1e-3, ..PlantConfig::default() };
         let mut a = Plant::at_rest(model.clone(), PlantConfig { rigid_body_period: 1e-3, ..config }, q)
             .unwrap_or_else(|e| panic!("{e}"));

@@ -29,7 +29,7 @@ use crate::math::tanh;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Observer {
     gains: ObserverGains,
-    /// 1/γ_e, 1/m: the injection's argument is a product, not a quotient, in the loop.
+    /// 1/γ_e: the injection's argument is a product, not a quotient, in the loop.
     inverse_gamma_e: f64,
     /// The cylinder's equivalent moving mass M, kg.
     mass: f64,

@@ -28,7 +28,7 @@ use crate::soil::{Ground, Soil};
 /// Integration and contact settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlantConfig {
-    /// The integration step, s.
+    /// The longest integration step, s (a scenario sets [`Plant::stable_step`]'s).
     pub step: f64,
     /// How long one evaluation of the rigid-body terms is held, s (rounded to whole
     /// steps, at least one). Evaluated at the middle of the period, the held terms cost
@@ -51,7 +51,7 @@ pub struct PlantConfig {
 impl Default for PlantConfig {
     fn default() -> Self {
         PlantConfig {
-            step: 5e-4,
+            step: 1e-3,
             rigid_body_period: 2e-3,
             orifice_transition: 1e5,
             friction_smoothing: 1e-3,
@@ -515,13 +515,20 @@ impl<M: Machine> Plant<M> {
             Some((cached, plan)) if cached == key => plan,
             _ => {
                 let (steps, h) = self.steps_in(duration);
+                // Per valve, the fraction moved by the step's end and on average over it.
+                let lags = key.spool_time_constants.map(|t| {
+                    if t > 0.0 {
+                        let moved = 1.0 - (-h / t).exp();
+                        (moved, 1.0 - t / h * moved)
+                    } else {
+                        (1.0, 1.0)
+                    }
+                });
                 let plan = StepPlan {
                     steps,
                     h,
-                    lag: key.spool_time_constants.map(|t| if t > 0.0 { 1.0 - (-h / t).exp() } else { 1.0 }),
-                    mean_lag: key
-                        .spool_time_constants
-                        .map(|t| if t > 0.0 { 1.0 - t / h * (1.0 - (-h / t).exp()) } else { 1.0 }),
+                    lag: lags.map(|l| l.0),
+                    mean_lag: lags.map(|l| l.1),
                     refresh_every: (self.config.rigid_body_period / h).round().max(1.0),
                 };
                 self.plan_cache = Some((key, plan));

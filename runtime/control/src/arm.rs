@@ -90,7 +90,7 @@ pub struct ArmState {
 
 /// What the outer law asks of the joints: the torque τ = ÃF the cylinders should produce,
 /// and the joint trajectory their positions should follow.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct JointCommand {
     pub torque: Vector3<f64>,
     pub position: Vector3<f64>,

@@ -242,11 +242,37 @@ impl AxisControllers {
     /// [`AxisControllers::control`] with the sample's [`AxisControllers::measure`] already
     /// taken.
     pub fn control_measured(&mut self, sensors: &Sensors, measured: &Measurement) -> AxisOutput {
+        let mut out = AxisOutput::default();
+        let AxisOutput { voltages, references, states, commands } = &mut out;
+        self.control_into(sensors, measured, voltages, references, states, commands);
+        out
+    }
+
+    /// [`AxisControllers::control_measured`], writing each part of its output where the
+    /// caller keeps it (the cascade's output holds them apart, and copying a whole
+    /// [`AxisOutput`] into it was a twentieth of a simulated sample).
+    #[inline]
+    pub fn control_into(
+        &mut self,
+        sensors: &Sensors,
+        measured: &Measurement,
+        voltages: &mut [f64; 3],
+        references: &mut [CylinderReference; 3],
+        states: &mut [CylinderState; 3],
+        commands: &mut [CylinderCommand; 3],
+    ) {
         let Measurement { positions: y, forces: force, .. } = *measured;
-        let Some(mut references) = self.references else { return AxisOutput::default() };
-        let mut out = AxisOutput { references, ..AxisOutput::default() };
+        let Some(current) = self.references.as_mut() else {
+            // Without set-points the valves stay closed.
+            *voltages = [0.0; 3];
+            *references = Default::default();
+            *states = Default::default();
+            *commands = Default::default();
+            return;
+        };
+        *references = *current;
         for i in 0..3 {
-            out.states[i] = CylinderState {
+            states[i] = CylinderState {
                 position: y[i],
                 force: force[i],
                 head_pressure: sensors.head_pressures[i],
@@ -254,17 +280,15 @@ impl AxisControllers {
                 velocity: self.observers[i].velocity,
                 load_force: self.observers[i].load_force,
             };
-            out.commands[i] = self.cylinders[i].control(&references[i], &out.states[i]);
-            out.voltages[i] = out.commands[i].voltage;
+            commands[i] = self.cylinders[i].control(&current[i], &states[i]);
+            voltages[i] = commands[i].voltage;
         }
         // The references move on until the next set-points.
         let ta = self.sample_time;
-        for r in references.iter_mut() {
+        for r in current.iter_mut() {
             r.position += ta * (r.velocity + 0.5 * ta * r.acceleration);
             r.velocity += ta * r.acceleration;
             r.force += ta * r.force_rate;
         }
-        self.references = Some(references);
-        out
     }
 }

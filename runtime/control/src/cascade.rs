@@ -38,7 +38,7 @@ pub struct Sensors {
 }
 
 /// Everything the cascade computed on the way, for logs, plots and the watchdog.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Diagnostics {
     /// x = L(θ) at the last outer-law sample's measured angles.
     pub tip: Vector3<f64>,
@@ -55,8 +55,8 @@ pub struct Diagnostics {
     pub flags: Flags,
 }
 
-/// The result of one sample.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The result of one sample (the default is the valves' safe state, with no flag).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Output {
     /// u_v per cylinder, V, always finite and inside each valve's range.
     pub valve_voltages: [f64; 3],
@@ -120,24 +120,20 @@ impl<L: OuterLaw> Cascade<L> {
 
     /// The valves' safe state.
     fn safe_output(flags: Flags) -> Output {
-        let zero = Vector3::zeros();
-        Output {
-            valve_voltages: [0.0; 3],
-            diagnostics: Diagnostics {
-                tip: zero,
-                tip_force: zero,
-                joint_velocities: zero,
-                joint_command: JointCommand { torque: zero, position: zero, velocity: zero, acceleration: zero },
-                references: [CylinderReference::default(); 3],
-                states: [CylinderState::default(); 3],
-                commands: [CylinderCommand::default(); 3],
-                flags,
-            },
-        }
+        Output { diagnostics: Diagnostics { flags, ..Diagnostics::default() }, ..Output::default() }
     }
 
     /// One axis sample: the arm controller runs on every `outer_period`-th call.
     pub fn step<M: Machine>(&mut self, m: &M, reference: &TipReference, sensors: &Sensors) -> Output {
+        let mut out = Output::default();
+        self.step_into(m, reference, sensors, &mut out);
+        out
+    }
+
+    /// [`Cascade::step`], writing into the caller's `out` (a loop keeps one: returned by
+    /// value, the 616-byte output was copied on its way out, a twentieth of a simulated
+    /// sample). Every field of `out` is written.
+    pub fn step_into<M: Machine>(&mut self, m: &M, reference: &TipReference, sensors: &Sensors, out: &mut Output) {
         let p = m.parameters();
         // Every value tested, without a branch between the tests (`math::all_finite`): as one
         // chain of seven iterators this check took about 400 instructions a sample, nearly as
@@ -154,7 +150,8 @@ impl<L: OuterLaw> Cascade<L> {
             & finite(reference.acceleration.as_slice())
             & finite(reference.force.as_slice());
         if !(readings_finite && reference_finite) {
-            return Self::safe_output(Flags { invalid_sensor: true, ..Flags::default() });
+            *out = Self::safe_output(Flags { invalid_sensor: true, ..Flags::default() });
+            return;
         }
         let measured = self.axes.measure_reusing(m, sensors);
         self.axes.observe_measured(m, &measured);
@@ -173,27 +170,30 @@ impl<L: OuterLaw> Cascade<L> {
             self.axes.set_setpoints(&decision.setpoints);
             self.last = Some(decision);
         }
-        let axis = self.axes.control_measured(sensors, &measured);
-        let Some(decision) = self.last else { return Self::safe_output(Flags::default()) };
+        let d = &mut out.diagnostics;
+        self.axes.control_into(
+            sensors,
+            &measured,
+            &mut out.valve_voltages,
+            &mut d.references,
+            &mut d.states,
+            &mut d.commands,
+        );
+        let Some(decision) = &self.last else {
+            *out = Self::safe_output(Flags::default());
+            return;
+        };
         let mut flags = decision.flags;
         for i in 0..3 {
-            flags.valve_saturated[i] = axis.commands[i].saturated;
+            flags.valve_saturated[i] = d.commands[i].saturated;
         }
         let saturated = flags.force_saturated.iter().any(|s| *s) || flags.valve_saturated.iter().any(|s| *s);
         self.arm.law.saturation_feedback(saturated);
-        Output {
-            valve_voltages: axis.voltages,
-            diagnostics: Diagnostics {
-                tip: decision.tip,
-                tip_force: decision.tip_force,
-                joint_velocities: decision.joint_velocities,
-                joint_command: decision.command,
-                references: axis.references,
-                states: axis.states,
-                commands: axis.commands,
-                flags,
-            },
-        }
+        d.tip = decision.tip;
+        d.tip_force = decision.tip_force;
+        d.joint_velocities = decision.joint_velocities;
+        d.joint_command = decision.command;
+        d.flags = flags;
     }
 }
 

@@ -162,3 +162,77 @@ fn the_reused_pose_measurement_is_the_fresh_one() {
     axes.reset();
     assert_eq!(axes.measure_reusing(&m, &loaded), AxisControllers::measure(&m, &loaded));
 }
+
+/// An output with every number NaN and every flag set: what a field `step_into` forgot to
+/// write would keep.
+fn stale_output() -> excavator_control::Output {
+    use excavator_control::cylinder_control::{CylinderCommand, CylinderReference, CylinderState};
+    let x = f64::NAN;
+    let v = Vector3::repeat(x);
+    let all = [true; 3];
+    excavator_control::Output {
+        valve_voltages: [x; 3],
+        diagnostics: excavator_control::cascade::Diagnostics {
+            tip: v,
+            tip_force: v,
+            joint_velocities: v,
+            joint_command: excavator_control::JointCommand { torque: v, position: v, velocity: v, acceleration: v },
+            references: [CylinderReference { position: x, velocity: x, acceleration: x, force: x, force_rate: x }; 3],
+            states: [CylinderState {
+                position: x,
+                force: x,
+                head_pressure: x,
+                rod_pressure: x,
+                velocity: x,
+                load_force: x,
+            }; 3],
+            commands: [CylinderCommand {
+                voltage: x,
+                surface: x,
+                equivalent: x,
+                switching: x,
+                fuzzy: x,
+                saturated: true,
+                degenerate: true,
+            }; 3],
+            flags: excavator_control::Flags {
+                singular_pose: true,
+                reference_unreachable: true,
+                invalid_sensor: true,
+                force_saturated: all,
+                valve_saturated: all,
+                small_moment_arm: all,
+                in_contact: true,
+            },
+        },
+    }
+}
+
+/// `step_into` with one output reused from sample to sample is `step`, field for field:
+/// from an output whose every field is stale, through the first samples, a moving
+/// reference, and a non-finite reading (the safe state) and back.
+#[test]
+fn step_into_a_reused_output_writes_every_field() {
+    let (m, _, gains) = pc05();
+    let mut by_value = Cascade::impedance(&m, &gains).unwrap_or_else(|| panic!("gains"));
+    let mut in_place = by_value;
+    let q = Vector3::new(0.4, -1.3, -0.9);
+    let mut out = stale_output();
+    for k in 0..60 {
+        let mut sensors = static_sensors(&m, &q);
+        sensors.joint_angles[1] += 1e-3 * k as f64;
+        if k == 30 {
+            sensors.rod_pressures[2] = f64::INFINITY;
+        }
+        let mut reference = TipReference::hold(m.tip_pose(&q) + Vector3::new(0.002 * k as f64, 0.0, 0.0));
+        reference.velocity = Vector3::new(0.2, 0.0, 0.0);
+        let expected = by_value.step(&m, &reference, &sensors);
+        in_place.step_into(&m, &reference, &sensors, &mut out);
+        assert_eq!(out, expected, "sample {k}");
+        if k == 30 {
+            assert!(out.diagnostics.flags.invalid_sensor);
+        }
+        // From the first sample on, the outer law has decided and the axes have set-points.
+        assert!(out.diagnostics.tip.iter().all(|x| x.is_finite()), "sample {k}");
+    }
+}

@@ -55,10 +55,17 @@ impl Controller {
     }
 
     pub fn step<M: Machine>(&mut self, m: &M, r: &TipReference, s: &excavator_control::Sensors) -> Output {
+        let mut out = Output::default();
+        self.step_into(m, r, s, &mut out);
+        out
+    }
+
+    /// [`Controller::step`] into the caller's output (see [`Cascade::step_into`]).
+    pub fn step_into<M: Machine>(&mut self, m: &M, r: &TipReference, s: &excavator_control::Sensors, out: &mut Output) {
         match self {
-            Controller::Impedance(c) => c.step(m, r, s),
-            Controller::Position(c) => c.step(m, r, s),
-            Controller::Hybrid(c) => c.step(m, r, s),
+            Controller::Impedance(c) => c.step_into(m, r, s, out),
+            Controller::Position(c) => c.step_into(m, r, s, out),
+            Controller::Hybrid(c) => c.step_into(m, r, s, out),
         }
     }
 
@@ -150,6 +157,7 @@ pub fn run<C: Machine, P: Machine>(
     let sample_time = gains.axis_sample_time;
     let n = (duration / sample_time).round() as usize;
     let (outcome, samples) = crate::recorder::record(n, |recorder| {
+        let mut output = Output::default();
         for k in 0..n {
             let time = k as f64 * sample_time;
             let (mut reference, phase) = task.reference(time);
@@ -158,7 +166,7 @@ pub fn run<C: Machine, P: Machine>(
             }
             let ram_forces = plant.rod_forces();
             let readings = sensors.read_with_forces(plant, &ram_forces, &mut rng);
-            let output = controller.step(controller_machine, &reference, &readings);
+            controller.step_into(controller_machine, &reference, &readings, &mut output);
             let d = &output.diagnostics;
             recorder.push(Sample {
                 time,

@@ -2,8 +2,7 @@
 //! `cargo bench -p excavator-sim --bench instructions`. The figure is the difference of
 //! two runs of the default scenario, 12 s and 2 s long, over the 10 000 samples between
 //! them, so that start-up, preparation and the first seconds cancel out; unlike the
-//! wall-clock benchmark it is the same on every run (docs/performance.md). The loop's
-//! thread and the recording's collector thread are counted apart.
+//! wall-clock benchmark it is the same on every run (docs/performance.md).
 
 use excavator_sim::scenario::{self, Scenario};
 
@@ -30,8 +29,11 @@ fn main() {
                 let (a, b) = (a.get(i).copied().unwrap_or(0), b.get(i).copied().unwrap_or(0));
                 a.saturating_sub(b) as f64 / samples
             };
-            println!("default run (PC05 dig): {:.0} instructions per 1 ms sample in the loop's thread", per_sample(0));
-            println!("                        {:.0} in the recording's collector (on the other core)", per_sample(1));
+            println!("default run (PC05 dig): {:.0} instructions per 1 ms sample", per_sample(0));
+            // The run is single-threaded; a thread it started would be counted apart.
+            for i in 1..a.len().max(b.len()) {
+                println!("                        {:.0} in its thread {}", per_sample(i), i + 1);
+            }
         }
         (Err(e), _) | (_, Err(e)) => println!("{e}"),
     }

@@ -1,78 +1,50 @@
-//! Collects a run's samples on a second thread.
+//! The memory a run records into: one vector reserved for the whole run, in huge pages
+//! where the kernel grants them.
 //!
-//! A run records 12 000 samples of 584 bytes: 7 MB of fresh memory, whose first touch
-//! costs a page fault each (about 2.5 µs a page on the virtual machines this is measured
-//! on, 1 700 pages: a quarter of the default run's time). The loop writes each sample into
-//! a chunk whose pages, once the chunk is recycled, are already mapped; full chunks go to a
-//! collector thread, which appends them to the recording (taking the faults and the copy
-//! on the other core) and sends the emptied chunk back to be filled again.
+//! A run records 12 000 samples of 584 bytes, 7 MB of fresh memory. In 4 KiB pages its
+//! first touch costs some 1 700 page faults, at about 2.5 µs each on the virtual machines
+//! this is measured on; with transparent huge pages (Linux, on advice, which is the default
+//! setting `madvise`) most of the vector is in 2 MiB pages and the faults are a few.
+//!
+//! An earlier recorder took the faults on the other core: the loop wrote into 150 kB chunks
+//! that a collector thread appended to the recording and sent back to be filled again. It
+//! was slower, by a fifth of a warm run (docs/performance.md): every cache line of a
+//! recycled chunk had last been read by the other core, and taking it back for the loop's
+//! writes cost about 0.4 µs a sample, more than the faults it saved.
 
-use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
-use std::thread;
-
-/// Samples per chunk: 256 × 584 B = 150 kB, 37 pages for the loop to fault in for each
-/// chunk it has to allocate before recycled ones come back. (1024-sample chunks, with a
-/// quarter of the hand-overs, were no faster in 25 interleaved cold runs.)
-const CHUNK: usize = 256;
-
-/// Chunks in flight at once: enough that the loop does not wait for the collector in the
-/// usual case (it waits, rather than dropping samples, when the collector falls behind).
-const IN_FLIGHT: usize = 4;
-
-/// The loop's end of the collector.
-pub struct Recorder<T> {
-    chunk: Vec<T>,
-    full: SyncSender<Vec<T>>,
-    empty: Receiver<Vec<T>>,
+/// An empty vector with room for `expected` items, advised into huge pages; if that much
+/// cannot be had, an empty one that grows (a caller asking for too much gets a slower run,
+/// not an abort).
+pub fn reserve<T>(expected: usize) -> Vec<T> {
+    let mut v = Vec::new();
+    if v.try_reserve_exact(expected).is_ok() {
+        advise_huge_pages(&v);
+    }
+    v
 }
 
-impl<T: Copy + Send> Recorder<T> {
-    /// Adds one sample.
-    #[inline]
-    pub fn push(&mut self, sample: T) {
-        self.chunk.push(sample);
-        if self.chunk.len() == CHUNK {
-            self.hand_over();
-        }
+/// Asks the kernel to back `v`'s spare capacity with transparent huge pages; whether it
+/// took the advice (it does not where the kernel has no THP).
+#[cfg(target_os = "linux")]
+#[allow(unsafe_code)]
+fn advise_huge_pages<T>(v: &Vec<T>) -> bool {
+    const PAGE: usize = 4096;
+    let start = v.as_ptr() as usize;
+    let end = start + v.capacity() * size_of::<T>();
+    // The whole pages inside the allocation: madvise takes page-aligned ranges only.
+    let (first, last) = (start.div_ceil(PAGE) * PAGE, end / PAGE * PAGE);
+    if last <= first {
+        return false;
     }
-
-    #[cold]
-    fn hand_over(&mut self) {
-        let next = self.empty.try_recv().unwrap_or_else(|_| Vec::with_capacity(CHUNK));
-        let full = std::mem::replace(&mut self.chunk, next);
-        // The collector ends only when this end is dropped, so the send cannot fail while
-        // it runs; if the collector died (it can only panic), `record` reports its panic.
-        let _ = self.full.send(full);
-    }
+    // SAFETY: MADV_HUGEPAGE is advice: it changes how the kernel backs these pages, never
+    // their contents or whether they may be accessed, and the range lies inside memory `v`
+    // owns (and nothing reads its uninitialised part).
+    unsafe { libc::madvise(first as *mut libc::c_void, last - first, libc::MADV_HUGEPAGE) == 0 }
 }
 
-/// Runs `body` with a recorder whose samples end, in order, in the returned vector
-/// (reserved for `expected` samples); `body`'s own result comes with it.
-pub fn record<T: Copy + Send, R>(expected: usize, body: impl FnOnce(&mut Recorder<T>) -> R) -> (R, Vec<T>) {
-    let (full_tx, full_rx) = sync_channel::<Vec<T>>(IN_FLIGHT);
-    let (empty_tx, empty_rx) = sync_channel::<Vec<T>>(IN_FLIGHT);
-    thread::scope(|scope| {
-        let collector = scope.spawn(move || {
-            let mut all = Vec::new();
-            // Reserved up front when it can be (no reallocation and copy as it grows); a
-            // caller asking for more than can be had gets a growing vector, not an abort.
-            let _ = all.try_reserve_exact(expected);
-            for mut chunk in full_rx {
-                all.extend_from_slice(&chunk);
-                chunk.clear();
-                // The loop may have finished and dropped its end: the chunk is then freed.
-                let _ = empty_tx.try_send(chunk);
-            }
-            all
-        });
-        let mut recorder = Recorder { chunk: Vec::with_capacity(CHUNK), full: full_tx, empty: empty_rx };
-        let result = body(&mut recorder);
-        let Recorder { chunk: last, full, .. } = recorder;
-        drop(full);
-        let mut all = collector.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-        all.extend_from_slice(&last);
-        (result, all)
-    })
+#[cfg(not(target_os = "linux"))]
+fn advise_huge_pages<T>(_: &Vec<T>) -> bool {
+    false
 }
 
 #[cfg(test)]
@@ -80,25 +52,36 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_sample_arrives_in_order_for_any_count_around_the_chunk_size() {
-        for n in [0, 1, CHUNK - 1, CHUNK, CHUNK + 1, 10 * CHUNK + 7, (IN_FLIGHT + 3) * CHUNK] {
-            let ((), all) = record(n, |r| (0..n).for_each(|i| r.push(i)));
-            assert_eq!(all, (0..n).collect::<Vec<_>>(), "n = {n}");
+    fn the_reserved_vector_holds_the_run_without_moving() {
+        let mut v = reserve::<[f64; 73]>(12_000);
+        assert!(v.capacity() >= 12_000);
+        let start = v.as_ptr();
+        for i in 0..12_000 {
+            v.push([i as f64; 73]);
         }
+        assert_eq!(v.as_ptr(), start);
+        assert_eq!(v[11_999][72], 11_999.0);
     }
 
     #[test]
-    fn the_body_result_comes_back_and_a_short_run_keeps_what_it_recorded() {
-        let (result, all) = record(100, |r| {
-            for i in 0..300u32 {
-                if i == 257 {
-                    return Err(i);
-                }
-                r.push(i);
-            }
-            Ok(())
-        });
-        assert_eq!(result, Err(257));
-        assert_eq!(all, (0..257).collect::<Vec<_>>());
+    fn more_than_can_be_had_gives_a_vector_that_grows() {
+        let mut v = reserve::<[u8; 4096]>(usize::MAX >> 12);
+        assert_eq!(v.capacity(), 0);
+        v.push([7; 4096]);
+        assert_eq!(v[0][0], 7);
+    }
+
+    /// Where the kernel offers transparent huge pages on advice, it takes ours.
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn the_kernel_takes_the_advice_where_it_offers_huge_pages() {
+        let setting = std::fs::read_to_string("/sys/kernel/mm/transparent_hugepage/enabled").unwrap_or_default();
+        let v = Vec::<u8>::with_capacity(8 << 20);
+        let taken = advise_huge_pages(&v);
+        if setting.contains("[always]") || setting.contains("[madvise]") {
+            assert!(taken, "THP is `{}` but the advice was refused", setting.trim());
+        } else {
+            eprintln!("SKIPPED: transparent huge pages are `{}` here", setting.trim());
+        }
     }
 }

@@ -156,55 +156,52 @@ pub fn run<C: Machine, P: Machine>(
     let mut rng = Rng::new(seed);
     let sample_time = gains.axis_sample_time;
     let n = (duration / sample_time).round() as usize;
-    let (outcome, samples) = crate::recorder::record(n, |recorder| {
-        let mut output = Output::default();
-        for k in 0..n {
-            let time = k as f64 * sample_time;
-            let (mut reference, phase) = task.reference(time);
-            if controller.kind() == ControllerKind::Hybrid && phase == Phase::Digging {
-                reference.force = task.contact_force;
-            }
-            let ram_forces = plant.rod_forces();
-            let readings = sensors.read_with_forces(plant, &ram_forces, &mut rng);
-            controller.step_into(controller_machine, &reference, &readings, &mut output);
-            let d = &output.diagnostics;
-            recorder.push(Sample {
-                time,
-                phase,
-                reference,
-                tip: plant.tip(),
-                joint_angles: plant.state.q,
-                joint_velocities: plant.state.qd,
-                joint_reference: d.joint_command.position,
-                cylinder_positions: plant.cylinder_positions(),
-                cylinder_velocities: plant.cylinder_velocities(),
-                ram_forces,
-                valve_voltages: output.valve_voltages,
-                valve_saturated: d.flags.valve_saturated,
-                cylinder_references: d.references.map(|r| r.position),
-                ram_force_references: d.references.map(|r| r.force),
-                velocity_estimates: d.states.map(|x| x.velocity),
-                load_force_estimates: d.states.map(|x| x.load_force),
-                cylinder_surfaces: d.commands.map(|c| c.surface),
-                tip_force_estimate: d.tip_force,
-                sliding: controller.impedance_sliding(),
-                head_pressures: plant.state.p1,
-                rod_pressures: plant.state.p2,
-                contact: plant.contact(),
-                payload: plant.state.payload,
-                supply_energy: plant.energy.supply - plant.energy.tank,
-            });
-            plant.advance(&output.valve_voltages, sample_time)?;
-            if phase == Phase::Dumping {
-                plant.dump(sample_time);
-            }
-            if k % 1000 == 0 {
-                progress(time / duration);
-            }
+    let mut samples = crate::recorder::reserve(n);
+    let mut output = Output::default();
+    for k in 0..n {
+        let time = k as f64 * sample_time;
+        let (mut reference, phase) = task.reference(time);
+        if controller.kind() == ControllerKind::Hybrid && phase == Phase::Digging {
+            reference.force = task.contact_force;
         }
-        Ok(())
-    });
-    outcome?;
+        let ram_forces = plant.rod_forces();
+        let readings = sensors.read_with_forces(plant, &ram_forces, &mut rng);
+        controller.step_into(controller_machine, &reference, &readings, &mut output);
+        let d = &output.diagnostics;
+        samples.push(Sample {
+            time,
+            phase,
+            reference,
+            tip: plant.tip(),
+            joint_angles: plant.state.q,
+            joint_velocities: plant.state.qd,
+            joint_reference: d.joint_command.position,
+            cylinder_positions: plant.cylinder_positions(),
+            cylinder_velocities: plant.cylinder_velocities(),
+            ram_forces,
+            valve_voltages: output.valve_voltages,
+            valve_saturated: d.flags.valve_saturated,
+            cylinder_references: d.references.map(|r| r.position),
+            ram_force_references: d.references.map(|r| r.force),
+            velocity_estimates: d.states.map(|x| x.velocity),
+            load_force_estimates: d.states.map(|x| x.load_force),
+            cylinder_surfaces: d.commands.map(|c| c.surface),
+            tip_force_estimate: d.tip_force,
+            sliding: controller.impedance_sliding(),
+            head_pressures: plant.state.p1,
+            rod_pressures: plant.state.p2,
+            contact: plant.contact(),
+            payload: plant.state.payload,
+            supply_energy: plant.energy.supply - plant.energy.tank,
+        });
+        plant.advance(&output.valve_voltages, sample_time)?;
+        if phase == Phase::Dumping {
+            plant.dump(sample_time);
+        }
+        if k % 1000 == 0 {
+            progress(time / duration);
+        }
+    }
     Ok(Recording {
         controller: controller.kind(),
         task: task.name,

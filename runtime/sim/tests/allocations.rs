@@ -1,6 +1,6 @@
 //! The simulation loop allocates nothing per sample: a counting global allocator, per
-//! thread. A whole run allocates the recording (on the collector thread, which the count
-//! does not see), its channels and a few chunks, which are recycled, however long it is.
+//! thread. A whole run allocates its recording once, reserved for the whole run, however
+//! long it is.
 
 use excavator_sim::rng::Rng;
 use excavator_sim::scenario::{self, Scenario};
@@ -68,9 +68,6 @@ fn a_run_allocates_the_same_on_the_loop_thread_however_long_it_is() {
     };
     let (short, long) = (run(1.0), run(12.0));
     eprintln!("allocations on the loop thread: 1 s {short}, 12 s {long}");
-    // The long run hands over 43 chunks more; each is a recycled one unless the collector
-    // has not sent one back yet (it depends on how the threads are scheduled), so some may
-    // be new, but not most.
-    assert!(long < short + 25, "1 s: {short} allocations, 12 s: {long}");
-    assert!(short <= 40, "1 s: {short} allocations");
+    assert_eq!(long, short, "1 s: {short} allocations, 12 s: {long}");
+    assert!(short <= 2, "1 s: {short} allocations");
 }

@@ -226,9 +226,9 @@ impl AxisControllers {
             let mass = reflected.clamp(MASS_RANGE.0 * nominal, MASS_RANGE.1 * nominal);
             self.observers[i].set_mass(mass);
             self.cylinders[i].set_moving_mass(mass);
-            self.observers[i].update(y[i], force[i]);
             self.force_sum[i] += force[i];
         }
+        Observer::update_each(&mut self.observers, &y, &force);
         self.force_samples += 1;
     }
 

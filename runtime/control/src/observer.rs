@@ -98,27 +98,82 @@ impl Observer {
     /// since the previous sample.
     #[inline]
     pub fn update(&mut self, measured_position: f64, measured_force: f64) {
-        if !(measured_position.is_finite() && measured_force.is_finite()) {
-            return;
-        }
-        let (y0, w0) = self.previous.unwrap_or((measured_position, measured_force));
-        self.previous = Some((measured_position, measured_force));
-        let ObserverGains { l1, l2, .. } = self.gains;
-        let fraction = 1.0 / f64::from(self.substeps);
-        let inverse_mass = 1.0 / self.mass;
+        let Some(interval) = self.begin(measured_position, measured_force) else { return };
         // (An exclusive range: `1..=n` iterates with an extra test per step.)
         for k in 1..self.substeps + 1 {
-            // The measurements at the end of this substep, by linear interpolation.
-            let f = f64::from(k) * fraction;
-            let y = y0 + f * (measured_position - y0);
-            let w = w0 + f * (measured_force - w0);
-            let sigma = self.injection(y);
-            let y_dot = self.velocity - sigma;
-            let v_dot = (w - self.load_force) * inverse_mass + l1 * sigma;
-            let f_dot = l2 * self.mass * sigma;
-            self.position += self.dt * y_dot;
-            self.velocity += self.dt * v_dot;
-            self.load_force += self.dt * f_dot;
+            self.substep(k, &interval);
         }
     }
+
+    /// [`Observer::update`] for several observers, their substeps taken in lockstep. Each
+    /// substep waits on the one before it (through the injection's tanh and its division),
+    /// so one observer's substeps run one after another however wide the processor; taken
+    /// in lockstep, the others' fill the wait. Each observer's arithmetic is that of
+    /// `update`, bit for bit.
+    #[inline]
+    pub fn update_each<const N: usize>(observers: &mut [Observer; N], positions: &[f64; N], forces: &[f64; N]) {
+        let Some(substeps) = observers.first().map(|o| o.substeps) else { return };
+        let lockstep = observers.iter().all(|o| o.substeps == substeps)
+            && crate::math::all_finite(positions)
+            && crate::math::all_finite(forces);
+        if !lockstep {
+            for i in 0..N {
+                observers[i].update(positions[i], forces[i]);
+            }
+            return;
+        }
+        let intervals: [Option<Interval>; N] = core::array::from_fn(|i| observers[i].begin(positions[i], forces[i]));
+        for k in 1..substeps + 1 {
+            for i in 0..N {
+                if let Some(interval) = &intervals[i] {
+                    observers[i].substep(k, interval);
+                }
+            }
+        }
+    }
+
+    /// Starts a sample's interval: `None` for a non-finite measurement (the estimate then
+    /// stands, and the interval restarts from the next finite one).
+    #[inline]
+    fn begin(&mut self, measured_position: f64, measured_force: f64) -> Option<Interval> {
+        if !(measured_position.is_finite() && measured_force.is_finite()) {
+            return None;
+        }
+        let start = self.previous.unwrap_or((measured_position, measured_force));
+        self.previous = Some((measured_position, measured_force));
+        Some(Interval {
+            start,
+            end: (measured_position, measured_force),
+            fraction: 1.0 / f64::from(self.substeps),
+            inverse_mass: 1.0 / self.mass,
+        })
+    }
+
+    /// Substep `k` (1 to `substeps`) of an interval.
+    #[inline]
+    fn substep(&mut self, k: u32, interval: &Interval) {
+        let ObserverGains { l1, l2, .. } = self.gains;
+        let Interval { start: (y0, w0), end: (y1, w1), fraction, inverse_mass } = *interval;
+        // The measurements at the end of this substep, by linear interpolation.
+        let f = f64::from(k) * fraction;
+        let y = y0 + f * (y1 - y0);
+        let w = w0 + f * (w1 - w0);
+        let sigma = self.injection(y);
+        let y_dot = self.velocity - sigma;
+        let v_dot = (w - self.load_force) * inverse_mass + l1 * sigma;
+        let f_dot = l2 * self.mass * sigma;
+        self.position += self.dt * y_dot;
+        self.velocity += self.dt * v_dot;
+        self.load_force += self.dt * f_dot;
+    }
+}
+
+/// One sample interval of an [`Observer`]: the measurements at its start and end, the
+/// fraction of it a substep takes, and 1/M.
+#[derive(Clone, Copy, Debug)]
+struct Interval {
+    start: (f64, f64),
+    end: (f64, f64),
+    fraction: f64,
+    inverse_mass: f64,
 }

@@ -66,3 +66,36 @@ fn converges_under_a_slowly_varying_load() {
     eprintln!("after 5τ: velocity error {:.3} % of its amplitude, load error {:.3} %", 100.0 * ev, 100.0 * ef);
     assert!(ev < 0.01 && ef < 0.01, "velocity {:.3} %, load {:.3} %", 100.0 * ev, 100.0 * ef);
 }
+
+/// Three observers updated in lockstep are, bit for bit, the same three updated one by
+/// one: with equal substeps, with a non-finite measurement for one of them (it keeps its
+/// estimate, the others move on), and with substeps that differ.
+#[test]
+fn lockstep_updates_are_the_one_by_one_updates() {
+    let (_, p, gains) = pc05();
+    let t = gains.axis_sample_time;
+    let masses = [0, 1, 2].map(|i| p.cylinders[i].moving_mass);
+    let fast = Observer::new(gains.observer, masses[0], t / 3.0);
+    for (name, first) in [("equal substeps", Observer::new(gains.observer, masses[0], t)), ("unequal substeps", fast)] {
+        let mut each =
+            [first, Observer::new(gains.observer, masses[1], t), Observer::new(gains.observer, masses[2], t)];
+        for (i, o) in each.iter_mut().enumerate() {
+            o.reset(0.1 * i as f64, 1e4 * i as f64);
+        }
+        let mut one_by_one = each;
+        for k in 0..200 {
+            let time = k as f64 * t;
+            let mut y = [0, 1, 2].map(|i| 0.1 * i as f64 + 0.05 * (3.0 * time + i as f64).sin());
+            let w = [0, 1, 2].map(|i| 1e4 * i as f64 + 2e3 * (5.0 * time).cos());
+            if k == 50 {
+                y[1] = f64::NAN;
+            }
+            Observer::update_each(&mut each, &y, &w);
+            for i in 0..3 {
+                one_by_one[i].update(y[i], w[i]);
+            }
+            assert_eq!(each, one_by_one, "{name}, sample {k}");
+        }
+        assert!(each.iter().all(|o| o.velocity.is_finite() && o.velocity != 0.0), "{name}: {each:?}");
+    }
+}

@@ -280,7 +280,9 @@ impl AxisControllers {
                 velocity: self.observers[i].velocity,
                 load_force: self.observers[i].load_force,
             };
-            commands[i] = self.cylinders[i].control(&current[i], &states[i]);
+        }
+        CylinderController::control_each(&mut self.cylinders, current, states, commands);
+        for i in 0..3 {
             voltages[i] = commands[i].voltage;
         }
         // The references move on until the next set-points.

@@ -97,3 +97,48 @@ fn the_square_wave_settles_as_the_surface_poles_say() {
         assert!(r.overshoot < 0.02, "overshoot {} %", 100.0 * r.overshoot);
     }
 }
+
+/// Three cylinders' commands taken phase by phase are, bit for bit, their commands taken
+/// one by one, and leave the controllers in the same state: over states that need either
+/// flow direction, chambers at supply or tank pressure, and a non-finite reading.
+#[test]
+fn commands_phase_by_phase_are_the_commands_one_by_one() {
+    let (_, p, gains) = pc05();
+    let t = gains.axis_sample_time;
+    let mut each = [0, 1, 2].map(|i| CylinderController::new(p.cylinders[i], p.hydraulics, &gains.hydraulic, t));
+    let mut one_by_one = each;
+    let supply = p.hydraulics.supply_pressure;
+    let (mut directions, mut degenerate) = ([0usize; 2], 0);
+    for k in 0..400 {
+        let wave = |i: usize, rate: f64| (rate * k as f64 + i as f64).sin();
+        let references = [0, 1, 2].map(|i| CylinderReference {
+            position: 0.2 + 0.1 * wave(i, 0.05),
+            velocity: 0.1 * wave(i, 0.11),
+            acceleration: wave(i, 0.07),
+            force: 2e4 * wave(i, 0.03),
+            force_rate: 1e5 * wave(i, 0.13),
+        });
+        let mut states = [0, 1, 2].map(|i| CylinderState {
+            position: 0.2 + 0.1 * wave(i, 0.051),
+            force: 2e4 * wave(i, 0.031),
+            head_pressure: supply * (0.5 + 0.5 * wave(i, 0.017)),
+            rod_pressure: supply * (0.5 + 0.5 * wave(i, 0.023)),
+            velocity: 0.1 * wave(i, 0.09),
+            load_force: 1e4 * wave(i, 0.041),
+        });
+        if k == 100 {
+            states[2].velocity = f64::NAN;
+        }
+        let mut commands = [Default::default(); 3];
+        CylinderController::control_each(&mut each, &references, &states, &mut commands);
+        for i in 0..3 {
+            let expected = one_by_one[i].control(&references[i], &states[i]);
+            assert_eq!(commands[i], expected, "sample {k}, cylinder {i}");
+            directions[usize::from(expected.voltage < 0.0)] += 1;
+            degenerate += usize::from(expected.degenerate);
+        }
+        assert_eq!(each, one_by_one, "sample {k}");
+    }
+    // The cases the phases must keep apart all occurred.
+    assert!(directions[0] > 100 && directions[1] > 100 && degenerate >= 1, "{directions:?}, {degenerate}");
+}

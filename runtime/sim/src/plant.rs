@@ -346,14 +346,17 @@ impl<M: Machine> Plant<M> {
 
     /// The force each rod transmits to its pin (what a load pin measures): the oil's force
     /// less the piston's friction, plus an end stop's.
+    #[inline]
     pub fn rod_forces(&self) -> [f64; 3] {
         let y = self.cylinder_positions();
         let v = self.cylinder_velocities();
-        [0, 1, 2].map(|i| {
+        let mut forces = [0.0; 3];
+        for (i, f) in forces.iter_mut().enumerate() {
             let c = &self.parameters.cylinders[i];
-            c.head_area * self.state.p1[i] - c.annulus_area * self.state.p2[i] - self.friction(i, v[i])
-                + self.end_stop(i, y[i], v[i])
-        })
+            *f = c.head_area * self.state.p1[i] - c.annulus_area * self.state.p2[i] - self.friction(i, v[i])
+                + self.end_stop(i, y[i], v[i]);
+        }
+        forces
     }
 
     /// Mechanical energy: ½θ̇ᵀDθ̇ plus the potential, J (potential up to a constant: the

@@ -77,10 +77,13 @@ fn controller_one_sample(b: Bencher) {
     for _ in 0..100 {
         warmed.step(&pc05::Pc05, &reference, &sensors);
     }
+    // Into one output reused from call to call, as the run loop does.
+    let mut out = excavator_control::Output::default();
     b.counter(divan::counter::ItemsCount::new(10usize)).with_inputs(|| warmed.clone()).bench_local_refs(|c| {
         let mut u = 0.0;
         for _ in 0..10 {
-            u += c.step(&pc05::Pc05, black_box(&reference), black_box(&sensors)).valve_voltages[0];
+            c.step_into(&pc05::Pc05, black_box(&reference), black_box(&sensors), &mut out);
+            u += out.valve_voltages[0];
         }
         u
     });

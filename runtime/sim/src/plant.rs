@@ -377,7 +377,7 @@ impl<M: Machine> Plant<M> {
         let mut d = terms.inertia;
         let mut bias = terms.coriolis + terms.gravity;
         let mut gravity = terms.gravity;
-        if let (Some(b), true) = (self.bucket, self.state.payload > 0.0) {
+        if let (Some(b), true) = (&self.bucket, self.state.payload > 0.0) {
             // The payload as a point mass fixed in the bucket: p = tip + R(ψ)r, so
             // J_p = J_tip + perp(R(ψ)r)·j_ψ and J̇_pθ̇ = J̇_tipθ̇ − R(ψ)r·ψ̇².
             let mass = self.state.payload;
@@ -456,7 +456,7 @@ impl<M: Machine> Plant<M> {
     /// The soil's action at tip pose `x` moving at `xd`, the new anchor, and the soil cut
     /// this step, m (the anchor's travel).
     fn soil_contact(&self, x: &Vector3<f64>, xd: &Vector3<f64>) -> (Contact, Option<[f64; 2]>, f64) {
-        let (Some(soil), Some(bucket)) = (self.soil, self.bucket) else { return (Contact::default(), None, 0.0) };
+        let (Some(soil), Some(bucket)) = (&self.soil, &self.bucket) else { return (Contact::default(), None, 0.0) };
         let depth = self.ground.height(x[0]) - x[1];
         if depth <= 0.0 {
             return (Contact::default(), None, 0.0);
@@ -684,7 +684,7 @@ impl<M: Machine> Plant<M> {
         self.state.qd = qd_new;
         self.state.q += qd_new * h;
         self.state.time += h;
-        if let (Some(b), Some(soil)) = (self.bucket, self.soil) {
+        if let (Some(b), Some(soil)) = (&self.bucket, &self.soil) {
             // The soil cut this step fills the bucket: width × depth × length of cut.
             let fill = soil.density * b.width * contact.depth * cut;
             self.state.payload = (self.state.payload + fill).min(b.capacity * soil.density);

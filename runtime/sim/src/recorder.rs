@@ -3,8 +3,9 @@
 //!
 //! A run records 12 000 samples of 584 bytes, 7 MB of fresh memory. In 4 KiB pages its
 //! first touch costs some 1 700 page faults, at about 2.5 µs each on the virtual machines
-//! this is measured on; with transparent huge pages (Linux, on advice, which is the default
-//! setting `madvise`) most of the vector is in 2 MiB pages and the faults are a few.
+//! this is measured on; with transparent huge pages (Linux, where THP is `always` or, as on
+//! Debian, `madvise`) most of the vector is in 2 MiB pages and the faults are a few. The
+//! advice is only that: where it is refused, the run takes the small pages' faults.
 //!
 //! An earlier recorder took the faults on the other core: the loop wrote into 150 kB chunks
 //! that a collector thread appended to the recording and sent back to be filled again. It

@@ -1,11 +1,11 @@
-//! The memory a run records into: one vector reserved for the whole run, in huge pages
-//! where the kernel grants them.
+//! The memory a run records into: one array reserved for the whole run, on a huge-page
+//! boundary and in huge pages where the kernel grants them.
 //!
 //! A run records 12 000 samples of 584 bytes, 7 MB of fresh memory. In 4 KiB pages its
 //! first touch costs some 1 700 page faults, at about 2.5 µs each on the virtual machines
 //! this is measured on; with transparent huge pages (Linux, where THP is `always` or, as on
-//! Debian, `madvise`) most of the vector is in 2 MiB pages and the faults are a few. The
-//! advice is only that: where it is refused, the run takes the small pages' faults.
+//! Debian, `madvise`) and the array on a 2 MiB boundary, the faults are four. The advice is
+//! only that: where it is refused, the run takes the small pages' faults.
 //!
 //! An earlier recorder took the faults on the other core: the loop wrote into 150 kB chunks
 //! that a collector thread appended to the recording and sent back to be filled again. It
@@ -13,38 +13,190 @@
 //! recycled chunk had last been read by the other core, and taking it back for the loop's
 //! writes cost about 0.4 µs a sample, more than the faults it saved.
 
-/// An empty vector with room for `expected` items, advised into huge pages; if that much
-/// cannot be had, an empty one that grows (a caller asking for too much gets a slower run,
-/// not an abort).
-pub fn reserve<T>(expected: usize) -> Vec<T> {
-    let mut v = Vec::new();
-    if v.try_reserve_exact(expected).is_ok() {
-        advise_huge_pages(&v);
-    }
-    v
+use std::alloc::{self, Layout};
+use std::ptr::NonNull;
+
+/// A transparent huge page on x86-64 and AArch64 (4 KiB granule) Linux.
+const HUGE_PAGE: usize = 2 << 20;
+
+/// A growable array of `Copy` items whose storage, from a huge page's size on, starts on a
+/// 2 MiB boundary and is advised into transparent huge pages: every 2 MiB of it can then be
+/// one huge page. A `Vec` of the same size starts wherever the allocator puts it, and the
+/// part before its first 2 MiB boundary and after its last is left in 4 KiB pages (up to
+/// 4 MiB of a 7 MB recording; measured on the EPYC VM, first touching 7 MB took 1.9–3.7
+/// ms from `malloc` and 1.9–2.0 ms aligned, docs/performance.md).
+pub struct HugePageVec<T: Copy> {
+    ptr: NonNull<T>,
+    len: usize,
+    capacity: usize,
 }
 
-/// Asks the kernel to back `v`'s spare capacity with transparent huge pages; whether it
-/// took the advice (it does not where the kernel has no THP).
+// SAFETY: a `HugePageVec` owns its items as a `Vec` does.
+#[allow(unsafe_code)]
+unsafe impl<T: Copy + Send> Send for HugePageVec<T> {}
+// SAFETY: shared access only reads, as a `Vec`'s does.
+#[allow(unsafe_code)]
+unsafe impl<T: Copy + Sync> Sync for HugePageVec<T> {}
+
+impl<T: Copy> HugePageVec<T> {
+    pub const fn new() -> Self {
+        HugePageVec { ptr: NonNull::dangling(), len: 0, capacity: 0 }
+    }
+
+    /// Room for `expected` items; if that much cannot be had, an empty array that grows
+    /// (a caller asking for too much gets a slower run, not an abort).
+    pub fn with_capacity(expected: usize) -> Self {
+        let mut v = Self::new();
+        if expected > 0 {
+            // A refusal is not an error here: the array still works, it grows.
+            let _ = v.try_grow_to(expected);
+        }
+        v
+    }
+
+    /// The storage for `capacity` items: 2 MiB aligned from one huge page on (below that
+    /// the alignment would only waste address space), `None` if it overflows.
+    fn layout(capacity: usize) -> Option<Layout> {
+        let layout = Layout::array::<T>(capacity).ok()?;
+        if layout.size() >= HUGE_PAGE { layout.align_to(HUGE_PAGE).ok() } else { Some(layout) }
+    }
+
+    /// Moves the items into storage for `capacity` items (at least `len`); false if it
+    /// cannot be had, leaving the array as it was.
+    #[allow(unsafe_code)]
+    fn try_grow_to(&mut self, capacity: usize) -> bool {
+        if size_of::<T>() == 0 {
+            self.capacity = usize::MAX;
+            return true;
+        }
+        let Some(layout) = Self::layout(capacity) else { return false };
+        // SAFETY: `layout` has a non-zero size (capacity > len ≥ 0 and T is not zero-sized).
+        let Some(ptr) = NonNull::new(unsafe { alloc::alloc(layout) }.cast::<T>()) else { return false };
+        if self.capacity > 0 {
+            // SAFETY: both hold at least `len` items, and the new storage is fresh.
+            unsafe { std::ptr::copy_nonoverlapping(self.ptr.as_ptr(), ptr.as_ptr(), self.len) };
+            self.release();
+        }
+        self.ptr = ptr;
+        self.capacity = capacity;
+        advise_huge_pages(ptr.as_ptr() as usize, layout.size());
+        true
+    }
+
+    /// Frees the storage (the items are `Copy`: nothing to drop).
+    #[allow(unsafe_code)]
+    fn release(&mut self) {
+        if self.capacity > 0
+            && size_of::<T>() > 0
+            && let Some(layout) = Self::layout(self.capacity)
+        {
+            // SAFETY: allocated by `try_grow_to` with this very layout.
+            unsafe { alloc::dealloc(self.ptr.as_ptr().cast(), layout) };
+        }
+        self.capacity = 0;
+    }
+
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// Appends `item`, doubling the storage when it is full.
+    #[inline]
+    #[allow(unsafe_code)]
+    pub fn push(&mut self, item: T) {
+        if self.len == self.capacity {
+            let wanted = self.capacity.saturating_mul(2).max(4);
+            if !self.try_grow_to(wanted) {
+                alloc::handle_alloc_error(Self::layout(wanted).unwrap_or(Layout::new::<T>()));
+            }
+        }
+        // SAFETY: len < capacity, so the slot lies inside the storage.
+        unsafe { self.ptr.as_ptr().add(self.len).write(item) };
+        self.len += 1;
+    }
+
+    #[allow(unsafe_code)]
+    pub fn as_slice(&self) -> &[T] {
+        // SAFETY: the first `len` items are initialised, and `ptr` is non-null and aligned
+        // (dangling only while `len` is 0).
+        unsafe { std::slice::from_raw_parts(self.ptr.as_ptr(), self.len) }
+    }
+}
+
+impl<T: Copy> Drop for HugePageVec<T> {
+    fn drop(&mut self) {
+        self.release();
+    }
+}
+
+impl<T: Copy> Default for HugePageVec<T> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<T: Copy> std::ops::Deref for HugePageVec<T> {
+    type Target = [T];
+    fn deref(&self) -> &[T] {
+        self.as_slice()
+    }
+}
+
+impl<'a, T: Copy> IntoIterator for &'a HugePageVec<T> {
+    type Item = &'a T;
+    type IntoIter = std::slice::Iter<'a, T>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.as_slice().iter()
+    }
+}
+
+impl<T: Copy> FromIterator<T> for HugePageVec<T> {
+    fn from_iter<I: IntoIterator<Item = T>>(items: I) -> Self {
+        let items = items.into_iter();
+        let mut v = Self::with_capacity(items.size_hint().0);
+        for item in items {
+            v.push(item);
+        }
+        v
+    }
+}
+
+impl<T: Copy> Clone for HugePageVec<T> {
+    fn clone(&self) -> Self {
+        self.iter().copied().collect()
+    }
+}
+
+impl<T: Copy + std::fmt::Debug> std::fmt::Debug for HugePageVec<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.iter()).finish()
+    }
+}
+
+impl<T: Copy + PartialEq> PartialEq for HugePageVec<T> {
+    fn eq(&self, other: &Self) -> bool {
+        self.as_slice() == other.as_slice()
+    }
+}
+
+/// Asks the kernel to back the whole 2 MiB pages of `[start, start + size)` with
+/// transparent huge pages; whether it took the advice (it does not where the kernel has no
+/// THP, or where the range holds no whole huge page).
 #[cfg(target_os = "linux")]
 #[allow(unsafe_code)]
-fn advise_huge_pages<T>(v: &Vec<T>) -> bool {
-    const PAGE: usize = 4096;
-    let start = v.as_ptr() as usize;
-    let end = start + v.capacity() * size_of::<T>();
-    // The whole pages inside the allocation: madvise takes page-aligned ranges only.
-    let (first, last) = (start.div_ceil(PAGE) * PAGE, end / PAGE * PAGE);
+fn advise_huge_pages(start: usize, size: usize) -> bool {
+    let (first, last) = (start.div_ceil(HUGE_PAGE) * HUGE_PAGE, (start + size) / HUGE_PAGE * HUGE_PAGE);
     if last <= first {
         return false;
     }
     // SAFETY: MADV_HUGEPAGE is advice: it changes how the kernel backs these pages, never
-    // their contents or whether they may be accessed, and the range lies inside memory `v`
-    // owns (and nothing reads its uninitialised part).
+    // their contents or whether they may be accessed, and the range lies inside memory the
+    // array owns.
     unsafe { libc::madvise(first as *mut libc::c_void, last - first, libc::MADV_HUGEPAGE) == 0 }
 }
 
 #[cfg(not(target_os = "linux"))]
-fn advise_huge_pages<T>(_: &Vec<T>) -> bool {
+fn advise_huge_pages(_: usize, _: usize) -> bool {
     false
 }
 
@@ -53,23 +205,51 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_reserved_vector_holds_the_run_without_moving() {
-        let mut v = reserve::<[f64; 73]>(12_000);
+    fn the_reserved_array_holds_the_run_without_moving_on_a_huge_page_boundary() {
+        let mut v = HugePageVec::<[f64; 73]>::with_capacity(12_000);
         assert!(v.capacity() >= 12_000);
-        let start = v.as_ptr();
         for i in 0..12_000 {
             v.push([i as f64; 73]);
         }
-        assert_eq!(v.as_ptr(), start);
-        assert_eq!(v[11_999][72], 11_999.0);
+        assert_eq!(v.as_ptr() as usize % HUGE_PAGE, 0);
+        assert_eq!(v.capacity(), 12_000, "it never grew");
+        assert_eq!((v.len(), v[11_999][72], v[5][0]), (12_000, 11_999.0, 5.0));
     }
 
     #[test]
-    fn more_than_can_be_had_gives_a_vector_that_grows() {
-        let mut v = reserve::<[u8; 4096]>(usize::MAX >> 12);
+    fn more_than_can_be_had_gives_an_array_that_grows() {
+        let mut v = HugePageVec::<[u8; 4096]>::with_capacity(usize::MAX >> 12);
         assert_eq!(v.capacity(), 0);
         v.push([7; 4096]);
         assert_eq!(v[0][0], 7);
+    }
+
+    /// Past its capacity the array grows, across the huge-page threshold, keeping every
+    /// item; clones and collections are equal item for item.
+    #[test]
+    fn it_grows_keeping_its_items() {
+        let mut v = HugePageVec::with_capacity(3);
+        let items: Vec<u64> = (0..600_000).map(|i| i * 3 + 1).collect();
+        for &x in &items {
+            v.push(x);
+        }
+        assert_eq!(v.as_slice(), &items[..]);
+        assert!(v.capacity() >= items.len());
+        assert_eq!(v.as_ptr() as usize % HUGE_PAGE, 0, "4.8 MB is past a huge page");
+        let copy = v.clone();
+        assert_eq!(copy, v);
+        assert_eq!((&copy).into_iter().count(), items.len());
+        let collected: HugePageVec<u64> = items.iter().copied().collect();
+        assert_eq!(collected, v);
+        let mut empty = HugePageVec::<u8>::new();
+        assert!(empty.is_empty() && format!("{empty:?}") == "[]");
+        empty.push(9);
+        assert_eq!(format!("{empty:?}"), "[9]");
+        let mut nothing = HugePageVec::<()>::with_capacity(5);
+        for _ in 0..10 {
+            nothing.push(());
+        }
+        assert_eq!(nothing.len(), 10);
     }
 
     /// Where the kernel offers transparent huge pages on advice, it takes ours.
@@ -77,8 +257,8 @@ mod tests {
     #[test]
     fn the_kernel_takes_the_advice_where_it_offers_huge_pages() {
         let setting = std::fs::read_to_string("/sys/kernel/mm/transparent_hugepage/enabled").unwrap_or_default();
-        let v = Vec::<u8>::with_capacity(8 << 20);
-        let taken = advise_huge_pages(&v);
+        let v = HugePageVec::<u8>::with_capacity(8 << 20);
+        let taken = advise_huge_pages(v.as_ptr() as usize, v.capacity());
         if setting.contains("[always]") || setting.contains("[madvise]") {
             assert!(taken, "THP is `{}` but the advice was refused", setting.trim());
         } else {

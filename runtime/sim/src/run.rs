@@ -131,7 +131,7 @@ pub struct Recording {
     pub controller: ControllerKind,
     pub task: &'static str,
     /// One sample per axis sample.
-    pub samples: Vec<Sample>,
+    pub samples: crate::recorder::HugePageVec<Sample>,
     /// The axis sample time (the recording's step), s.
     pub sample_time: f64,
     /// The controller's (outer law's) sample time, s.
@@ -156,7 +156,7 @@ pub fn run<C: Machine, P: Machine>(
     let mut rng = Rng::new(seed);
     let sample_time = gains.axis_sample_time;
     let n = (duration / sample_time).round() as usize;
-    let mut samples = crate::recorder::reserve(n);
+    let mut samples = crate::recorder::HugePageVec::with_capacity(n);
     let mut output = Output::default();
     for k in 0..n {
         let time = k as f64 * sample_time;

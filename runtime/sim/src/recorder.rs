@@ -105,14 +105,22 @@ impl<T: Copy> HugePageVec<T> {
     #[allow(unsafe_code)]
     pub fn push(&mut self, item: T) {
         if self.len == self.capacity {
-            let wanted = self.capacity.saturating_mul(2).max(4);
-            if !self.try_grow_to(wanted) {
-                alloc::handle_alloc_error(Self::layout(wanted).unwrap_or(Layout::new::<T>()));
-            }
+            self.grow_one();
         }
         // SAFETY: len < capacity, so the slot lies inside the storage.
         unsafe { self.ptr.as_ptr().add(self.len).write(item) };
         self.len += 1;
+    }
+
+    /// Doubles the storage (out of line, as `Vec`'s: inline, the growth kept the compiler
+    /// from building a pushed item in place, and each push copied it through `memcpy`).
+    #[cold]
+    #[inline(never)]
+    fn grow_one(&mut self) {
+        let wanted = self.capacity.saturating_mul(2).max(4);
+        if !self.try_grow_to(wanted) {
+            alloc::handle_alloc_error(Self::layout(wanted).unwrap_or(Layout::new::<T>()));
+        }
     }
 
     #[allow(unsafe_code)]

@@ -295,7 +295,7 @@ fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
     let mut out = std::io::stdout().lock();
     let simulated = rec.samples.len() as f64 * rec.sample_time;
     write!(out, "{text}").map_err(Failure::Output)?;
-    writeln!(out, "simulation wall clock {:.3} s (real-time factor {:.0}×)", wall, simulated / wall)
+    writeln!(out, "simulation wall clock {:.1} ms (real-time factor {:.0}×)", wall * 1e3, simulated / wall)
         .map_err(Failure::Output)?;
     for f in files.iter().chain([&summary_path]) {
         writeln!(out, "wrote {}", f.display()).map_err(Failure::Output)?;

@@ -14,10 +14,14 @@
 //! writes cost about 0.4 µs a sample, more than the faults it saved.
 
 use std::alloc::{self, Layout};
+use std::cell::Cell;
 use std::ptr::NonNull;
 
 /// A transparent huge page on x86-64 and AArch64 (4 KiB granule) Linux.
 const HUGE_PAGE: usize = 2 << 20;
+
+/// The largest storage a thread keeps for its next array (about 110 s of recording).
+const SPARE_LIMIT: usize = 64 << 20;
 
 /// A growable array of `Copy` items whose storage, from a huge page's size on, starts on a
 /// 2 MiB boundary and is advised into transparent huge pages: every 2 MiB of it can then be
@@ -25,13 +29,64 @@ const HUGE_PAGE: usize = 2 << 20;
 /// part before its first 2 MiB boundary and after its last is left in 4 KiB pages (up to
 /// 4 MiB of a 7 MB recording; measured on the EPYC VM, first touching 7 MB took 1.9–3.7
 /// ms from `malloc` and 1.9–2.0 ms aligned, docs/performance.md).
+///
+/// The storage of a dropped array of that size is kept by its thread for the next one (one
+/// at a time, up to 64 MiB): a run after a run, as in a benchmark or a parameter sweep,
+/// then writes into memory already mapped, as a `Vec` does when `malloc` reuses its heap,
+/// instead of into fresh pages again.
 pub struct HugePageVec<T: Copy> {
     ptr: NonNull<T>,
     len: usize,
     capacity: usize,
+    storage: Option<Storage>,
 }
 
-// SAFETY: a `HugePageVec` owns its items as a `Vec` does.
+/// One allocation, freed when dropped.
+struct Storage {
+    ptr: NonNull<u8>,
+    layout: Layout,
+}
+
+impl Storage {
+    /// Fresh storage of a non-zero-sized `layout`, advised into huge pages.
+    #[allow(unsafe_code)]
+    fn allocate(layout: Layout) -> Option<Storage> {
+        // SAFETY: the callers' layouts have a non-zero size.
+        let ptr = NonNull::new(unsafe { alloc::alloc(layout) })?;
+        advise_huge_pages(ptr.as_ptr() as usize, layout.size());
+        Some(Storage { ptr, layout })
+    }
+}
+
+impl Drop for Storage {
+    #[allow(unsafe_code)]
+    fn drop(&mut self) {
+        // SAFETY: allocated by `Storage::allocate` with this very layout.
+        unsafe { alloc::dealloc(self.ptr.as_ptr(), self.layout) };
+    }
+}
+
+thread_local! {
+    /// The storage of the last huge-page array this thread dropped.
+    static SPARE: Cell<Option<Storage>> = const { Cell::new(None) };
+}
+
+/// The thread's kept storage if it fits `layout` (freed if it does not).
+fn take_spare(layout: Layout) -> Option<Storage> {
+    let spare = SPARE.try_with(Cell::take).ok().flatten()?;
+    (spare.layout.align() == layout.align() && spare.layout.size() >= layout.size()).then_some(spare)
+}
+
+/// Keeps huge-page storage for the thread's next array (freeing what was kept before);
+/// frees any other.
+fn keep_spare(storage: Storage) {
+    if storage.layout.align() == HUGE_PAGE && storage.layout.size() <= SPARE_LIMIT {
+        // Where the thread is exiting, the storage is simply freed.
+        let _ = SPARE.try_with(move |s| s.set(Some(storage)));
+    }
+}
+
+// SAFETY: a `HugePageVec` owns its items and its storage as a `Vec` does.
 #[allow(unsafe_code)]
 unsafe impl<T: Copy + Send> Send for HugePageVec<T> {}
 // SAFETY: shared access only reads, as a `Vec`'s does.
@@ -40,7 +95,7 @@ unsafe impl<T: Copy + Sync> Sync for HugePageVec<T> {}
 
 impl<T: Copy> HugePageVec<T> {
     pub const fn new() -> Self {
-        HugePageVec { ptr: NonNull::dangling(), len: 0, capacity: 0 }
+        HugePageVec { ptr: NonNull::dangling(), len: 0, capacity: 0, storage: None }
     }
 
     /// Room for `expected` items; if that much cannot be had, an empty array that grows
@@ -61,8 +116,9 @@ impl<T: Copy> HugePageVec<T> {
         if layout.size() >= HUGE_PAGE { layout.align_to(HUGE_PAGE).ok() } else { Some(layout) }
     }
 
-    /// Moves the items into storage for `capacity` items (at least `len`); false if it
-    /// cannot be had, leaving the array as it was.
+    /// Moves the items into storage for at least `capacity` items (at least `len`), the
+    /// thread's kept storage if it fits; false if none can be had, leaving the array as
+    /// it was.
     #[allow(unsafe_code)]
     fn try_grow_to(&mut self, capacity: usize) -> bool {
         if size_of::<T>() == 0 {
@@ -70,30 +126,17 @@ impl<T: Copy> HugePageVec<T> {
             return true;
         }
         let Some(layout) = Self::layout(capacity) else { return false };
-        // SAFETY: `layout` has a non-zero size (capacity > len ≥ 0 and T is not zero-sized).
-        let Some(ptr) = NonNull::new(unsafe { alloc::alloc(layout) }.cast::<T>()) else { return false };
-        if self.capacity > 0 {
-            // SAFETY: both hold at least `len` items, and the new storage is fresh.
-            unsafe { std::ptr::copy_nonoverlapping(self.ptr.as_ptr(), ptr.as_ptr(), self.len) };
-            self.release();
-        }
+        let kept = if layout.align() == HUGE_PAGE { take_spare(layout) } else { None };
+        let Some(storage) = kept.or_else(|| Storage::allocate(layout)) else { return false };
+        let ptr = storage.ptr.cast::<T>();
+        // SAFETY: both hold at least `len` items, and they are different allocations.
+        unsafe { std::ptr::copy_nonoverlapping(self.ptr.as_ptr(), ptr.as_ptr(), self.len) };
+        self.capacity = storage.layout.size() / size_of::<T>();
         self.ptr = ptr;
-        self.capacity = capacity;
-        advise_huge_pages(ptr.as_ptr() as usize, layout.size());
-        true
-    }
-
-    /// Frees the storage (the items are `Copy`: nothing to drop).
-    #[allow(unsafe_code)]
-    fn release(&mut self) {
-        if self.capacity > 0
-            && size_of::<T>() > 0
-            && let Some(layout) = Self::layout(self.capacity)
-        {
-            // SAFETY: allocated by `try_grow_to` with this very layout.
-            unsafe { alloc::dealloc(self.ptr.as_ptr().cast(), layout) };
+        if let Some(old) = self.storage.replace(storage) {
+            keep_spare(old);
         }
-        self.capacity = 0;
+        true
     }
 
     pub fn capacity(&self) -> usize {
@@ -126,14 +169,16 @@ impl<T: Copy> HugePageVec<T> {
     #[allow(unsafe_code)]
     pub fn as_slice(&self) -> &[T] {
         // SAFETY: the first `len` items are initialised, and `ptr` is non-null and aligned
-        // (dangling only while `len` is 0).
+        // (dangling only while `len` is 0 or the items are zero-sized).
         unsafe { std::slice::from_raw_parts(self.ptr.as_ptr(), self.len) }
     }
 }
 
 impl<T: Copy> Drop for HugePageVec<T> {
     fn drop(&mut self) {
-        self.release();
+        if let Some(storage) = self.storage.take() {
+            keep_spare(storage);
+        }
     }
 }
 
@@ -258,6 +303,27 @@ mod tests {
             nothing.push(());
         }
         assert_eq!(nothing.len(), 10);
+    }
+
+    /// A thread's next huge-page array of the same size or smaller takes the storage of its
+    /// last one (memory already mapped); a small array between them leaves it be, a larger
+    /// one gets storage of its own; another thread has its own.
+    #[test]
+    fn the_next_array_reuses_the_last_ones_storage() {
+        let first = HugePageVec::<[f64; 73]>::with_capacity(12_000);
+        let at = first.as_ptr();
+        drop(first);
+        drop(HugePageVec::<u64>::with_capacity(10));
+        let mut second = HugePageVec::<[f64; 73]>::with_capacity(6_000);
+        assert_eq!(second.as_ptr(), at, "the kept storage is taken");
+        assert!(second.capacity() >= 12_000, "with all its room: {}", second.capacity());
+        second.push([1.0; 73]);
+        drop(second);
+        // The storage is this thread's spare now; another thread's array gets its own.
+        let elsewhere = std::thread::spawn(|| HugePageVec::<[f64; 73]>::with_capacity(12_000).as_ptr() as usize);
+        assert_ne!(elsewhere.join().ok(), Some(at as usize));
+        let larger = HugePageVec::<[f64; 73]>::with_capacity(24_000);
+        assert!(larger.capacity() >= 24_000 && larger.as_ptr() as usize % HUGE_PAGE == 0);
     }
 
     /// Where the kernel offers transparent huge pages on advice, it takes ours.

@@ -45,23 +45,35 @@ pub struct HugePageVec<T: Copy> {
 struct Storage {
     ptr: NonNull<u8>,
     layout: Layout,
+    /// The thread faulting its pages in ahead of the writer, if one was started.
+    prefault: Option<std::thread::JoinHandle<()>>,
 }
 
 impl Storage {
-    /// Fresh storage of a non-zero-sized `layout`, advised into huge pages.
+    /// Fresh storage of a non-zero-sized `layout`, advised into huge pages, and the pages
+    /// after its first faulted in on another thread.
     #[allow(unsafe_code)]
     fn allocate(layout: Layout) -> Option<Storage> {
         // SAFETY: the callers' layouts have a non-zero size.
         let ptr = NonNull::new(unsafe { alloc::alloc(layout) })?;
-        advise_huge_pages(ptr.as_ptr() as usize, layout.size());
-        Some(Storage { ptr, layout })
+        let start = ptr.as_ptr() as usize;
+        advise_huge_pages(start, layout.size());
+        let prefault = (layout.size() > HUGE_PAGE)
+            .then(|| prefault_in_background(start + HUGE_PAGE, layout.size() - HUGE_PAGE))
+            .flatten();
+        Some(Storage { ptr, layout, prefault })
     }
 }
 
 impl Drop for Storage {
     #[allow(unsafe_code)]
     fn drop(&mut self) {
-        // SAFETY: allocated by `Storage::allocate` with this very layout.
+        if let Some(thread) = self.prefault.take() {
+            // Its work is only advice to the kernel; done or refused, the storage can go.
+            let _ = thread.join();
+        }
+        // SAFETY: allocated by `Storage::allocate` with this very layout, and no other
+        // thread touches it any more.
         unsafe { alloc::dealloc(self.ptr.as_ptr(), self.layout) };
     }
 }
@@ -253,6 +265,29 @@ fn advise_huge_pages(_: usize, _: usize) -> bool {
     false
 }
 
+/// Faults `[start, start + len)` in, zero-filled, on a thread of its own
+/// (`MADV_POPULATE_WRITE`, Linux 5.14 and later), so that the writer, which starts at the
+/// storage's first page, finds the later ones mapped: the kernel's zeroing of fresh pages
+/// (about 0.2 ms per huge page on the EPYC VM) then runs on the other core while the run
+/// fills the first page. `None` where no thread can be started.
+#[cfg(target_os = "linux")]
+#[allow(unsafe_code)]
+fn prefault_in_background(start: usize, len: usize) -> Option<std::thread::JoinHandle<()>> {
+    let populate = move || {
+        // SAFETY: populating is advice too: it maps the range's missing pages zero-filled
+        // and changes no byte of a page that is there, and the range lies inside storage
+        // that outlives this thread (`Storage::drop` joins it). A kernel without
+        // MADV_POPULATE_WRITE refuses it, and the writer takes the faults itself.
+        unsafe { libc::madvise(start as *mut libc::c_void, len, libc::MADV_POPULATE_WRITE) };
+    };
+    std::thread::Builder::new().name("recorder-prefault".into()).spawn(populate).ok()
+}
+
+#[cfg(not(target_os = "linux"))]
+fn prefault_in_background(_: usize, _: usize) -> Option<std::thread::JoinHandle<()>> {
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -323,7 +358,7 @@ mod tests {
         let elsewhere = std::thread::spawn(|| HugePageVec::<[f64; 73]>::with_capacity(12_000).as_ptr() as usize);
         assert_ne!(elsewhere.join().ok(), Some(at as usize));
         let larger = HugePageVec::<[f64; 73]>::with_capacity(24_000);
-        assert!(larger.capacity() >= 24_000 && larger.as_ptr() as usize % HUGE_PAGE == 0);
+        assert!(larger.capacity() >= 24_000 && (larger.as_ptr() as usize).is_multiple_of(HUGE_PAGE));
     }
 
     /// Where the kernel offers transparent huge pages on advice, it takes ours.

@@ -1,6 +1,7 @@
 //! The simulation loop allocates nothing per sample: a counting global allocator, per
 //! thread. A whole run allocates its recording once, reserved for the whole run, however
-//! long it is.
+//! long it is (and, for a recording past a huge page, starts the thread that faults its
+//! pages in ahead, runtime/sim/src/recorder.rs).
 
 use excavator_sim::rng::Rng;
 use excavator_sim::scenario::{self, Scenario};
@@ -66,8 +67,11 @@ fn a_run_allocates_the_same_on_the_loop_thread_however_long_it_is() {
         assert_eq!(rec.samples.len(), (duration / p.gains.axis_sample_time).round() as usize);
         n
     };
-    let (short, long) = (run(1.0), run(12.0));
-    eprintln!("allocations on the loop thread: 1 s {short}, 12 s {long}");
-    assert_eq!(long, short, "1 s: {short} allocations, 12 s: {long}");
+    // Longer and longer: each recording is too large for the storage the last one left.
+    let (short, long, longer) = (run(1.0), run(12.0), run(60.0));
+    eprintln!("allocations on the loop thread: 1 s {short}, 12 s {long}, 60 s {longer}");
+    assert_eq!(longer, long, "12 s: {long} allocations, 60 s: {longer}");
     assert!(short <= 2, "1 s: {short} allocations");
+    // The recording, and the prefaulting thread's start (its handle, name and closure).
+    assert!(long <= short + 8, "12 s: {long} allocations, 1 s: {short}");
 }

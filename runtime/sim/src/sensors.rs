@@ -45,6 +45,7 @@ impl SensorModel {
     }
 
     /// [`SensorModel::read`] with the plant's rod forces now, N, already evaluated.
+    #[inline]
     pub fn read_with_forces<M: Machine>(&self, plant: &Plant<M>, forces: &[f64; 3], rng: &mut Rng) -> Sensors {
         let q = plant.state.q;
         let p = &plant.parameters;

@@ -11,7 +11,10 @@
 //! that a collector thread appended to the recording and sent back to be filled again. It
 //! was slower, by a fifth of a warm run (docs/performance.md): every cache line of a
 //! recycled chunk had last been read by the other core, and taking it back for the loop's
-//! writes cost about 0.4 µs a sample, more than the faults it saved.
+//! writes cost about 0.4 µs a sample, more than the faults it saved. The other core now
+//! only has the kernel map and zero the pages after the first, once, milliseconds before
+//! the loop reaches them (a huge page holds 3.6 ms of the run); measured, that makes a cold
+//! run faster (0.89–0.97 of its time in interleaved runs), not slower.
 
 use std::alloc::{self, Layout};
 use std::cell::Cell;

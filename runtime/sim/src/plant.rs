@@ -229,8 +229,10 @@ fn spd_solve(d: &Matrix3<f64>, b: &Vector3<f64>) -> Option<Vector3<f64>> {
 #[derive(Clone, Debug)]
 pub struct Plant<M> {
     pub machine: M,
-    pub parameters: Parameters,
-    pub config: PlantConfig,
+    /// Behind [`Plant::parameters_mut`] and [`Plant::config_mut`], which forget what was
+    /// computed from them.
+    parameters: Parameters,
+    config: PlantConfig,
     pub state: PlantState,
     pub ground: Ground,
     pub soil: Option<Soil>,
@@ -344,6 +346,29 @@ impl<M: Machine> Plant<M> {
             }
         }
         if fastest > 0.0 { (0.5 / fastest).clamp(1e-5, 1e-3) } else { 1e-3 }
+    }
+
+    /// The cylinders' and the circuit's parameters (the plant's own: possibly perturbed).
+    pub fn parameters(&self) -> &Parameters {
+        &self.parameters
+    }
+
+    /// The parameters, to change between steps (the friction kept from the last step is
+    /// forgotten).
+    pub fn parameters_mut(&mut self) -> &mut Parameters {
+        self.friction_memo = [FrictionAt::NONE; 3];
+        &mut self.parameters
+    }
+
+    pub fn config(&self) -> &PlantConfig {
+        &self.config
+    }
+
+    /// The integrator's settings, to change between steps (the friction kept from the last
+    /// step is forgotten; the division into steps is redone when it no longer fits).
+    pub fn config_mut(&mut self) -> &mut PlantConfig {
+        self.friction_memo = [FrictionAt::NONE; 3];
+        &mut self.config
     }
 
     /// The tip pose now (first order from the last refresh).
@@ -835,6 +860,16 @@ mod tests {
             assert_eq!(kept.rod_forces(), fresh, "sample {k}");
             assert_eq!(kept.state, forgetful.state, "sample {k}");
         }
+        // A friction parameter changed between samples is used at once: changing it
+        // forgets what was kept.
+        let before = kept.rod_forces();
+        kept.parameters_mut().cylinders[1].coulomb_friction *= 3.0;
+        forgetful.parameters_mut().cylinders[1].coulomb_friction *= 3.0;
+        forgetful.friction_memo = [FrictionAt::NONE; 3];
+        assert_ne!(kept.rod_forces()[1], before[1]);
+        assert_eq!(kept.rod_forces(), forgetful.rod_forces());
+        kept.config_mut().friction_smoothing *= 2.0;
+        assert!(kept.friction_memo.iter().all(|m| m.velocity.is_nan()));
     }
 
     #[test]

@@ -109,14 +109,14 @@ unsafe impl<T: Copy + Send> Send for HugePageVec<T> {}
 unsafe impl<T: Copy + Sync> Sync for HugePageVec<T> {}
 
 impl<T: Copy> HugePageVec<T> {
-    pub const fn new() -> Self {
+    const fn empty() -> Self {
         HugePageVec { ptr: NonNull::dangling(), len: 0, capacity: 0, storage: None }
     }
 
     /// Room for `expected` items; if that much cannot be had, an empty array that grows
     /// (a caller asking for too much gets a slower run, not an abort).
     pub fn with_capacity(expected: usize) -> Self {
-        let mut v = Self::new();
+        let mut v = Self::empty();
         if expected > 0 {
             // A refusal is not an error here: the array still works, it grows.
             let _ = v.try_grow_to(expected);
@@ -194,12 +194,6 @@ impl<T: Copy> Drop for HugePageVec<T> {
         if let Some(storage) = self.storage.take() {
             keep_spare(storage);
         }
-    }
-}
-
-impl<T: Copy> Default for HugePageVec<T> {
-    fn default() -> Self {
-        Self::new()
     }
 }
 
@@ -328,11 +322,11 @@ mod tests {
         assert!(v.capacity() >= items.len());
         assert_eq!(v.as_ptr() as usize % HUGE_PAGE, 0, "4.8 MB is past a huge page");
         let copy = v.clone();
-        assert_eq!(copy, v);
+        assert_eq!(copy.as_slice(), v.as_slice());
         assert_eq!((&copy).into_iter().count(), items.len());
         let collected: HugePageVec<u64> = items.iter().copied().collect();
-        assert_eq!(collected, v);
-        let mut empty = HugePageVec::<u8>::new();
+        assert_eq!(collected.as_slice(), v.as_slice());
+        let mut empty = HugePageVec::<u8>::with_capacity(0);
         assert!(empty.is_empty() && format!("{empty:?}") == "[]");
         empty.push(9);
         assert_eq!(format!("{empty:?}"), "[9]");

@@ -184,14 +184,16 @@ impl AxisControllers {
 
     fn with_forces<M: Machine>(m: &M, sensors: &Sensors, pose: &PoseMeasurement) -> Measurement {
         let p = m.parameters();
-        let forces = [0, 1, 2].map(|i| {
+        // A loop, not `[0, 1, 2].map`, whose `try_map` the compiler left a call.
+        let mut forces = [0.0; 3];
+        for (i, force) in forces.iter_mut().enumerate() {
             let c = &p.cylinders[i];
-            if c.load_pin {
+            *force = if c.load_pin {
                 sensors.ram_forces[i]
             } else {
                 c.head_area * sensors.head_pressures[i] - c.annulus_area * sensors.rod_pressures[i]
-            }
-        });
+            };
+        }
         Measurement {
             positions: pose.positions,
             forces,

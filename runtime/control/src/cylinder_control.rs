@@ -119,6 +119,7 @@ struct Prepared {
 }
 
 /// sat(x) = x clamped to [−1, 1].
+#[inline]
 fn sat(x: f64) -> f64 {
     x.clamp(-1.0, 1.0)
 }
@@ -179,7 +180,7 @@ impl CylinderController {
 
     /// u = û + u_sw + u_ft (eqs. 38–41) for the flow direction `sign` with valve gain b₁:
     /// (u, û, u_sw, u_ft), or `None` if b₁ vanishes or u points the other way.
-    #[inline]
+    #[inline(always)]
     fn command_for_direction(&self, sign: f64, b1: f64, drift: f64, surface: f64, noise_floor: f64) -> Option<Attempt> {
         // A valve that cannot pass flow in this direction (a chamber at supply or tank
         // pressure) has no equivalent control.
@@ -283,7 +284,9 @@ impl CylinderController {
     }
 
     /// The command for the flow direction `sign` (+1: b₁ of `p`; −1: b₁ evaluated here).
-    #[inline]
+    /// Always inline: tried once or twice per cylinder and sample, the call was left
+    /// standing with its arguments passed through memory.
+    #[inline(always)]
     fn try_direction(&self, sign: f64, p: &Prepared) -> Option<Attempt> {
         let b1 = if sign > 0.0 {
             p.extending_gain

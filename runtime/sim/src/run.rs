@@ -70,6 +70,7 @@ impl Controller {
     }
 
     /// The impedance law's sliding variables s (eq. 14), zero for the baselines.
+    #[inline]
     pub fn impedance_sliding(&self) -> Vector3<f64> {
         match self {
             Controller::Impedance(c) => c.arm.law.sliding,

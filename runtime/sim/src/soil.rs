@@ -35,6 +35,7 @@ impl Ground {
         Some(Ground { points })
     }
 
+    #[inline]
     pub fn height(&self, x: f64) -> f64 {
         let p = &self.points;
         let first = p[0];
@@ -149,6 +150,7 @@ impl Soil {
 
     /// F_t for a cut of depth `h` (m) by a bucket of width `width` (m) with rake angle
     /// `rake` (rad, used by the FEE only), N.
+    #[inline]
     pub fn tangential_force(&self, h: f64, width: f64, rake: f64) -> f64 {
         if h <= 0.0 {
             return 0.0;

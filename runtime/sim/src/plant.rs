@@ -21,6 +21,7 @@
 //! never flips sign with a velocity that crosses zero, which a resistance opposing the
 //! instantaneous velocity would do (a Coulomb-like relay the controllers then fight).
 
+use excavator_control::math::exp;
 use excavator_control::{Machine, Matrix3, Parameters, Vector3};
 
 use crate::soil::{Ground, Soil};
@@ -467,6 +468,7 @@ impl<M: Machine> Plant<M> {
     }
 
     /// Coulomb friction with a Stribeck peak at breakaway, and viscous friction, N.
+    #[inline]
     fn friction(&self, i: usize, v: f64) -> f64 {
         self.remembered_friction(i, v).0
     }
@@ -484,7 +486,8 @@ impl<M: Machine> Plant<M> {
     #[inline]
     fn friction_and_damping(&self, i: usize, v: f64) -> (f64, f64) {
         let c = &self.parameters.cylinders[i];
-        let stribeck = (c.breakaway_friction - c.coulomb_friction) * (-v.abs() / c.breakaway_velocity).exp();
+        // The inline exp (the same on every x86-64; glibc's call was 50 instructions).
+        let stribeck = (c.breakaway_friction - c.coulomb_friction) * exp(-v.abs() / c.breakaway_velocity);
         let smoothing = self.config.friction_smoothing * self.config.friction_smoothing;
         let inverse_root = 1.0 / (v * v + smoothing).sqrt();
         let coulomb = c.coulomb_friction + stribeck;

@@ -428,7 +428,7 @@ impl<M: Machine> Plant<M> {
             // J_p = J_tip + perp(R(ψ)r)·j_ψ and J̇_pθ̇ = J̇_tipθ̇ − R(ψ)r·ψ̇².
             let mass = self.state.payload;
             let psi = terms.tip[2];
-            let (s, c) = psi.sin_cos();
+            let (s, c) = excavator_control::math::sin_cos(psi);
             let r =
                 [c * b.payload_offset[0] - s * b.payload_offset[1], s * b.payload_offset[0] + c * b.payload_offset[1]];
             let j = &terms.jacobian;

@@ -38,8 +38,9 @@ struct Ziggurat {
 }
 
 /// The unnormalised density e^{−x²/2}.
+#[inline]
 fn density(x: f64) -> f64 {
-    libm::exp(-0.5 * x * x)
+    excavator_control::math::exp(-0.5 * x * x)
 }
 
 fn ziggurat() -> &'static Ziggurat {

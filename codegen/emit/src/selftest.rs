@@ -186,6 +186,9 @@ pub fn module(cx: &Context, name: &Ident, spec_path: &str) -> TokenStream {
                     assert!(close(&a.tip, &b.tip, RELATIVE), "{}", at("terms"));
                     assert_eq!((a.cylinder_positions, a.moment_arms), m.cylinder_kinematics(&q), "{}", at("terms: y, dy/dθ"));
                     assert!(close(&a.jacobian_derivative_times_velocity, &b.jacobian_derivative_times_velocity, RELATIVE), "{}", at("terms"));
+                    // With J̇ and C from the same sines and cosines: the separate methods' values, to the bit.
+                    let (t, jdot, c) = m.dynamics_terms_and_matrices(&q, &qd);
+                    assert_eq!((t, jdot, c), (a, m.jacobian_derivative(&q, &qd), m.coriolis_matrix(&q, &qd)), "{}", at("terms, J̇, C"));
                     let (a, b) = (m.cartesian_dynamics(&q, &qd), r.cartesian_dynamics(&q, &qd));
                     let (Some(a), Some(b)) = (a, b) else { panic!("{}", at("a singular J")) };
                     assert!(close(&a.inertia, &b.inertia, RELATIVE) && close(&a.coriolis, &b.coriolis, RELATIVE), "{}", at("H, C_x"));

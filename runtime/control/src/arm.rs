@@ -48,16 +48,16 @@ pub struct PoseTerms {
 
 impl PoseTerms {
     pub fn new<M: Machine>(m: &M, q: &Vector3<f64>, qd: &Vector3<f64>) -> PoseTerms {
-        let t = m.dynamics_terms(q, qd);
+        let (t, jacobian_derivative, coriolis) = m.dynamics_terms_and_matrices(q, qd);
         let (jacobian_inverse, singular) = guarded_inverse(&t.jacobian);
         PoseTerms {
             tip: t.tip,
             jacobian: t.jacobian,
             jacobian_inverse,
             singular,
-            jacobian_derivative: m.jacobian_derivative(q, qd),
+            jacobian_derivative,
             inertia: t.inertia,
-            coriolis: m.coriolis_matrix(q, qd),
+            coriolis,
             gravity: t.gravity,
         }
     }

@@ -201,6 +201,17 @@ pub trait Machine {
             jacobian_derivative_times_velocity: self.jacobian_derivative_times_velocity(q, qd),
         }
     }
+
+    /// [`Machine::dynamics_terms`] with J̇ and C(θ, θ̇) as matrices besides, `(terms, J̇, C)`:
+    /// what the outer law needs at the measured pose (eq. 6). Generated code takes all
+    /// three from one set of sines and cosines, bit for bit the separate methods' values.
+    fn dynamics_terms_and_matrices(
+        &self,
+        q: &Vector3<f64>,
+        qd: &Vector3<f64>,
+    ) -> (DynamicsTerms, Matrix3<f64>, Matrix3<f64>) {
+        (self.dynamics_terms(q, qd), self.jacobian_derivative(q, qd), self.coriolis_matrix(q, qd))
+    }
 }
 
 /// The paper's F_e for a cut: the generalised force the tip exerts on the soil, the

@@ -46,7 +46,7 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
     let coriolis_matrix = s.body(r.coriolis_matrix.clone());
     let coriolis_vector = s.body(r.coriolis_vector.clone());
     let gravity = s.body(r.gravity.clone());
-    let Results2 { inverse_dynamics, cartesian, terms, terms_and_matrices, axis_terms } = shared_bodies(&cs, &r);
+    let Results2 { inverse_dynamics, cartesian, terms_and_matrices, axis_terms } = shared_bodies(&cs, &r);
     let (ik, elbow) = inverse_kinematics(cx, &linkage);
     let cylinders = (0..3).map(|i| cylinder_functions(cx, i));
     let [y2, y3, y4] = per_cylinder("cylinder_position", "q");
@@ -178,10 +178,11 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
                     #cartesian
                 }
 
-                /// D, Cθ̇, G, J, x and J̇θ̇ from one set of sines and cosines.
+                /// D, Cθ̇, G, J, x and J̇θ̇ from one set of sines and cosines (the matrices
+                /// beside them, unused, compile away).
                 #[inline]
                 fn dynamics_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> DynamicsTerms {
-                    #terms
+                    self.dynamics_terms_and_matrices(q, qd).0
                 }
 
                 /// The terms with J̇ and C besides, from the same sines and cosines.
@@ -197,7 +198,6 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
 struct Results2 {
     inverse_dynamics: TokenStream,
     cartesian: TokenStream,
-    terms: TokenStream,
     terms_and_matrices: TokenStream,
     axis_terms: TokenStream,
 }
@@ -234,8 +234,9 @@ fn shared_bodies(cs: &ChainScope, r: &crate::chain::Results) -> Results2 {
         #cylinders
         (Vector3::new(boom_y, arm_y, bucket_y), Vector3::new(boom_arm, arm_arm, bucket_arm), #inertia)
     });
-    let dynamics_terms = quote! {
-        DynamicsTerms {
+    let terms_and_matrices = s.body(quote! {
+        #cylinders
+        (DynamicsTerms {
             cylinder_positions: Vector3::new(boom_y, arm_y, bucket_y),
             moment_arms: Vector3::new(boom_arm, arm_arm, bucket_arm),
             inertia: #inertia,
@@ -244,15 +245,7 @@ fn shared_bodies(cs: &ChainScope, r: &crate::chain::Results) -> Results2 {
             jacobian: #jacobian,
             tip: #tip,
             jacobian_derivative_times_velocity: #jdot_qd,
-        }
-    };
-    let terms = s.body(quote! {
-        #cylinders
-        #dynamics_terms
+        }, #jdot, #c_matrix)
     });
-    let terms_and_matrices = s.body(quote! {
-        #cylinders
-        (#dynamics_terms, #jdot, #c_matrix)
-    });
-    Results2 { inverse_dynamics, cartesian, terms, terms_and_matrices, axis_terms }
+    Results2 { inverse_dynamics, cartesian, terms_and_matrices, axis_terms }
 }

@@ -1,5 +1,6 @@
 //! The floating-point functions `no_std` code needs (core has no `sqrt` or `sin`), in one
-//! place: pure-Rust libm, the same results on every target.
+//! place: pure Rust, libm's or, where the hot loop calls them, its algorithms (or ARM's,
+//! for `exp`) inline, so the same results on every target.
 
 #[inline]
 pub fn sqrt(x: f64) -> f64 {
@@ -79,13 +80,14 @@ fn kernel_cos(x: f64, y: f64) -> f64 {
     w + (((1.0 - w) - hz) + (z * r - x * y))
 }
 
-/// e^x, inline, within 0.51 ulp of the true value for |x| < 512 (the friction's Stribeck
-/// term takes four or five a sample): the table-driven algorithm of ARM's optimized
-/// routines (as in glibc): x = k·ln2/128 + r with |r| ≤ ln2/256, e^x = 2^(k/128)·e^r,
-/// 2^(k/128) from a table and e^r from a degree-5 polynomial. About 20 instructions,
-/// against 50 for a call into glibc's or libm's; and the same result on every x86-64,
-/// where glibc picks its code by the CPU's features. Larger |x| (overflow, underflow,
-/// subnormal results), NaN and infinities go to libm's.
+/// e^x, inline (the friction's Stribeck term takes four or five a sample): the
+/// table-driven algorithm of ARM's optimized routines, as in glibc, for |x| < 512: x =
+/// k·ln2/128 + r with |r| ≤ ln2/256, e^x = 2^(k/128)·e^r, 2^(k/128) from a table and e^r
+/// from a degree-5 polynomial; the algorithm's bound is about 0.51 ulp, and it stays
+/// within 1 ulp of libm's (tested). About 30 instructions against 50 for a call into
+/// glibc's or libm's, and the same result on every x86-64, where glibc picks its code by
+/// the CPU's features. Larger |x| (overflow, underflow, subnormal results), NaN and
+/// infinities go to libm's.
 #[inline]
 pub fn exp(x: f64) -> f64 {
     if x.abs() < 512.0 { exp_by_table(x) } else { libm::exp(x) }
@@ -241,8 +243,8 @@ pub fn ceil(x: f64) -> f64 {
 }
 
 /// x rounded half away from zero, bit for bit libm's `round` (trunc(x + copysign(0.5 −
-/// ε/4, x))) with the truncation an integer conversion, inline: libm's call took as long
-/// as the rest of the inverse kinematics' angle wrapping (`wrap_into`).
+/// ε/4, x))) with the truncation an integer conversion, inline: libm's is a call of some
+/// 24 instructions, and the inverse kinematics' angle wrapping (`wrap_into`) takes three.
 #[inline]
 pub fn round(x: f64) -> f64 {
     // From 2^52 on every double is an integer (and NaN and ±∞ are their own rounding).
@@ -308,15 +310,22 @@ mod tests {
         if a == b { 0.0 } else { ((a - b) / (b.abs().max(f64::MIN_POSITIVE) * f64::EPSILON)).abs() }
     }
 
+    /// A xorshift64 stream of test arguments from a seed.
+    struct Draws(u64);
+
+    impl Draws {
+        /// The next state's bits, and a uniform draw from [0, 1) made of them.
+        fn next(&mut self) -> (u64, f64) {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0, (self.0 >> 11) as f64 / (1u64 << 53) as f64)
+        }
+    }
+
     #[test]
     fn sin_cos_is_libms_bit_for_bit() {
-        let mut state = 0x9E37_79B9_7F4A_7C15u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut draws = Draws(0x9E37_79B9_7F4A_7C15);
         let same = |x: f64| {
             let (s, c) = sin_cos(x);
             let (ls, lc) = libm::sincos(x);
@@ -324,7 +333,7 @@ mod tests {
             assert!(c.to_bits() == lc.to_bits() || (c.is_nan() && lc.is_nan()), "cos {x:e}: {c:e} against {lc:e}");
         };
         for k in 0..3_000_000u32 {
-            let u = next();
+            let (_, u) = draws.next();
             same(match k % 4 {
                 // Over ±4 rad, the inline range and a little past it; over ±30; near
                 // the branch points; and down to 1e-300.
@@ -355,16 +364,13 @@ mod tests {
 
     #[test]
     fn round_is_libms_bit_for_bit() {
-        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut draws = Draws(0x2545_F491_4F6C_DD1D);
         let same = |x: f64| {
             let (r, l) = (round(x), libm::round(x));
             assert!(r.to_bits() == l.to_bits() || (r.is_nan() && l.is_nan()), "{x:e}: {r:e} against {l:e}");
         };
         for k in 0..1_000_000u32 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let (state, u) = draws.next();
             let sign = if state & 1 == 0 { 1.0 } else { -1.0 };
             same(
                 sign * match k % 3 {
@@ -388,13 +394,10 @@ mod tests {
 
     #[test]
     fn exp_is_within_one_ulp_of_libm() {
-        let mut state = 0x1234_5678_9ABC_DEF1u64;
+        let mut draws = Draws(0x1234_5678_9ABC_DEF1);
         let mut worst = (0.0, 0.0);
         for k in 0..3_000_000u32 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let (state, u) = draws.next();
             // Over ±520, over the friction's [−60, 0], and tiny arguments.
             let x = match k % 3 {
                 0 => 1040.0 * u - 520.0,
@@ -429,13 +432,10 @@ mod tests {
 
     #[test]
     fn tanh_is_within_three_ulp_of_libm_everywhere() {
-        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut draws = Draws(0x2545_F491_4F6C_DD1D);
         let mut worst = (0.0, 0.0);
         for k in 0..2_000_000u32 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let (state, u) = draws.next();
             // Uniform over ±30, and over ±0.6 around the branch, and down to 1e-300.
             let x = match k % 3 {
                 0 => 60.0 * u - 30.0,

@@ -10,8 +10,7 @@ pub fn sqrt(x: f64) -> f64 {
 /// (sin x, cos x), bit for bit libm's `sincos` (fdlibm's kernels and argument reduction),
 /// with the work for |x| ≤ 5π/4, where the joint angles and the linkage's angles lie, inline
 /// at each of the generated code's call sites (about five a sample in the default run): the
-/// calls into libm and its reduction cost some 6 of each call's 80 instructions, and two
-/// inline calls overlap. Elsewhere (larger arguments, those so close to ±π/2 or ±π that
+/// calls into libm and its reduction cost some 6 of each call's 80 instructions. Elsewhere (larger arguments, those so close to ±π/2 or ±π that
 /// fdlibm reduces them in more rounds, tiny ones, NaN and infinities) it is libm's.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {

@@ -64,6 +64,10 @@ macro_rules! generated_allocation_tests {
                         acc += m.coriolis_matrix(&q, &qd)[(0, 1)] + m.coriolis_vector(&q, &qd)[2];
                         acc += m.gravity_vector(&q)[1] + m.inverse_dynamics(&q, &qd, &qdd)[0];
                         acc += m.actuation_matrix(&q)[(2, 2)];
+                        let (t2, jdot, c) = m.dynamics_terms_and_matrices(&q, &qd);
+                        acc += t2.moment_arms[0] + jdot[(1, 0)] + c[(0, 2)];
+                        let (y, arms, d) = m.cylinder_kinematics_and_inertia(&q);
+                        acc += y[0] + arms[1] + d[(1, 1)];
                         acc += m.forward_dynamics(&q, &qd, &qdd).map_or(0.0, |a| a[0]);
                         acc += m.cartesian_dynamics(&q, &qd).map_or(0.0, |c| c.inertia[(0, 0)]);
                         acc += m.inverse_kinematics(&t.tip).map_or(0.0, |x| x[0]);

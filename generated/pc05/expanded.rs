@@ -7,8 +7,8 @@ pub mod machine {
     use ::excavator::math::{acos, atan2, sin_cos, sqrt};
     use ::excavator::support::{distance_to_range, wrap_into};
     use ::excavator::{
-        CartesianDynamics, CylinderParameters, DynamicsTerms, HydraulicParameters,
-        KinematicsError, Machine, Matrix3, Parameters, Vector3,
+        CylinderParameters, DynamicsTerms, HydraulicParameters, KinematicsError, Machine,
+        Matrix3, Parameters, Vector3,
     };
     /// Komatsu PC05-7 robotic mini-excavator (1.5 t), ACFR University of Sydney; surrogate linkage
     ///
@@ -914,112 +914,6 @@ pub mod machine {
             Matrix3::new(d22, d23, d24, d23, d33, d34, d24, d34, d44) * qdd
                 + Vector3::new(coriolis2, coriolis3, coriolis4)
                 + Vector3::new(g2, g3, g4)
-        }
-        /// H, C_x, G_x of eq. 6 from one evaluation of J, J̇, D, C and G; `None` at a singular pose.
-        fn cartesian_dynamics(
-            &self,
-            q: &Vector3<f64>,
-            qd: &Vector3<f64>,
-        ) -> Option<CartesianDynamics> {
-            /// α₂ = θ₂, the boom frame's angle to the base frame.
-            let (s2, c2) = sin_cos(q[0]);
-            /// α₃ = θ₃, the arm frame's angle to the boom frame.
-            let (s3, c3) = sin_cos(q[1]);
-            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
-            let (s4, c4) = sin_cos(q[2]);
-            /// φ₂₃ = α₂ + α₃, the arm's absolute angle (angle addition).
-            let s23 = s2 * c3 + c2 * s3;
-            let c23 = c2 * c3 - s2 * s3;
-            /// φ₂₃₄ = φ₂₃ + α₄, the bucket's absolute angle (= θ_O4).
-            let s234 = s23 * c4 + c23 * s4;
-            let c234 = c23 * c4 - s23 * s4;
-            /// α₃ + α₄, the bucket's angle to the boom (D depends on it).
-            let s34 = s3 * c4 + c3 * s4;
-            let c34 = c3 * c4 - s3 * s4;
-            /// O₂ − O₁ = R(φ₂)·ARM_PIN.
-            let (x12, z12) = (Self::ARM_PIN_X * c2, Self::ARM_PIN_X * s2);
-            /// O₃ − O₂ = R(φ₂₃)·BUCKET_PIN.
-            let (x23, z23) = (Self::BUCKET_PIN_X * c23, Self::BUCKET_PIN_X * s23);
-            /// O₄ − O₃ = R(φ₂₃₄)·TIP.
-            let (x34, z34) = (Self::TIP_X * c234, Self::TIP_X * s234);
-            /// O₄ − O₂.
-            let (x24, z24) = (x23 + x34, z23 + z34);
-            /// O₄ − O₁.
-            let (x14, z14) = (x12 + x24, z12 + z24);
-            let (qd2, qd3, qd4) = (qd[0], qd[1], qd[2]);
-            /// ω₂ = φ̇₂, rad/s.
-            let w2 = qd2;
-            /// ω₃ = φ̇₂₃.
-            let w3 = w2 + qd3;
-            /// ω₄ = φ̇₂₃₄.
-            let w4 = w3 + qd4;
-            /// ω₂·(O₂ − O₁).
-            let (wx12, wz12) = (w2 * x12, w2 * z12);
-            /// ω₃·(O₃ − O₂).
-            let (wx23, wz23) = (w3 * x23, w3 * z23);
-            /// ω₄·(O₄ − O₃).
-            let (wx34, wz34) = (w4 * x34, w4 * z34);
-            let (wx24, wz24) = (wx23 + wx34, wz23 + wz34);
-            let (wx14, wz14) = (wx12 + wx24, wz12 + wz24);
-            /// eq. 1: D = Σ mᵢ J_vᵢᵀ J_vᵢ + Iᵢ J_ωᵢᵀ J_ωᵢ, expanded in the relative angles.
-            let d22 = 720.9160901 + 205.686873 * c3 - 71.436924 * s3
-                + 18.968040000000002 * c4 - 10.870146 * s4 + 37.03284 * c34
-                - 21.222666 * s34;
-            let d23 = 65.4771761 + 102.8434365 * c3 - 35.718462 * s3
-                + 18.968040000000002 * c4 - 10.870146 * s4 + 18.51642 * c34
-                - 10.611333 * s34;
-            let d24 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4 + 18.51642 * c34
-                - 10.611333 * s34;
-            let d33 = 65.4771761 + 18.968040000000002 * c4 - 10.870146 * s4;
-            let d34 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4;
-            let d44 = 5.2463186;
-            /// c_kjm = ½(∂D_kj/∂θ_m + ∂D_km/∂θ_j − ∂D_jm/∂θ_k), each distinct one once; the others are 0 or ±these.
-            let christoffel_2_23 = -35.718462 * c3 - 102.8434365 * s3 - 10.611333 * c34
-                - 18.51642 * s34;
-            let christoffel_2_24 = -5.435073 * c4 - 9.484020000000001 * s4
-                - 10.611333 * c34 - 18.51642 * s34;
-            let christoffel_3_24 = -5.435073 * c4 - 9.484020000000001 * s4;
-            /// G = ∂V/∂θ with V = −Σ mᵢ g·cᵢ, expanded in the absolute angles.
-            let g2 = 3916.6287660000003 * c2 - 562.4288819999999 * s2 + 546.826077 * c23
-                - 189.91767600000003 * s23 + 98.45316000000001 * c234 - 56.421234 * s234;
-            let g3 = 546.826077 * c23 - 189.91767600000003 * s23
-                + 98.45316000000001 * c234 - 56.421234 * s234;
-            let g4 = 98.45316000000001 * c234 - 56.421234 * s234;
-            let j_inv = Matrix3::new(-z14, -z24, -z34, x14, x24, x34, 1.0, 1.0, 1.0)
-                .try_inverse()?;
-            let j_inv_t = j_inv.transpose();
-            let d = Matrix3::new(d22, d23, d24, d23, d33, d34, d24, d34, d44);
-            Some(CartesianDynamics {
-                inertia: j_inv_t * d * j_inv,
-                coriolis: j_inv_t
-                    * (Matrix3::new(
-                        christoffel_2_23 * qd3 + christoffel_2_24 * qd4,
-                        christoffel_2_23 * qd2 + christoffel_2_23 * qd3
-                            + christoffel_2_24 * qd4,
-                        christoffel_2_24 * qd2 + christoffel_2_24 * qd3
-                            + christoffel_2_24 * qd4,
-                        -christoffel_2_23 * qd2 + christoffel_3_24 * qd4,
-                        christoffel_3_24 * qd4,
-                        christoffel_3_24 * qd2 + christoffel_3_24 * qd3
-                            + christoffel_3_24 * qd4,
-                        -christoffel_2_24 * qd2 - christoffel_3_24 * qd3,
-                        -christoffel_3_24 * qd2 - christoffel_3_24 * qd3,
-                        0.0,
-                    )
-                        - d * j_inv
-                            * Matrix3::new(
-                                -wx14,
-                                -wx24,
-                                -wx34,
-                                -wz14,
-                                -wz24,
-                                -wz34,
-                                0.0,
-                                0.0,
-                                0.0,
-                            )) * j_inv,
-                gravity: j_inv_t * Vector3::new(g2, g3, g4),
-            })
         }
         /// D, Cθ̇, G, J, x and J̇θ̇ from one set of sines and cosines (the matrices
         /// beside them, unused, compile away).

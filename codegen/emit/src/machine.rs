@@ -12,7 +12,6 @@ use crate::ik::inverse_kinematics;
 
 /// The names the `machine` module imports; the machine's type must not shadow them.
 pub const IMPORTED: &[&str] = &[
-    "CartesianDynamics",
     "CylinderParameters",
     "DynamicsTerms",
     "ForceModel",
@@ -46,7 +45,7 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
     let coriolis_matrix = s.body(r.coriolis_matrix.clone());
     let coriolis_vector = s.body(r.coriolis_vector.clone());
     let gravity = s.body(r.gravity.clone());
-    let Results2 { inverse_dynamics, cartesian, terms_and_matrices, axis_terms } = shared_bodies(&cs, &r);
+    let Results2 { inverse_dynamics, terms_and_matrices, axis_terms } = shared_bodies(&cs, &r);
     let (ik, elbow) = inverse_kinematics(cx, &linkage);
     let cylinders = (0..3).map(|i| cylinder_functions(cx, i));
     let [y2, y3, y4] = per_cylinder("cylinder_position", "q");
@@ -66,7 +65,7 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
             use ::excavator::math::{acos, atan2, sin_cos, sqrt};
             use ::excavator::support::{distance_to_range, wrap_into};
             use ::excavator::{
-                CartesianDynamics, CylinderParameters, DynamicsTerms, HydraulicParameters, KinematicsError, Machine,
+                CylinderParameters, DynamicsTerms, HydraulicParameters, KinematicsError, Machine,
                 Matrix3, Parameters, Vector3,
             };
 
@@ -173,11 +172,6 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
                     #inverse_dynamics
                 }
 
-                /// H, C_x, G_x of eq. 6 from one evaluation of J, J̇, D, C and G; `None` at a singular pose.
-                fn cartesian_dynamics(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Option<CartesianDynamics> {
-                    #cartesian
-                }
-
                 /// D, Cθ̇, G, J, x and J̇θ̇ from one set of sines and cosines (the matrices
                 /// beside them, unused, compile away).
                 #[inline]
@@ -197,7 +191,6 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
 
 struct Results2 {
     inverse_dynamics: TokenStream,
-    cartesian: TokenStream,
     terms_and_matrices: TokenStream,
     axis_terms: TokenStream,
 }
@@ -207,16 +200,6 @@ fn shared_bodies(cs: &ChainScope, r: &crate::chain::Results) -> Results2 {
     let (inertia, coriolis, gravity) = (&r.inertia, &r.coriolis_vector, &r.gravity);
     let inverse_dynamics = s.body(quote!(#inertia * qdd + #coriolis + #gravity));
     let (jacobian, jdot, c_matrix) = (&r.jacobian, &r.jacobian_derivative, &r.coriolis_matrix);
-    let cartesian = s.body(quote! {
-        let j_inv = #jacobian.try_inverse()?;
-        let j_inv_t = j_inv.transpose();
-        let d = #inertia;
-        Some(CartesianDynamics {
-            inertia: j_inv_t * d * j_inv,
-            coriolis: j_inv_t * (#c_matrix - d * j_inv * #jdot) * j_inv,
-            gravity: j_inv_t * #gravity,
-        })
-    });
     let (tip, jdot_qd) = (&r.tip, &r.jacobian_derivative_times_velocity);
     // The cylinder maps from the chain's own sines and cosines of α₂, α₃, α₄.
     let [k2, k3, k4] = [0usize, 1, 2].map(|i| {
@@ -247,5 +230,5 @@ fn shared_bodies(cs: &ChainScope, r: &crate::chain::Results) -> Results2 {
             jacobian_derivative_times_velocity: #jdot_qd,
         }, #jdot, #c_matrix)
     });
-    Results2 { inverse_dynamics, cartesian, terms_and_matrices, axis_terms }
+    Results2 { inverse_dynamics, terms_and_matrices, axis_terms }
 }

@@ -64,13 +64,13 @@ impl PoseTerms {
 
     /// H, C_x, G_x of eq. 6 with the guarded inverse of J.
     pub fn cartesian_dynamics(&self) -> CartesianDynamics {
-        let (j_inv, d) = (&self.jacobian_inverse, &self.inertia);
-        let j_inv_t = j_inv.transpose();
-        CartesianDynamics {
-            inertia: j_inv_t * d * j_inv,
-            coriolis: j_inv_t * (self.coriolis - d * j_inv * self.jacobian_derivative) * j_inv,
-            gravity: j_inv_t * self.gravity,
-        }
+        CartesianDynamics::from_joint_space(
+            &self.jacobian_inverse,
+            &self.inertia,
+            &self.coriolis,
+            &self.jacobian_derivative,
+            &self.gravity,
+        )
     }
 }
 

@@ -67,6 +67,24 @@ pub struct CartesianDynamics {
     pub gravity: Vector3<f64>,
 }
 
+impl CartesianDynamics {
+    /// H, C_x, G_x from J⁻¹ and the joint-space D, C, J̇ and G.
+    pub fn from_joint_space(
+        j_inv: &Matrix3<f64>,
+        d: &Matrix3<f64>,
+        c: &Matrix3<f64>,
+        j_dot: &Matrix3<f64>,
+        g: &Vector3<f64>,
+    ) -> CartesianDynamics {
+        let j_inv_t = j_inv.transpose();
+        CartesianDynamics {
+            inertia: j_inv_t * d * j_inv,
+            coriolis: j_inv_t * (c - d * j_inv * j_dot) * j_inv,
+            gravity: j_inv_t * g,
+        }
+    }
+}
+
 /// The terms a controller needs each sample, computed together (generated code shares
 /// their common subexpressions).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -166,18 +184,13 @@ pub trait Machine {
         self.inertia_matrix(q).cholesky().map(|c| c.solve(&rhs))
     }
 
-    /// H, C_x, G_x of eq. 6; `None` at a singular pose.
+    /// H, C_x, G_x of eq. 6; `None` at a singular pose. From
+    /// [`Machine::dynamics_terms_and_matrices`], so generated code takes them from one set
+    /// of sines and cosines.
     fn cartesian_dynamics(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Option<CartesianDynamics> {
-        let j_inv = self.jacobian(q).try_inverse()?;
-        let j_inv_t = j_inv.transpose();
-        let d = self.inertia_matrix(q);
-        let c = self.coriolis_matrix(q, qd);
-        let j_dot = self.jacobian_derivative(q, qd);
-        Some(CartesianDynamics {
-            inertia: j_inv_t * d * j_inv,
-            coriolis: j_inv_t * (c - d * j_inv * j_dot) * j_inv,
-            gravity: j_inv_t * self.gravity_vector(q),
-        })
+        let (t, j_dot, c) = self.dynamics_terms_and_matrices(q, qd);
+        let j_inv = t.jacobian.try_inverse()?;
+        Some(CartesianDynamics::from_joint_space(&j_inv, &t.inertia, &c, &j_dot, &t.gravity))
     }
 
     /// T_L = Jᵀ F_e (eqs. 1 and 5): the joint load torques of the generalised force F_e =

@@ -21,7 +21,7 @@
 //! never flips sign with a velocity that crosses zero, which a resistance opposing the
 //! instantaneous velocity would do (a Coulomb-like relay the controllers then fight).
 
-use excavator_control::math::exp;
+use excavator_control::math::{exp, sin_cos};
 use excavator_control::{Machine, Matrix3, Parameters, Vector3};
 
 use crate::soil::{Ground, Soil};
@@ -428,7 +428,7 @@ impl<M: Machine> Plant<M> {
             // J_p = J_tip + perp(R(ψ)r)·j_ψ and J̇_pθ̇ = J̇_tipθ̇ − R(ψ)r·ψ̇².
             let mass = self.state.payload;
             let psi = terms.tip[2];
-            let (s, c) = excavator_control::math::sin_cos(psi);
+            let (s, c) = sin_cos(psi);
             let r =
                 [c * b.payload_offset[0] - s * b.payload_offset[1], s * b.payload_offset[0] + c * b.payload_offset[1]];
             let j = &terms.jacobian;

@@ -328,7 +328,7 @@ pub mod machine {
             let (h_dx, h_dz) = (kx - 0.88, kz);
             let h_dist = sqrt(h_dx * h_dx + h_dz * h_dz);
             let (h_ex, h_ez) = (h_dx / h_dist, h_dz / h_dist);
-            let h_along = (h_dist * h_dist) / (2.0 * h_dist);
+            let h_along = h_dist * h_dist / (2.0 * h_dist);
             let h_h2 = 0.0576 - h_along * h_along;
             let h_h = if h_h2 >= 0.0 { sqrt(h_h2) } else { 0.0 };
             let (h_x, h_z, h_meets) = if h_dist == 0.0 {

@@ -9,7 +9,7 @@ use excavator_spec::{Diagnostics, LoadedSpec};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 
-use crate::expr::{int, lit};
+use crate::expr::{Expr, add, int, lit, sub, var};
 use crate::names::{field_ident, type_ident};
 
 /// A run of value bits that sit next to each other in one byte of the frame.
@@ -122,7 +122,7 @@ fn message(m: &CanMessage, name: Ident, fields: &[Ident]) -> MessageCode {
     for (s, field) in m.signals.iter().zip(fields) {
         let bits = signal_bits(s.start_bit, s.length, s.byte_order, m.length).unwrap_or_default();
         let runs = runs(&bits);
-        let (scale, offset, min, max) = (lit(s.scale), lit(s.offset), lit(s.min), lit(s.max));
+        let (min, max) = (lit(s.min), lit(s.max));
         let (raw_lo, raw_hi) = raw_bounds(s);
         let (raw_lo, raw_hi) = (i64_lit(raw_lo), i64_lit(raw_hi));
         let signal_name = &s.name;
@@ -134,8 +134,7 @@ fn message(m: &CanMessage, name: Ident, fields: &[Ident]) -> MessageCode {
         } else {
             quote!((#read) as i64)
         };
-        let physical =
-            if s.offset == 0.0 { quote!(#scale * raw as f64) } else { quote!(#offset + #scale * raw as f64) };
+        let physical = add(&Expr::num(s.offset), &(Expr::num(s.scale) * var("raw").as_float())).tokens();
         decode.push(quote! {
             let #field = {
                 let raw = #raw;
@@ -145,14 +144,14 @@ fn message(m: &CanMessage, name: Ident, fields: &[Ident]) -> MessageCode {
                 #physical
             };
         });
-        let shifted = if s.offset == 0.0 { quote!(value) } else { quote!((value - #offset)) };
+        let raw_value = (sub(&var("value"), &Expr::num(s.offset)) / Expr::num(s.scale)).tokens();
         let write = write_raw(&runs);
         encode.push(quote! {
             let value = self.#field;
             if !(#min..=#max).contains(&value) {
                 return Err(CanError::OutOfRange { message: #message_name, signal: #signal_name, value, min: #min, max: #max });
             }
-            let raw = round(#shifted / #scale) as i64;
+            let raw = round(#raw_value) as i64;
             #write
         });
         let order = match s.byte_order {

@@ -5,7 +5,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use crate::Context;
-use crate::expr::{ident, lit};
+use crate::expr::{Expr, ident, lit};
 
 /// A named constant of the generated type.
 pub struct Named {
@@ -16,9 +16,8 @@ pub struct Named {
 
 impl Named {
     /// `Self::NAME`, for use in expressions.
-    pub fn path(&self) -> TokenStream {
-        let n = ident(&self.name);
-        quote!(Self::#n)
+    pub fn path(&self) -> Expr {
+        Expr::var(&format!("Self::{}", self.name))
     }
 }
 

@@ -6,11 +6,11 @@
 
 use excavator_model::cylinders::MapKind;
 use proc_macro2::TokenStream;
-use quote::{ToTokens, quote};
+use quote::quote;
 
 use crate::Context;
 use crate::chain::relative_angle;
-use crate::expr::{Val, add, ident, int, linear, lit, sub};
+use crate::expr::{Expr, add, ident, int, linear, lit, square, sub, var};
 use crate::ik::{joint_angle_of, wrapped};
 
 pub const CYLINDERS: [&str; 3] = ["boom", "arm", "bucket"];
@@ -22,76 +22,75 @@ pub const CYLINDERS: [&str; 3] = ["boom", "arm", "bucket"];
 /// is folded, in the same order of operations.
 fn circle_intersection(
     p: &str,
-    (c1x, c1z): (Val, Val),
-    r1: Val,
-    (c2x, c2z): (Val, Val),
-    r2: Val,
+    (c1x, c1z): (Expr, Expr),
+    r1: Expr,
+    (c2x, c2z): (Expr, Expr),
+    r2: Expr,
     side: f64,
 ) -> TokenStream {
-    let v = |s: &str| ident(&format!("{p}_{s}"));
-    let (along, h2, h, x, z, meets) = (v("along"), v("h2"), v("h"), v("x"), v("z"), v("meets"));
-    let square = |r: &Val| match r {
-        Val::Const(c) => Val::Const(c * c),
-        Val::Expr(e) => Val::expr(quote!(#e * #e)),
-    };
+    let name = |s: &str| format!("{p}_{s}");
+    let (along, h2, h, x, z, meets) = ["along", "h2", "h", "x", "z", "meets"].map(|s| ident(&name(s))).into();
+    let v = |s: &str| var(&name(s));
     let r_diff = sub(&square(&r1), &square(&r2));
-    let r1_sq = square(&r1).tokens();
+    let h2_value = (square(&r1) - v("along") * v("along")).tokens();
     let (c1x_t, c1z_t) = (c1x.tokens(), c1z.tokens());
-    match (&c1x, &c1z, &c2x, &c2z) {
-        (Val::Const(ax), Val::Const(az), Val::Const(bx), Val::Const(bz)) => {
+    match (c1x.constant(), c1z.constant(), c2x.constant(), c2z.constant()) {
+        (Some(ax), Some(az), Some(bx), Some(bz)) => {
             let (dx, dz) = (bx - ax, bz - az);
             let dist = (dx * dx + dz * dz).sqrt();
             if dist == 0.0 {
                 return quote!(let (#x, #z, #meets) = (#c1x_t, #c1z_t, false););
             }
             let (ex, ez) = (dx / dist, dz / dist);
-            let numerator = add(&r_diff, &Val::Const(dist * dist)).tokens();
-            let two_dist = lit(2.0 * dist);
-            let px = linear(*ax, &[(ex, quote!(#along)), (-side * ez, quote!(#h))]);
-            let pz = linear(*az, &[(ez, quote!(#along)), (side * ex, quote!(#h))]);
+            let along_value = (add(&r_diff, &Expr::num(dist * dist)) / Expr::num(2.0 * dist)).tokens();
+            let px = linear(ax, &[(ex, v("along")), (-side * ez, v("h"))]).tokens();
+            let pz = linear(az, &[(ez, v("along")), (side * ex, v("h"))]).tokens();
             quote! {
-                let #along = (#numerator) / #two_dist;
-                let #h2 = #r1_sq - #along * #along;
+                let #along = #along_value;
+                let #h2 = #h2_value;
                 let #h = if #h2 >= 0.0 { sqrt(#h2) } else { 0.0 };
                 let (#x, #z, #meets) = (#px, #pz, #h2 >= 0.0);
             }
         }
         _ => {
-            let (dx, dz, dist, ex, ez) = (v("dx"), v("dz"), v("dist"), v("ex"), v("ez"));
+            let (dx, dz, dist, ex, ez) = ["dx", "dz", "dist", "ex", "ez"].map(|s| ident(&name(s))).into();
             let (dx_value, dz_value) = (sub(&c2x, &c1x).tokens(), sub(&c2z, &c1z).tokens());
-            // perp(e)·(side·h) = (−e_z, e_x)·(side·h)
-            let (off_x, off_z) = if side > 0.0 {
-                (quote!(- #ez * #h), quote!(+ #ex * #h))
+            let dist_value = Expr::call("sqrt", &[v("dx") * v("dx") + v("dz") * v("dz")]).tokens();
+            let (ex_value, ez_value) = ((v("dx") / v("dist")).tokens(), (v("dz") / v("dist")).tokens());
+            let along_value = (add(&r_diff, &(v("dist") * v("dist"))) / (Expr::num(2.0) * v("dist"))).tokens();
+            // c1 + e·along + perp(e)·(side·h), perp(e) = (−e_z, e_x).
+            let base_x = add(&c1x, &(v("ex") * v("along")));
+            let base_z = add(&c1z, &(v("ez") * v("along")));
+            let (px, pz) = if side > 0.0 {
+                (base_x - v("ez") * v("h"), base_z + v("ex") * v("h"))
             } else {
-                (quote!(+ #ez * #h), quote!(- #ex * #h))
+                (base_x + v("ez") * v("h"), base_z - v("ex") * v("h"))
             };
-            let base_x = add(&c1x, &Val::expr(quote!(#ex * #along))).tokens();
-            let base_z = add(&c1z, &Val::expr(quote!(#ez * #along))).tokens();
-            let numerator = add(&r_diff, &Val::expr(quote!(#dist * #dist))).tokens();
+            let (px, pz) = (px.tokens(), pz.tokens());
             quote! {
                 let (#dx, #dz) = (#dx_value, #dz_value);
-                let #dist = sqrt(#dx * #dx + #dz * #dz);
-                let (#ex, #ez) = (#dx / #dist, #dz / #dist);
-                let #along = (#numerator) / (2.0 * #dist);
-                let #h2 = #r1_sq - #along * #along;
+                let #dist = #dist_value;
+                let (#ex, #ez) = (#ex_value, #ez_value);
+                let #along = #along_value;
+                let #h2 = #h2_value;
                 let #h = if #h2 >= 0.0 { sqrt(#h2) } else { 0.0 };
                 let (#x, #z, #meets) = if #dist == 0.0 {
                     (#c1x_t, #c1z_t, false)
                 } else {
-                    (#base_x #off_x, #base_z #off_z, #h2 >= 0.0)
+                    (#px, #pz, #h2 >= 0.0)
                 };
             }
         }
     }
 }
 
-fn pair(p: [f64; 2]) -> (Val, Val) {
-    (Val::Const(p[0]), Val::Const(p[1]))
+fn pair(p: [f64; 2]) -> (Expr, Expr) {
+    (Expr::num(p[0]), Expr::num(p[1]))
 }
 
 /// `a·c − b·s` and `a·s + b·c` for numbers a, b: R(α)(a, b).
-fn rotate(a: f64, b: f64) -> (TokenStream, TokenStream) {
-    (linear(0.0, &[(a, quote!(c)), (-b, quote!(s))]), linear(0.0, &[(a, quote!(s)), (b, quote!(c))]))
+fn rotate(a: f64, b: f64) -> (Expr, Expr) {
+    (linear(0.0, &[(a, var("c")), (-b, var("s"))]), linear(0.0, &[(a, var("s")), (b, var("c"))]))
 }
 
 /// The inherent functions of one cylinder.
@@ -100,8 +99,9 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
     let map = &cx.model.cylinders[i];
     let joint = &cx.spec.linkage.joints[i];
     let cylinder = &cx.spec.cylinders[i];
-    let alpha = relative_angle(cx, i, quote!(theta));
-    let retracted = lit(cylinder.retracted_length);
+    let sin_cos_alpha = Expr::call("sin_cos", &[relative_angle(cx, i, var("theta"))]).tokens();
+    let length_less_retracted = (var("length") - Expr::num(cylinder.retracted_length)).tokens();
+    let length_of_y = (var("y") + Expr::num(cylinder.retracted_length)).tokens();
     let stroke = lit(cylinder.stroke);
     let sign = joint.axis_sign;
     let index = int(i);
@@ -118,11 +118,10 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
         MapKind::TwoPin { u, v, branch } => {
             let (uv_dot, uv_cross) = (u.dot(v), u.x * v.y - u.y * v.x);
             let (a, b) = (u.norm(), v.norm());
-            let (ab_sq, two_ab) = (lit(a * a + b * b), lit(2.0 * a * b));
-            let angle_shift = Val::Const(u.y.atan2(u.x) - v.y.atan2(v.x));
+            let cosine = ((Expr::num(a * a + b * b) - var("length") * var("length")) / Expr::num(2.0 * a * b)).tokens();
+            let angle_shift = Expr::num(u.y.atan2(u.x) - v.y.atan2(v.x));
             let (rvx, rvz) = rotate(v.x, v.y);
-            let (dx, dz) =
-                (sub(&Val::expr(rvx), &Val::Const(u.x)).tokens(), sub(&Val::expr(rvz), &Val::Const(u.y)).tokens());
+            let (dx, dz) = (sub(&rvx, &Expr::num(u.x)).tokens(), sub(&rvz, &Expr::num(u.y)).tokens());
             let rotated = quote! {
                 /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
                 /// from the joint).
@@ -130,16 +129,17 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
                 let dz = #dz;
                 let length = sqrt(dx * dx + dz * dz);
             };
-            let arm = linear(0.0, &[(uv_dot * sign, quote!(s)), (uv_cross * sign, quote!(c))]);
-            let branch_acos = Val::expr(if *branch > 0.0 { quote!(acos(c)) } else { quote!(-acos(c)) });
+            let arm = linear(0.0, &[(uv_dot * sign, var("s")), (uv_cross * sign, var("c"))]);
+            let acos = Expr::call("acos", &[var("c")]);
+            let branch_acos = if *branch > 0.0 { acos } else { -acos };
             let alpha_value = add(&branch_acos, &angle_shift).tokens();
-            let theta = wrapped(cx, i, joint_angle_of(cx, i, quote!(alpha)));
+            let theta = wrapped(cx, i, joint_angle_of(cx, i, var("alpha"))).tokens();
             (
                 rotated,
-                quote!((#arm) / length),
+                (arm / var("length")).tokens(),
                 quote! {
                     /// The law of cosines: ℓ² = |u|² + |v|² − 2|u||v|cos φ, φ = α + ∠v − ∠u.
-                    let c = (#ab_sq - length * length) / #two_ab;
+                    let c = #cosine;
                     if !(-1.0..=1.0).contains(&c) {
                         return Err(KinematicsError::LinkageCannotClose { cylinder: #index, position: y });
                     }
@@ -153,11 +153,11 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
             let (gx, gz) = pair([g.x, g.y]);
             let (jx, jz) = pair([j.x, j.y]);
             let (ox, oz) = pair(joint.origin);
-            let (r_jh, r_hk, r_ok) = (Val::Const(*r_jh), Val::Const(*r_hk), Val::Const(k_child.norm()));
-            let angle_k = Val::Const(k_child.y.atan2(k_child.x));
+            let (r_jh, r_hk, r_ok) = (Expr::num(*r_jh), Expr::num(*r_hk), Expr::num(k_child.norm()));
+            let angle_k = Expr::num(k_child.y.atan2(k_child.x));
             let (rkx, rkz) = rotate(k_child.x, k_child.y);
-            let (kx, kz) = (add(&ox, &Val::expr(quote!(rkx))).tokens(), add(&oz, &Val::expr(quote!(rkz))).tokens());
-            let var = |name: &str| Val::expr(ident(name).into_token_stream());
+            let (rkx, rkz) = (rkx.tokens(), rkz.tokens());
+            let (kx, kz) = (add(&ox, &var("rkx")).tokens(), add(&oz, &var("rkz")).tokens());
             let h_pin = circle_intersection(
                 "h",
                 (jx.clone(), jz.clone()),
@@ -176,7 +176,8 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
                 let (gh_x, gh_z) = (#ghx, #ghz);
                 let length = sqrt(gh_x * gh_x + gh_z * gh_z);
             };
-            let (dkx, dkz) = if sign > 0.0 { (quote!(-rkz), quote!(rkx)) } else { (quote!(rkz), quote!(-rkx)) };
+            let (dkx, dkz) = if sign > 0.0 { (-var("rkz"), var("rkx")) } else { (var("rkz"), -var("rkx")) };
+            let (dkx, dkz) = (dkx.tokens(), dkz.tokens());
             let (jhx, jhz) = (sub(&jz, &var("h_z")).tokens(), sub(&var("h_x"), &jx).tokens());
             let inverse_h = circle_intersection("h", (gx, gz), var("length"), (jx, jz), r_jh, *inverse_side_h);
             let inverse_k = circle_intersection(
@@ -187,9 +188,9 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
                 r_ok,
                 -*inverse_side_k,
             );
-            let (okx, okz) = (sub(&var("k_x"), &ox).tokens(), sub(&var("k_z"), &oz).tokens());
-            let alpha_value = sub(&Val::expr(quote!(atan2(#okz, #okx))), &angle_k).tokens();
-            let theta = wrapped(cx, i, joint_angle_of(cx, i, quote!(alpha)));
+            let (okx, okz) = (sub(&var("k_x"), &ox), sub(&var("k_z"), &oz));
+            let alpha_value = sub(&Expr::call("atan2", &[okz, okx]), &angle_k).tokens();
+            let theta = wrapped(cx, i, joint_angle_of(cx, i, var("alpha"))).tokens();
             (
                 pins,
                 quote! {{
@@ -251,7 +252,7 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
         #[doc = #doc_kinematics]
         #[inline]
         pub fn #kinematics(theta: f64) -> (f64, f64) {
-            let (s, c) = sin_cos(#alpha);
+            let (s, c) = #sin_cos_alpha;
             Self::#kinematics_of(s, c)
         }
 
@@ -259,7 +260,7 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
         #[inline]
         pub fn #kinematics_of(s: f64, c: f64) -> (f64, f64) {
             #prelude
-            (length - #retracted, #arm_tail)
+            (#length_less_retracted, #arm_tail)
         }
 
         #[doc = #doc_angle]
@@ -271,7 +272,7 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
             if !(0.0..=#stroke).contains(&y) {
                 return Err(KinematicsError::OutsideStroke { cylinder: #index, position: y, stroke: #stroke });
             }
-            let length = y + #retracted;
+            let length = #length_of_y;
             #inverse_body
         }
 

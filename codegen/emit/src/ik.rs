@@ -9,25 +9,19 @@ use quote::quote;
 
 use crate::Context;
 use crate::constants::LinkageConstants;
-use crate::expr::{Val, ident, linear, lit, sub};
+use crate::expr::{Expr, linear, lit, sub, var};
 
 /// `sign_k·(relative − offset_k)`, the joint angle whose relative angle is `relative`.
-pub fn joint_angle_of(cx: &Context, k: usize, relative: TokenStream) -> TokenStream {
+pub fn joint_angle_of(cx: &Context, k: usize, relative: Expr) -> Expr {
     let j = &cx.spec.linkage.joints[k];
-    let shifted = if j.angle_offset == 0.0 {
-        relative
-    } else {
-        let off = lit(j.angle_offset);
-        quote!((#relative - #off))
-    };
-    if j.axis_sign > 0.0 { shifted } else { quote!(-#shifted) }
+    let shifted = sub(&relative, &Expr::num(j.angle_offset));
+    if j.axis_sign > 0.0 { shifted } else { -shifted }
 }
 
 /// `wrap_into(θ, lower, upper)` for joint k.
-pub fn wrapped(cx: &Context, k: usize, theta: TokenStream) -> TokenStream {
+pub fn wrapped(cx: &Context, k: usize, theta: Expr) -> Expr {
     let j = &cx.spec.linkage.joints[k];
-    let (lower, upper) = (lit(j.lower), lit(j.upper));
-    quote!(wrap_into(#theta, #lower, #upper))
+    Expr::call("wrap_into", &[theta, Expr::num(j.lower), Expr::num(j.upper)])
 }
 
 /// The methods `inverse_kinematics` (of the trait) and `elbow_solution` (private).
@@ -38,36 +32,32 @@ pub fn inverse_kinematics(cx: &Context, linkage: &LinkageConstants) -> (TokenStr
     let (g1, g2) = (o1.y.atan2(o1.x), o2.y.atan2(o2.x));
     let limits = cx.model.limits();
     let preferred = elbow_branch(chain, 0.5 * (limits.lower[1] + limits.upper[1]));
-    let (l1_sq, l2_sq, two_l1_l2) = (lit(l1 * l1), lit(l2 * l2), lit(2.0 * l1 * l2));
+    let (l1_sq, l2_sq, two_l1_l2) = (Expr::num(l1 * l1), Expr::num(l2 * l2), Expr::num(2.0 * l1 * l2));
     let (min, max) = (lit((l1 - l2).abs()), lit(l1 + l2));
     let g12 = g1 - g2;
     let (sin_g12, cos_g12) = (g12.sin(), g12.cos());
-    let tip = crate::chain::rotated(&linkage.tip, "c_psi", "s_psi");
-    let wx = sub(&Val::expr(quote!(x[0] - tip_x)), &Val::Const(linkage.boom_foot.x.value)).tokens();
-    let wz = sub(&Val::expr(quote!(x[1] - tip_z)), &Val::Const(linkage.boom_foot.z.value)).tokens();
-    let vx = linear(o1.x, &[(o2.x, quote!(c_beta)), (-o2.y, quote!(s_beta))]);
-    let vz = linear(o1.y, &[(o2.x, quote!(s_beta)), (o2.y, quote!(c_beta))]);
+    let tip = Expr::tuple(&<[Expr; 2]>::from(crate::chain::rotated(&linkage.tip, "c_psi", "s_psi"))).tokens();
+    let wx = sub(&(Expr::index("x", 0) - var("tip_x")), &Expr::num(linkage.boom_foot.x.value)).tokens();
+    let wz = sub(&(Expr::index("x", 1) - var("tip_z")), &Expr::num(linkage.boom_foot.z.value)).tokens();
+    let cosine = ((var("r") * var("r") - l1_sq - l2_sq) / two_l1_l2).tokens();
+    let vx = linear(o1.x, &[(o2.x, var("c_beta")), (-o2.y, var("s_beta"))]).tokens();
+    let vz = linear(o1.y, &[(o2.x, var("s_beta")), (o2.y, var("c_beta"))]).tokens();
     // β = γ₁ − γ₂ ± acos(c), the preferred elbow first (the sign of sin(β + γ₂ − γ₁) at the
     // arm's mid-range angle); sin β and cos β by angle addition.
     let elbow = |branch: f64| {
-        let beta = linear(g12, &[(branch, quote!(elbow))]);
-        let s_beta = linear(0.0, &[(sin_g12, quote!(c)), (branch * cos_g12, quote!(sin_elbow))]);
-        let c_beta = linear(0.0, &[(cos_g12, quote!(c)), (-branch * sin_g12, quote!(sin_elbow))]);
-        quote!(Self::elbow_solution(#beta, #s_beta, #c_beta, heading, psi))
+        let beta = linear(g12, &[(branch, var("elbow"))]);
+        let s_beta = linear(0.0, &[(sin_g12, var("c")), (branch * cos_g12, var("sin_elbow"))]);
+        let c_beta = linear(0.0, &[(cos_g12, var("c")), (-branch * sin_g12, var("sin_elbow"))]);
+        Expr::call("Self::elbow_solution", &[beta, s_beta, c_beta, var("heading"), var("psi")]).tokens()
     };
     let (first, second) = (elbow(preferred), elbow(-preferred));
-    let relative = [0usize, 1, 2].map(|k| {
-        let r = [quote!(a2), quote!(beta), quote!(psi - a3)][k].clone();
-        wrapped(cx, k, joint_angle_of(cx, k, r))
-    });
-    let [q2, q3, q4] = relative;
-    let distances = [0usize, 1, 2].map(|k| {
+    let relative = [var("a2"), var("beta"), var("psi") - var("a3")];
+    let [q2, q3, q4] = std::array::from_fn(|k| wrapped(cx, k, joint_angle_of(cx, k, relative[k].clone())).tokens());
+    let [d2, d3, d4]: [Expr; 3] = std::array::from_fn(|k| {
         let j = &cx.spec.linkage.joints[k];
-        let (lower, upper) = (lit(j.lower), lit(j.upper));
-        let v = ident(["q2", "q3", "q4"][k]);
-        quote!(distance_to_range(#v, #lower, #upper))
+        Expr::call("distance_to_range", &[var(["q2", "q3", "q4"][k]), Expr::num(j.lower), Expr::num(j.upper)])
     });
-    let [v2, v3, v4] = distances;
+    let total_distance = (d2 + d3 + d4).tokens();
     let lowers = cx.spec.linkage.joints.each_ref().map(|j| lit(j.lower));
     let uppers = cx.spec.linkage.joints.each_ref().map(|j| lit(j.upper));
     let [lo2, lo3, lo4] = lowers;
@@ -85,7 +75,7 @@ pub fn inverse_kinematics(cx: &Context, linkage: &LinkageConstants) -> (TokenStr
             let wz = #wz;
             let r = sqrt(wx * wx + wz * wz);
             /// cos(β + γ₂ − γ₁) by the law of cosines in the boom–arm triangle.
-            let c = (r * r - #l1_sq - #l2_sq) / #two_l1_l2;
+            let c = #cosine;
             if !(-1.0..=1.0).contains(&c) {
                 return Err(KinematicsError::OutOfReach { distance: r, min: #min, max: #max });
             }
@@ -132,7 +122,7 @@ pub fn inverse_kinematics(cx: &Context, linkage: &LinkageConstants) -> (TokenStr
             let q2 = #q2;
             let q3 = #q3;
             let q4 = #q4;
-            (Vector3::new(q2, q3, q4), #v2 + #v3 + #v4)
+            (Vector3::new(q2, q3, q4), #total_distance)
         }
     };
     (ik, helper)

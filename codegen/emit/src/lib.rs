@@ -207,6 +207,23 @@ mod tests {
         assert!(m[2].contains("can.messages[4].name: the message name \"_\" gives no Rust type name"), "{m:?}");
     }
 
+    /// The defect that made `expr` a tree: with `axis: -1` on the bucket the inverse
+    /// kinematics must negate ψ − a₃ as a whole. (The zoo compiles and runs such machines.)
+    #[test]
+    fn a_negative_axis_negates_the_whole_relative_angle() {
+        let mut loaded = pc05();
+        let bucket = &mut loaded.spec.linkage.joints[2];
+        bucket.axis_sign = -1.0;
+        (bucket.lower, bucket.upper) = (-bucket.upper, -bucket.lower);
+        let code = emit(&loaded, "pc05.yaml").unwrap_or_else(|d| panic!("{d}"));
+        let text = pretty(&code, "pc05.yaml").unwrap_or_else(|e| panic!("{e}"));
+        assert!(
+            text.contains("let q4 = wrap_into(-(psi - a3), "),
+            "{}",
+            &text[text.find("let q4").unwrap_or(0)..][..80]
+        );
+    }
+
     #[test]
     fn the_macro_reports_every_problem_on_the_literal() {
         let lit: syn::LitStr = syn::parse_quote!("tests/corpus/invalid/many_errors.yaml");

@@ -7,7 +7,7 @@ use crate::Context;
 use crate::chain::{ChainScope, JOINT_NUMBERS, results};
 use crate::constants::{self, LinkageConstants};
 use crate::cylinders::{CYLINDERS, cylinder_functions};
-use crate::expr::ident;
+use crate::expr::{Expr, var};
 use crate::ik::inverse_kinematics;
 
 /// The names the `machine` module imports; the machine's type must not shadow them.
@@ -23,12 +23,8 @@ pub const IMPORTED: &[&str] = &[
     "Vector3",
 ];
 
-fn per_cylinder(suffix: &str, arg: &str) -> [TokenStream; 3] {
-    [0usize, 1, 2].map(|i| {
-        let f = ident(&format!("{}_{suffix}", CYLINDERS[i]));
-        let (a, index) = (ident(arg), crate::expr::int(i));
-        quote!(Self::#f(#a[#index]))
-    })
+fn per_cylinder(suffix: &str, arg: &str) -> [Expr; 3] {
+    [0usize, 1, 2].map(|i| Expr::call(&format!("Self::{}_{suffix}", CYLINDERS[i]), &[Expr::index(arg, i)]))
 }
 
 pub fn module(cx: &Context, name: &Ident) -> TokenStream {
@@ -37,14 +33,14 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
     let cs = ChainScope::new(cx, &linkage);
     let r = results(cx, &cs);
     let s = &cs.scope;
-    let tip = s.body(r.tip.clone());
-    let jacobian = s.body(r.jacobian.clone());
-    let jacobian_derivative = s.body(r.jacobian_derivative.clone());
-    let jdot_qd = s.body(r.jacobian_derivative_times_velocity.clone());
-    let inertia = s.body(r.inertia.clone());
-    let coriolis_matrix = s.body(r.coriolis_matrix.clone());
-    let coriolis_vector = s.body(r.coriolis_vector.clone());
-    let gravity = s.body(r.gravity.clone());
+    let tip = s.body(r.tip.tokens());
+    let jacobian = s.body(r.jacobian.tokens());
+    let jacobian_derivative = s.body(r.jacobian_derivative.tokens());
+    let jdot_qd = s.body(r.jacobian_derivative_times_velocity.tokens());
+    let inertia = s.body(r.inertia.tokens());
+    let coriolis_matrix = s.body(r.coriolis_matrix.tokens());
+    let coriolis_vector = s.body(r.coriolis_vector.tokens());
+    let gravity = s.body(r.gravity.tokens());
     let Results2 { inverse_dynamics, terms_and_matrices, axis_terms } = shared_bodies(&cs, &r);
     let (ik, elbow) = inverse_kinematics(cx, &linkage);
     let cylinders = (0..3).map(|i| cylinder_functions(cx, i));
@@ -197,16 +193,16 @@ struct Results2 {
 
 fn shared_bodies(cs: &ChainScope, r: &crate::chain::Results) -> Results2 {
     let s = &cs.scope;
-    let (inertia, coriolis, gravity) = (&r.inertia, &r.coriolis_vector, &r.gravity);
-    let inverse_dynamics = s.body(quote!(#inertia * qdd + #coriolis + #gravity));
-    let (jacobian, jdot, c_matrix) = (&r.jacobian, &r.jacobian_derivative, &r.coriolis_matrix);
-    let (tip, jdot_qd) = (&r.tip, &r.jacobian_derivative_times_velocity);
+    let inverse_dynamics =
+        s.body((r.inertia.clone() * var("qdd") + r.coriolis_vector.clone() + r.gravity.clone()).tokens());
+    let [inertia, coriolis, gravity] = [&r.inertia, &r.coriolis_vector, &r.gravity].map(Expr::tokens);
+    let [jacobian, jdot, c_matrix] = [&r.jacobian, &r.jacobian_derivative, &r.coriolis_matrix].map(Expr::tokens);
+    let [tip, jdot_qd] = [&r.tip, &r.jacobian_derivative_times_velocity].map(Expr::tokens);
     // The cylinder maps from the chain's own sines and cosines of α₂, α₃, α₄.
     let [k2, k3, k4] = [0usize, 1, 2].map(|i| {
-        let f = ident(&format!("{}_cylinder_kinematics_of", CYLINDERS[i]));
         let n = JOINT_NUMBERS[i];
-        let (s, c) = (ident(&format!("s{n}")), ident(&format!("c{n}")));
-        quote!(Self::#f(#s, #c))
+        let f = format!("Self::{}_cylinder_kinematics_of", CYLINDERS[i]);
+        Expr::call(&f, &[var(&format!("s{n}")), var(&format!("c{n}"))]).tokens()
     });
     let cylinders = quote! {
         let (boom_y, boom_arm) = #k2;

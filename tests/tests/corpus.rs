@@ -181,6 +181,48 @@ const CASES: &[Case] = &[
     urdf("urdf_inertia_not_physical", &[("ixx=\"1.79\"", "ixx=\"40\"")]),
     urdf("urdf_malformed_xml", &[("  <link name=\"bucket_tip\"/>\n", "  <link name=\"bucket_tip\">\n")]),
     urdf("urdf_broken_chain", &[("<parent link=\"arm_link\"/>", "<parent link=\"boom_link\"/>")]),
+    // URDFs as new users meet them: placeholders, each refused with the sidecar key that
+    // replaces it.
+    urdf("urdf_placeholder_limits", &[("lower=\"-2.553417\" upper=\"-0.542797\"", "lower=\"-1e6\" upper=\"1e6\"")]),
+    urdf(
+        "urdf_placeholder_inertia",
+        &[(
+            "<inertia ixx=\"0.178\" ixy=\"0\" ixz=\"0\" iyy=\"1.78\" iyz=\"0\" izz=\"1.691\"/>",
+            "<inertia ixx=\"1e-6\" ixy=\"0\" ixz=\"0\" iyy=\"1e-6\" iyz=\"0\" izz=\"1e-6\"/>",
+        )],
+    ),
+    urdf(
+        "urdf_base_at_boom_foot",
+        &[("<origin xyz=\"0.25 0 0.8616\" rpy=\"0 0 0\"/>", "<origin xyz=\"0.25 0 0\" rpy=\"0 0 0\"/>")],
+    ),
+    Case {
+        name: "urdf_range_from_cylinder_ambiguous",
+        base: Base::Pc05Urdf,
+        yaml: &[("  tip_frame: bucket_tip\n", "  tip_frame: bucket_tip\n  limits: { arm: from_cylinder }\n")],
+        urdf: Some(&[("lower=\"-2.553417\" upper=\"-0.542797\"", "lower=\"-1e6\" upper=\"1e6\"")]),
+    },
+    Case {
+        name: "urdf_sidecar_overrides_invalid",
+        base: Base::Pc05Urdf,
+        yaml: &[(
+            "  tip_frame: bucket_tip\n",
+            "  tip_frame: bucket_tip\n  limits: { boom: 42, arm: [1 rad, -1 rad] }\n  limit_margin: 5 mm\n  inertias:\n    bucket: { mass: 38.6 kg, centre_of_mass: [0.26 m, 0.149 m] }\n",
+        )],
+        urdf: Some(&[]),
+    },
+    yaml(
+        "limits_without_urdf",
+        &[("  bucket_capacity: 0.025 m^3 ", "  bucket_capacity: 0.025 m^3\n  limits: { boom: from_cylinder }")],
+    ),
+    yaml(
+        "base_height_implausible",
+        &[("  bucket_capacity: 0.025 m^3 ", "  bucket_capacity: 0.025 m^3\n  base_height: 50 m")],
+    ),
+    yaml(
+        "boom_foot_below_ground",
+        &[("  bucket_capacity: 0.025 m^3 ", "  bucket_capacity: 0.025 m^3\n  base_height: -1 m")],
+    ),
+    yaml("placeholder_pitch_inertia", &[("pitch_inertia: 1.78 kg m^2", "pitch_inertia: 1e-6 kg m^2")]),
 ];
 
 /// A URDF case whose sidecar names a joint the URDF does not have: a YAML edit on the

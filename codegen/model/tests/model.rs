@@ -195,3 +195,25 @@ fn matches_the_parameter_notes_at_their_first_pose() {
         assert!(rel_close(got, want, 0.015, 0.0), "dy/dθ: {got} vs {want}");
     }
 }
+
+/// The spec crate's pin-to-pin lengths (what `limits: from_cylinder` is derived from) are
+/// the model's, on every built-in machine, over a whole turn of each joint.
+#[test]
+fn the_validators_cylinder_lengths_are_the_models() {
+    use excavator_model::cylinders::CylinderMap;
+    for name in ["pc05", "mini", "large"] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../machine-specs/{name}.yaml"));
+        let spec = excavator_spec::load(&path, name).unwrap_or_else(|d| panic!("{d}")).spec;
+        for (joint, cylinder) in spec.linkage.joints.iter().zip(&spec.cylinders) {
+            let map = CylinderMap::new(cylinder, joint);
+            for i in 0..720 {
+                let q = -std::f64::consts::PI + f64::from(i) * std::f64::consts::PI / 360.0;
+                if let Some(length) = excavator_spec::geometry::pin_to_pin_length(cylinder, joint, q) {
+                    assert!((length - map.length(q)).abs() < 1e-12, "{name} {:?} at {q}: {length}", cylinder.joint);
+                } else {
+                    assert!(!map.four_bar_pose(q).closes, "{name} {:?} at {q}", cylinder.joint);
+                }
+            }
+        }
+    }
+}

@@ -113,6 +113,10 @@ pub struct Linkage {
     /// The bucket: its cutting width b (eq. 2) and heaped capacity, when the spec gives
     /// them (the simulator's soil model needs them).
     pub bucket: Option<Bucket>,
+    /// The height above the ground of the frame the spec (or its URDF) gives the linkage in,
+    /// m. Already applied: the base frame of this IR is on the ground (z = 0), so the boom
+    /// foot and the pins on the base are this much higher than written.
+    pub base_height: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -16,6 +16,8 @@
 
 pub mod can;
 pub mod diagnostics;
+pub mod fmt;
+pub mod geometry;
 pub mod ir;
 pub mod raw;
 pub mod source;
@@ -42,6 +44,9 @@ pub struct LoadedSpec {
     pub index: SourceIndex,
     /// Every file read: the YAML and, when there is one, the URDF.
     pub files: Vec<PathBuf>,
+    /// What the files say that the model does not use (URDF elements it ignores), each
+    /// with its position: for the tools to print.
+    pub warnings: Diagnostics,
 }
 
 impl LoadedSpec {
@@ -80,10 +85,11 @@ pub fn load_source_with(source: SourceFile, companions: &[SourceFile]) -> Result
     let mut cx = Context::new(&source, &index);
     cx.companions = companions;
     let spec = validate::validate(&mut cx, &raw, &mut files);
-    let mut diagnostics = cx.diagnostics;
+    let (mut diagnostics, mut warnings) = (cx.diagnostics, cx.warnings);
     diagnostics.sort();
+    warnings.sort();
     match spec {
-        Some(spec) if diagnostics.is_empty() => Ok(LoadedSpec { spec, source, index, files }),
+        Some(spec) if diagnostics.is_empty() => Ok(LoadedSpec { spec, source, index, files, warnings }),
         _ => {
             if diagnostics.is_empty() {
                 // Every `None` above comes with a diagnostic; this guards the invariant.

@@ -54,6 +54,43 @@ pub struct RawLinkage {
     pub bucket_width: Option<Leaf>,
     /// The bucket's heaped capacity, m³ (for the payload).
     pub bucket_capacity: Option<Leaf>,
+    /// The base frame's height above the ground, m (default 0: the base frame on the ground).
+    pub base_height: Option<Leaf>,
+    /// With a URDF: joint ranges that replace the URDF's, each `[lower, upper]` or
+    /// `from_cylinder`.
+    pub limits: Option<RawLimits>,
+    /// The stroke kept free at each end when a range comes `from_cylinder`, m.
+    pub limit_margin: Option<Leaf>,
+    /// With a URDF: mass properties that replace the URDF's inertials.
+    pub inertias: Option<RawInertias>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a mapping from boom, arm and bucket to [lower, upper] or from_cylinder")]
+pub struct RawLimits {
+    pub boom: Option<Leaf>,
+    pub arm: Option<Leaf>,
+    pub bucket: Option<Leaf>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a mapping from boom, arm and bucket to mass properties")]
+pub struct RawInertias {
+    pub boom: Option<RawInertia>,
+    pub arm: Option<RawInertia>,
+    pub bucket: Option<RawInertia>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "mass properties: a mapping with mass, centre_of_mass and pitch_inertia or inertia_tensor"
+)]
+pub struct RawInertia {
+    pub mass: Option<Leaf>,
+    pub centre_of_mass: Option<Leaf>,
+    pub pitch_inertia: Option<Leaf>,
+    pub inertia_tensor: Option<Leaf>,
 }
 
 #[derive(Debug, Default, Deserialize)]

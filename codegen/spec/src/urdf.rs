@@ -12,9 +12,11 @@ use std::path::{Path, PathBuf};
 use serde_yaml::Value;
 
 use crate::diagnostics::{Diagnostic, Location};
+use crate::geometry::RangeHint;
 use crate::ir::{Joint, JointGeometry, LinkInertia, Linkage, LinkageSource, Mat3, Vec2};
 use crate::raw::RawLinkage;
 use crate::source::{SourceFile, read_source};
+use crate::units::Dimension;
 use crate::validate::context::{Context, join, num};
 use crate::validate::linkage::inertia_tensor_problem;
 
@@ -22,8 +24,42 @@ use crate::validate::linkage::inertia_tensor_problem;
 /// round-off such as 1e-17).
 const PLANAR_TOLERANCE: f64 = 1e-9;
 
-/// Reads the URDF the YAML names and builds the planar linkage from it.
-pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str, files: &mut Vec<PathBuf>) -> Option<Linkage> {
+/// A joint range to be derived from the joint's cylinder once the cylinders are read
+/// (`linkage.limits.<joint>: from_cylinder`).
+#[derive(Clone, Debug)]
+pub struct DerivedRange {
+    pub joint: Joint,
+    /// The stroke kept free at each end, m.
+    pub margin: f64,
+    /// Which of the intervals inside the stroke.
+    pub hint: crate::geometry::RangeHint,
+    /// The YAML path of the `from_cylinder` entry.
+    pub path: String,
+}
+
+/// What the sidecar says of one joint's range.
+enum RangeChoice {
+    /// The URDF's `<limit>`.
+    Urdf,
+    Given(f64, f64),
+    /// With the angle the range should contain, if the sidecar gives one.
+    FromCylinder(Option<f64>),
+    /// The sidecar's entry is invalid (reported).
+    Invalid,
+}
+
+/// The stroke kept free at each end of a range `from_cylinder` when the sidecar gives no
+/// `limit_margin`, m: the 5 mm the built-in machines' limits keep.
+pub const DEFAULT_LIMIT_MARGIN: f64 = 0.005;
+
+/// Reads the URDF the YAML names and builds the planar linkage from it, with the ranges
+/// still to be derived from the cylinders.
+pub fn linkage(
+    cx: &mut Context,
+    raw: &RawLinkage,
+    path: &str,
+    files: &mut Vec<PathBuf>,
+) -> Option<(Linkage, Vec<DerivedRange>)> {
     for (field, present) in [
         ("boom", raw.boom.is_some()),
         ("arm", raw.arm.is_some()),
@@ -44,6 +80,9 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str, files: &mut Vec<P
     let names = names.map(|n| [n.boom.clone(), n.arm.clone(), n.bucket.clone()]);
     let tip_path = join(path, "tip_frame");
     let tip_name = cx.string(&tip_path, raw.tip_frame.as_ref(), "the URDF link of the bucket tip");
+    let base_height = crate::validate::linkage::base_height(cx, raw, path);
+    let (ranges, margin) = range_choices(cx, raw, path);
+    let inertias = sidecar_inertias(cx, raw, path);
 
     let yaml_dir = cx.source.path.parent().map(Path::to_path_buf).unwrap_or_default();
     let display_dir = Path::new(&cx.source.display).parent().map(Path::to_path_buf).unwrap_or_default();
@@ -115,17 +154,78 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str, files: &mut Vec<P
             ));
         }
     }
-    let geometries: Vec<Option<JointGeometry>> = [boom, arm, bucket].iter().map(|j| u.joint_geometry(cx, j)).collect();
-    let links: Vec<Option<LinkInertia>> =
-        [boom, arm, bucket].iter().map(|j| u.link_inertia(cx, &j.child.link)).collect();
-    let tip = tip_name.and_then(|t| u.tip(cx, &tip_path, &bucket.child.link, &t));
+    let chain = [boom, arm, bucket];
+    let geometries: Vec<Option<JointGeometry>> = Joint::ALL
+        .iter()
+        .map(|&joint| u.joint_geometry(cx, chain[joint.index()], joint, &ranges[joint.index()]))
+        .collect();
+    let links: Vec<Option<(LinkInertia, Option<String>)>> = Joint::ALL
+        .iter()
+        .map(|&joint| match &inertias[joint.index()] {
+            Sidecar::Given(l) => Some((l.clone(), Some(join(&join(path, "inertias"), joint.key())))),
+            Sidecar::Invalid => None,
+            Sidecar::Absent => u.link_inertia(cx, &chain[joint.index()].child.link, joint).map(|l| (l, None)),
+        })
+        .collect();
+    let tip = tip_name.as_ref().and_then(|t| u.tip(cx, &tip_path, &bucket.child.link, t));
     let bucket_size = crate::validate::linkage::bucket(cx, raw, path);
+    if chain_ok && let Some(tip_link) = &tip_name {
+        ignored_elements(cx, &doc, &source, [boom, arm, bucket], tip_link, &robot);
+    }
     if !chain_ok {
         return None;
     }
-    let joints: [JointGeometry; 3] = geometries.into_iter().collect::<Option<Vec<_>>>()?.try_into().ok()?;
-    let links: [LinkInertia; 3] = links.into_iter().collect::<Option<Vec<_>>>()?.try_into().ok()?;
-    Some(Linkage {
+    // The plausibility of the inertias and of the ground, from the URDF's origins, so that
+    // they are reported with the other problems even when a range or an inertial is not.
+    let lengths = [chain[1].origin.xyz, chain[2].origin.xyz].map(|o| o[0].hypot(o[2]));
+    let lengths = [lengths[0], lengths[1], tip.map_or(0.0, |t| t[0].hypot(t[1]))];
+    let mut ok = true;
+    for joint in Joint::ALL {
+        let Some((link, given_at)) = &links[joint.index()] else { continue };
+        if let Some(problem) = crate::validate::linkage::placeholder_inertia(link, lengths[joint.index()]) {
+            ok = false;
+            let key = join(&join(path, "inertias"), joint.key());
+            match given_at {
+                Some(at) => cx.error(&join(at, "pitch_inertia"), problem),
+                None => cx.push(u.at_link(
+                    &chain[joint.index()].child.link,
+                    format!("{problem}: a placeholder? give the link's mass properties in the sidecar as {key}"),
+                )),
+            }
+        }
+    }
+    if let Some(h) = base_height
+        && let Some(problem) = crate::validate::linkage::boom_foot_problem(boom.origin.xyz[2] + h, h)
+    {
+        ok = false;
+        if raw.base_height.is_some() {
+            cx.error(&join(path, "base_height"), problem);
+        } else {
+            cx.push(u.at_joint(boom, problem));
+        }
+    }
+    let mut joints: [JointGeometry; 3] = geometries.into_iter().collect::<Option<Vec<_>>>()?.try_into().ok()?;
+    let links: [(LinkInertia, Option<String>); 3] = links.into_iter().collect::<Option<Vec<_>>>()?.try_into().ok()?;
+    let (tip, base_height, margin) = (tip?, base_height?, margin?);
+    joints[0].origin[1] += base_height;
+    let derived = Joint::ALL
+        .into_iter()
+        .filter_map(|joint| {
+            let RangeChoice::FromCylinder(near) = ranges[joint.index()] else { return None };
+            // Without an angle, the URDF's own limits pick the interval when they are not
+            // placeholders.
+            let limit = &chain[joint.index()].limit;
+            let hint = match near {
+                Some(a) => RangeHint::Near(a),
+                None if limit.lower < limit.upper && limit.upper - limit.lower <= std::f64::consts::TAU => {
+                    RangeHint::Overlapping(limit.lower, limit.upper)
+                }
+                None => RangeHint::Only,
+            };
+            Some(DerivedRange { joint, margin, hint, path: join(&join(path, "limits"), joint.key()) })
+        })
+        .collect();
+    let linkage = Linkage {
         source: LinkageSource::Urdf { written, path: file_path },
         body_names: [
             boom.parent.link.clone(),
@@ -135,10 +235,207 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str, files: &mut Vec<P
         ],
         joint_names: [boom.name.clone(), arm.name.clone(), bucket.name.clone()],
         joints,
-        links,
-        tip: tip?,
+        links: links.map(|(l, _)| l),
+        tip,
         bucket: bucket_size?,
+        base_height,
+    };
+    ok.then_some((linkage, derived))
+}
+
+/// `linkage.limits` and `linkage.limit_margin`: what the sidecar says of each range.
+fn range_choices(cx: &mut Context, raw: &RawLinkage, path: &str) -> ([RangeChoice; 3], Option<f64>) {
+    let limits_path = join(path, "limits");
+    let leaves =
+        raw.limits.as_ref().map_or([None, None, None], |l| [l.boom.as_ref(), l.arm.as_ref(), l.bucket.as_ref()]);
+    let choices = Joint::ALL.map(|joint| {
+        let p = join(&limits_path, joint.key());
+        match leaves[joint.index()] {
+            None => RangeChoice::Urdf,
+            Some(Value::String(s)) if s == "from_cylinder" => RangeChoice::FromCylinder(None),
+            Some(Value::Mapping(m)) if m.len() == 1 && m.get("from_cylinder").is_some() => {
+                let near = cx.quantity(&join(&p, "from_cylinder"), m.get("from_cylinder"), Dimension::ANGLE);
+                near.map_or(RangeChoice::Invalid, |a| RangeChoice::FromCylinder(Some(a)))
+            }
+            Some(leaf @ Value::Sequence(_)) => {
+                let range = cx.quantities(&p, Some(leaf), [Dimension::ANGLE; 2], "[lower, upper] angles");
+                match range.and_then(|[lo, hi]| crate::validate::linkage::range(cx, &p, lo, hi)) {
+                    Some((lo, hi)) => RangeChoice::Given(lo, hi),
+                    None => RangeChoice::Invalid,
+                }
+            }
+            Some(other) => {
+                cx.error(
+                    &p,
+                    format!(
+                        "expected [lower, upper] angles (the joint's range), or from_cylinder (the range over which its cylinder stays inside its stroke) or {{ from_cylinder: ANGLE }} (that range around ANGLE); got {}",
+                        crate::validate::context::written(other)
+                    ),
+                );
+                RangeChoice::Invalid
+            }
+        }
+    });
+    let margin_path = join(path, "limit_margin");
+    let margin = match &raw.limit_margin {
+        None => Some(DEFAULT_LIMIT_MARGIN),
+        Some(_) if !choices.iter().any(|c| matches!(c, RangeChoice::FromCylinder(_))) => {
+            cx.error_at_key(&margin_path, "only with a range from_cylinder (it is the stroke kept free at each end)");
+            None
+        }
+        Some(leaf) => cx.quantity_value(&margin_path, leaf, Dimension::LENGTH).and_then(|m| {
+            if m >= 0.0 {
+                Some(m)
+            } else {
+                cx.error(&margin_path, format!("must not be negative (got {} m)", crate::fmt::number(m)));
+                None
+            }
+        }),
+    };
+    (choices, margin)
+}
+
+/// What the sidecar says of one body's mass properties.
+enum Sidecar<T> {
+    Absent,
+    Given(T),
+    Invalid,
+}
+
+/// `linkage.inertias`: the bodies whose mass properties the sidecar gives.
+fn sidecar_inertias(cx: &mut Context, raw: &RawLinkage, path: &str) -> [Sidecar<LinkInertia>; 3] {
+    let Some(given) = &raw.inertias else {
+        return [Sidecar::Absent, Sidecar::Absent, Sidecar::Absent];
+    };
+    let entries = [&given.boom, &given.arm, &given.bucket];
+    Joint::ALL.map(|joint| match entries[joint.index()] {
+        None => Sidecar::Absent,
+        Some(e) => {
+            let leaves = crate::validate::linkage::InertiaLeaves {
+                mass: e.mass.as_ref(),
+                centre_of_mass: e.centre_of_mass.as_ref(),
+                pitch_inertia: e.pitch_inertia.as_ref(),
+                inertia_tensor: e.inertia_tensor.as_ref(),
+            };
+            let p = join(&join(path, "inertias"), joint.key());
+            match crate::validate::linkage::link_inertia(cx, &leaves, &p) {
+                Some(l) => Sidecar::Given(l),
+                None => Sidecar::Invalid,
+            }
+        }
     })
+}
+
+/// Warns of every element the model does not read, with its position: geometry, materials
+/// and simulator tags, links and joints off the chain, the base's and the tip's inertials,
+/// joint dynamics. Visuals and collisions, one warning per kind.
+fn ignored_elements(
+    cx: &mut Context,
+    doc: &roxmltree::Document,
+    source: &SourceFile,
+    chain: [&urdf_rs::Joint; 3],
+    tip_link: &str,
+    robot: &urdf_rs::Robot,
+) {
+    let pos = |n: roxmltree::Node| {
+        let p = doc.text_pos_at(n.range().start);
+        Location { line: p.row as usize, column: p.col as usize }
+    };
+    // The links and joints the model reads: the chain, and the fixed joints from the
+    // bucket link down to the tip.
+    let mut used_links: Vec<&str> = vec![chain[0].parent.link.as_str()];
+    used_links.extend(chain.iter().map(|j| j.child.link.as_str()));
+    let mut used_joints: Vec<&str> = chain.iter().map(|j| j.name.as_str()).collect();
+    let mut tip_links: Vec<&str> = Vec::new();
+    let mut at = tip_link;
+    for _ in 0..robot.joints.len() {
+        if at == chain[2].child.link {
+            break;
+        }
+        let Some(j) = robot.joints.iter().find(|j| j.child.link == at) else { break };
+        tip_links.push(at);
+        used_joints.push(j.name.as_str());
+        at = j.parent.link.as_str();
+    }
+    let base = chain[0].parent.link.as_str();
+    let chain_names = format!("{base} → {} → {} → {}", chain[0].child.link, chain[1].child.link, chain[2].child.link);
+    let mut geometry: Vec<(String, Location)> = Vec::new();
+    let mut warn = |location: Location, element: String, message: String| {
+        cx.warnings.push(source.error(location, element, message));
+    };
+    for n in doc.root_element().children().filter(roxmltree::Node::is_element) {
+        let tag = n.tag_name().name();
+        let name = n.attribute("name").unwrap_or("");
+        let inertials = n.children().filter(|c| c.has_tag_name("inertial")).chain((tag == "inertial").then_some(n));
+        let mass = inertials
+            .flat_map(|i| i.children().filter(|c| c.has_tag_name("mass")))
+            .find_map(|m| m.attribute("value").and_then(|v| v.trim().parse::<f64>().ok()))
+            .filter(|m| *m > 0.0);
+        let lost = |m: Option<f64>| {
+            m.map_or(String::new(), |m| format!(" (its {} kg are not in the model)", crate::fmt::number(m)))
+        };
+        match tag {
+            "link" if !used_links.contains(&name) && !tip_links.contains(&name) => {
+                warn(pos(n), format!("link {name}"), format!("ignored: not on the chain {chain_names}{}", lost(mass)))
+            }
+            "link" => {
+                for c in n.children().filter(roxmltree::Node::is_element) {
+                    match c.tag_name().name() {
+                        "visual" | "collision" => geometry.push((c.tag_name().name().to_owned(), pos(c))),
+                        "inertial" if name == base => warn(
+                            pos(c),
+                            format!("link {name}"),
+                            "<inertial> ignored: the base does not move, so its mass does not enter the model".into(),
+                        ),
+                        "inertial" if tip_links.contains(&name) => warn(
+                            pos(c),
+                            format!("link {name}"),
+                            format!(
+                                "<inertial> ignored: the tip frame is a point of the bucket{} — add it to the bucket's",
+                                lost(mass)
+                            ),
+                        ),
+                        "inertial" => {}
+                        other => warn(pos(c), format!("link {name}"), format!("<{other}> ignored")),
+                    }
+                }
+            }
+            "joint" if !used_joints.contains(&name) => {
+                warn(pos(n), format!("joint {name}"), format!("ignored: not on the chain {chain_names}"))
+            }
+            "joint" => {
+                for c in n.children().filter(roxmltree::Node::is_element) {
+                    match c.tag_name().name() {
+                        "origin" | "parent" | "child" | "axis" | "limit" => {}
+                        "dynamics" => warn(
+                            pos(c),
+                            format!("joint {name}"),
+                            "<dynamics> ignored: friction is the cylinders' (cylinders.<joint>.friction)".into(),
+                        ),
+                        other => warn(pos(c), format!("joint {name}"), format!("<{other}> ignored")),
+                    }
+                }
+            }
+            "inertial" => warn(
+                pos(n),
+                "robot".into(),
+                format!("<inertial> outside any link ignored{}: URDF inertials belong inside a <link>", lost(mass)),
+            ),
+            other => warn(pos(n), "robot".into(), format!("<{other}> ignored: the model reads only links and joints")),
+        }
+    }
+    for kind in ["visual", "collision"] {
+        let at: Vec<&Location> = geometry.iter().filter(|(k, _)| k == kind).map(|(_, l)| l).collect();
+        if let Some(first) = at.first() {
+            let lines: Vec<String> = at[1..].iter().map(|l| l.line.to_string()).collect();
+            let more = match lines.len() {
+                0 => String::new(),
+                1 => format!(" (here and at line {})", lines[0]),
+                _ => format!(" (here and at lines {})", lines.join(", ")),
+            };
+            warn(**first, String::new(), format!("<{kind}> ignored{more}: geometry does not enter the model"));
+        }
+    }
 }
 
 /// `a/b/../c` → `a/c`, lexically, with forward slashes: for the file names in messages.
@@ -268,7 +565,13 @@ impl Urdf<'_> {
         Ok(([pose.xyz[0], pose.xyz[2]], -pitch))
     }
 
-    fn joint_geometry(&self, cx: &mut Context, j: &urdf_rs::Joint) -> Option<JointGeometry> {
+    fn joint_geometry(
+        &self,
+        cx: &mut Context,
+        j: &urdf_rs::Joint,
+        joint: Joint,
+        range: &RangeChoice,
+    ) -> Option<JointGeometry> {
         let mut ok = true;
         if j.joint_type != urdf_rs::JointType::Revolute {
             cx.push(
@@ -303,56 +606,66 @@ impl Urdf<'_> {
             ));
             None
         };
-        let (lo, hi) = (j.limit.lower, j.limit.upper);
-        let lim = if !(lo.is_finite() && hi.is_finite()) {
-            cx.push(self.at_joint(j, format!("needs finite limits (got lower {} upper {})", num(lo), num(hi))));
-            None
-        } else if lo >= hi {
-            cx.push(self.at_joint(
-                j,
-                format!(
-                    "the lower limit must be below the upper limit (got lower {} rad; upper {} rad)",
-                    num(lo),
-                    num(hi)
-                ),
-            ));
-            None
-        } else {
-            Some((lo, hi))
+        let lim = match range {
+            RangeChoice::Urdf => self.urdf_limits(cx, j, joint),
+            RangeChoice::Given(lo, hi) => Some((*lo, *hi)),
+            // Derived once the cylinders are read; NaN until then, so that nothing can use it.
+            RangeChoice::FromCylinder(_) => Some((f64::NAN, f64::NAN)),
+            RangeChoice::Invalid => None,
         };
         let ((origin, angle_offset), axis_sign, (lower, upper)) = (pose?, sign?, lim?);
-        if upper - lower > 2.0 * std::f64::consts::PI {
-            cx.push(
-                self.at_joint(
-                    j,
-                    format!("the joint range spans more than a full turn (got {} rad)", num(upper - lower)),
-                ),
-            );
-            return None;
-        }
         ok.then_some(JointGeometry { origin, angle_offset, axis_sign, lower, upper })
     }
 
-    fn link_inertia(&self, cx: &mut Context, name: &str) -> Option<LinkInertia> {
+    /// The joint's `<limit>` as a range, or what makes it unusable — a placeholder such as
+    /// ±1e6 rad among them — with the sidecar key that replaces it.
+    fn urdf_limits(&self, cx: &mut Context, j: &urdf_rs::Joint, joint: Joint) -> Option<(f64, f64)> {
+        let (lo, hi) = (j.limit.lower, j.limit.upper);
+        let problem = if !(lo.is_finite() && hi.is_finite()) {
+            format!("needs finite limits (got lower {} upper {})", num(lo), num(hi))
+        } else if lo >= hi {
+            let (l, h) = crate::fmt::pair(lo, hi);
+            format!("the lower limit must be below the upper limit (got lower {l} rad; upper {h} rad)")
+        } else if hi - lo > 2.0 * std::f64::consts::PI {
+            format!("the joint range spans more than a full turn (got {} rad)", num(hi - lo))
+        } else {
+            return Some((lo, hi));
+        };
+        let key = format!("linkage.limits.{}", joint.key());
+        cx.push(self.at_joint(
+            j,
+            format!("{problem}: a placeholder? give the range in the sidecar as {key}: [lower, upper], or {key}: from_cylinder"),
+        ));
+        None
+    }
+
+    fn link_inertia(&self, cx: &mut Context, name: &str, joint: Joint) -> Option<LinkInertia> {
         let link = self.robot.links.iter().find(|l| l.name == name)?;
+        let key = format!("linkage.inertias.{}", joint.key());
         if !self.elements.links.get(name).is_some_and(|(_, has)| *has) {
-            cx.push(
-                self.at_link(name, "has no <inertial> element (expected its mass, centre of mass and inertia)".into()),
-            );
+            cx.push(self.at_link(
+                name,
+                format!("has no <inertial> element (expected its mass, centre of mass and inertia; or give them in the sidecar as {key})"),
+            ));
             return None;
         }
         let inertial = &link.inertial;
         let mass = inertial.mass.value;
         let mut ok = true;
         if !(mass > 0.0 && mass.is_finite()) {
-            cx.push(self.at_link(name, format!("the mass must be positive (got {} kg)", num(mass))));
+            cx.push(self.at_link(
+                name,
+                format!("the mass must be positive (got {} kg; or give it in the sidecar as {key})", num(mass)),
+            ));
             ok = false;
         }
         let i = &inertial.inertia;
         let tensor = [[i.ixx, i.ixy, i.ixz], [i.ixy, i.iyy, i.iyz], [i.ixz, i.iyz, i.izz]];
         let in_link = rotate_tensor(&rotation(&inertial.origin.rpy), &tensor);
         if let Some(problem) = inertia_tensor_problem(&in_link) {
-            cx.push(self.at_link(name, problem));
+            cx.push(
+                self.at_link(name, format!("{problem} (or give the link's mass properties in the sidecar as {key})")),
+            );
             ok = false;
         }
         let xyz = &inertial.origin.xyz;

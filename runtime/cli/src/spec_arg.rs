@@ -25,8 +25,17 @@ pub fn load(spec: Option<&Path>) -> Result<(LoadedSpec, Margins), Failure> {
         }
     }
     .map_err(Failure::Invalid)?;
+    print_warnings(&loaded);
     let margins = checks::validate(&loaded).map_err(Failure::Invalid)?;
     Ok((loaded, margins))
+}
+
+/// What the spec's files say that the model ignores, on stderr: never silent.
+pub fn print_warnings(loaded: &LoadedSpec) {
+    let mut err = std::io::stderr().lock();
+    for w in loaded.warnings.iter() {
+        let _ = writeln!(err, "warning: {w}");
+    }
 }
 
 /// Reads and checks a built-in machine's compiled-in spec.

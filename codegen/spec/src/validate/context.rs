@@ -16,6 +16,9 @@ pub struct Context<'a> {
     /// looked up by path before the disk is.
     pub companions: &'a [SourceFile],
     pub diagnostics: Diagnostics,
+    /// What the spec's files say that the model does not use (URDF elements it ignores):
+    /// reported, never silent, but no reason to refuse the spec.
+    pub warnings: Diagnostics,
 }
 
 /// A YAML path under construction: `cylinders.boom` + `bore`.
@@ -50,7 +53,7 @@ pub fn num(x: f64) -> String {
 
 impl<'a> Context<'a> {
     pub fn new(source: &'a SourceFile, index: &'a SourceIndex) -> Self {
-        Context { source, index, companions: &[], diagnostics: Diagnostics::new() }
+        Context { source, index, companions: &[], diagnostics: Diagnostics::new(), warnings: Diagnostics::new() }
     }
 
     pub fn location(&self, path: &str) -> Location {

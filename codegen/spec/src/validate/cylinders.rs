@@ -80,6 +80,16 @@ fn cylinder(
         Some(v) => valve(cx, v, &join(path, "valve")),
         None => default_valve.cloned(),
     };
+    // Pins on the base are written in the frame the linkage is given in; the IR's base frame
+    // is on the ground, `base_height` below it.
+    let lift = linkage.map_or(0.0, |l| l.base_height);
+    let geometry = geometry.map(|g| match g {
+        CylinderLinkage::TwoPin { base, rod } => {
+            let on_ground = |p: Pin| if p.body == Body::Base { Pin { at: [p.at[0], p.at[1] + lift], ..p } } else { p };
+            CylinderLinkage::TwoPin { base: on_ground(base), rod: on_ground(rod) }
+        }
+        four_bar => four_bar,
+    });
     Some(Cylinder {
         joint,
         linkage: geometry?,

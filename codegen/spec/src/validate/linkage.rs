@@ -11,6 +11,19 @@ use crate::units::Dimension;
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 
 pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str) -> Option<Linkage> {
+    for (field, present) in [
+        ("limits", raw.limits.is_some()),
+        ("limit_margin", raw.limit_margin.is_some()),
+        ("inertias", raw.inertias.is_some()),
+    ] {
+        if present {
+            cx.error_at_key(
+                &join(path, field),
+                "only with urdf, to replace what the URDF says (a YAML linkage gives each body's range and mass properties itself)",
+            );
+        }
+    }
+    let base_height = base_height(cx, raw, path);
     let bodies = [&raw.boom, &raw.arm, &raw.bucket];
     let mut joints = Vec::new();
     let mut links = Vec::new();
@@ -20,7 +33,7 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str) -> Option<Linkage
             continue;
         };
         let j = joint_geometry(cx, body.joint.as_ref(), &join(&p, "joint"), joint);
-        let l = link_inertia(cx, body, &p);
+        let l = link_inertia(cx, &inertia_leaves(body), &p);
         if let (Some(j), Some(l)) = (j, l) {
             joints.push(j);
             links.push(l);
@@ -34,16 +47,112 @@ pub fn linkage(cx: &mut Context, raw: &RawLinkage, path: &str) -> Option<Linkage
         cx.error(&tip_path, "the bucket tip coincides with the bucket joint (expected a point away from it)");
     }
     let bucket = bucket(cx, raw, path);
-    let joints: [JointGeometry; 3] = joints.try_into().ok()?;
+    let mut joints: [JointGeometry; 3] = joints.try_into().ok()?;
     let links: [LinkInertia; 3] = links.try_into().ok()?;
-    Some(Linkage {
+    let (tip, base_height) = (tip?, base_height?);
+    let mut ok = true;
+    for joint in Joint::ALL {
+        let body = &bodies[joint.index()];
+        let key =
+            if body.as_ref().is_some_and(|b| b.inertia_tensor.is_some()) { "inertia_tensor" } else { "pitch_inertia" };
+        if let Some(problem) = placeholder_inertia(&links[joint.index()], link_length(&joints, tip, joint)) {
+            cx.error(
+                &join(&join(path, joint.key()), key),
+                format!("{problem}: a placeholder? give the {}'s own", joint.key()),
+            );
+            ok = false;
+        }
+    }
+    joints[0].origin[1] += base_height;
+    if let Some(problem) = boom_foot_problem(joints[0].origin[1], base_height) {
+        let at = if raw.base_height.is_some() { join(path, "base_height") } else { join(path, "boom.joint.origin") };
+        cx.error(&at, problem);
+        ok = false;
+    }
+    ok.then_some(Linkage {
         source: LinkageSource::Yaml,
         body_names: ["base", "boom", "arm", "bucket"].map(String::from),
         joint_names: Joint::ALL.map(|j| j.key().to_owned()),
         joints,
         links,
-        tip: tip?,
+        tip,
         bucket: bucket?,
+        base_height,
+    })
+}
+
+/// `linkage.base_height`, the height above the ground of the frame the linkage is given
+/// in (0 when absent); `None` when invalid (reported).
+pub fn base_height(cx: &mut Context, raw: &RawLinkage, path: &str) -> Option<f64> {
+    let p = join(path, "base_height");
+    match &raw.base_height {
+        None => Some(0.0),
+        Some(leaf) => {
+            let h = cx.quantity_value(&p, leaf, Dimension::LENGTH)?;
+            if h.abs() > MAX_BASE_HEIGHT {
+                let limit = crate::fmt::number(MAX_BASE_HEIGHT);
+                cx.error(
+                    &p,
+                    format!(
+                        "implausible for an excavator (got {} m; expected within ±{limit} m of the ground)",
+                        crate::fmt::number(h)
+                    ),
+                );
+                return None;
+            }
+            Some(h)
+        }
+    }
+}
+
+/// The largest |base_height| an excavator's frame can plausibly have, m: the boom foot of
+/// the largest mining shovels stands about 5 m above the ground.
+const MAX_BASE_HEIGHT: f64 = 10.0;
+
+/// Why a boom foot at height `z` above the ground (the base frame raised by `base_height`)
+/// is not an excavator's, naming the key that fixes it.
+pub fn boom_foot_problem(z: f64, base_height: f64) -> Option<String> {
+    (z <= 0.0).then(|| {
+        let (placed, by) = if z == 0.0 { ("on", String::new()) } else { ("below", format!(" by {} m", crate::fmt::number(-z))) };
+        let base = match base_height {
+            h if h > 0.0 => format!("{} m above it", crate::fmt::number(h)),
+            h if h < 0.0 => format!("{} m below it", crate::fmt::number(-h)),
+            _ => "on it".to_owned(),
+        };
+        format!(
+            "the boom foot pin lies {placed} the ground{by} (with the base frame {base}): the soil and the tasks take z = 0 for the ground, so if the base frame is at the boom foot or elsewhere above the ground, give its height as linkage.base_height"
+        )
+    })
+}
+
+/// The body's length for the plausibility of its inertia: from its joint to the next joint
+/// (the tip for the bucket), m.
+pub fn link_length(joints: &[JointGeometry; 3], tip: [f64; 2], joint: Joint) -> f64 {
+    let to = match joint {
+        Joint::Boom => joints[1].origin,
+        Joint::Arm => joints[2].origin,
+        Joint::Bucket => tip,
+    };
+    to[0].hypot(to[1])
+}
+
+/// A pitch inertia below this fraction of m·ℓ² is a placeholder: a slender rod has 1/12,
+/// the most compact body a link could be (a solid disc of the link's length across) 1/16.
+pub const PLACEHOLDER_INERTIA_FRACTION: f64 = 1e-4;
+
+/// What makes a body's pitch inertia a placeholder (1e-6 kg m^2 for a link of tens of kg),
+/// if anything.
+pub fn placeholder_inertia(link: &LinkInertia, length: f64) -> Option<String> {
+    let floor = PLACEHOLDER_INERTIA_FRACTION * link.mass * length * length;
+    (link.pitch_inertia < floor).then(|| {
+        format!(
+            "the pitch inertia {} kg m^2 is implausibly small for a body of {} kg and {} m (a slender rod has {} kg m^2; expected at least {} kg m^2)",
+            crate::fmt::number(link.pitch_inertia),
+            crate::fmt::number(link.mass),
+            crate::fmt::number(length),
+            crate::fmt::number(link.mass * length * length / 12.0),
+            crate::fmt::number(floor)
+        )
     })
 }
 
@@ -114,9 +223,18 @@ fn axis(cx: &mut Context, path: &str, leaf: Option<&Value>) -> Option<f64> {
 
 /// Joint limits must bound a range shorter than a full turn.
 pub fn limits(cx: &mut Context, path: &str, lower: f64, upper: f64) -> Option<(f64, f64)> {
+    checked_range(cx, &join(path, "lower"), &join(path, "upper"), lower, upper)
+}
+
+/// A `[lower, upper]` range at `path`, checked as [`limits`] checks a joint's.
+pub fn range(cx: &mut Context, path: &str, lower: f64, upper: f64) -> Option<(f64, f64)> {
+    checked_range(cx, &super::context::item(path, 0), &super::context::item(path, 1), lower, upper)
+}
+
+fn checked_range(cx: &mut Context, lower_path: &str, upper_path: &str, lower: f64, upper: f64) -> Option<(f64, f64)> {
     if lower >= upper {
         cx.error(
-            &join(path, "lower"),
+            lower_path,
             format!(
                 "the lower limit must be below the upper limit (got lower {}; upper {})",
                 angle(lower),
@@ -127,7 +245,7 @@ pub fn limits(cx: &mut Context, path: &str, lower: f64, upper: f64) -> Option<(f
     }
     if upper - lower > TWO_PI {
         cx.error(
-            &join(path, "upper"),
+            upper_path,
             format!(
                 "the joint range spans more than a full turn (got {}; expected at most 360 deg)",
                 angle(upper - lower)
@@ -138,10 +256,27 @@ pub fn limits(cx: &mut Context, path: &str, lower: f64, upper: f64) -> Option<(f
     Some((lower, upper))
 }
 
-fn link_inertia(cx: &mut Context, raw: &RawBody, path: &str) -> Option<LinkInertia> {
-    let mass = cx.positive(&join(path, "mass"), raw.mass.as_ref(), Dimension::MASS);
-    let com = cx.point(&join(path, "centre_of_mass"), raw.centre_of_mass.as_ref());
-    let pitch = match (&raw.pitch_inertia, &raw.inertia_tensor) {
+/// The mass-property leaves of a body, or of a sidecar's `inertias` entry.
+pub struct InertiaLeaves<'a> {
+    pub mass: Option<&'a Value>,
+    pub centre_of_mass: Option<&'a Value>,
+    pub pitch_inertia: Option<&'a Value>,
+    pub inertia_tensor: Option<&'a Value>,
+}
+
+fn inertia_leaves(b: &RawBody) -> InertiaLeaves<'_> {
+    InertiaLeaves {
+        mass: b.mass.as_ref(),
+        centre_of_mass: b.centre_of_mass.as_ref(),
+        pitch_inertia: b.pitch_inertia.as_ref(),
+        inertia_tensor: b.inertia_tensor.as_ref(),
+    }
+}
+
+pub fn link_inertia(cx: &mut Context, raw: &InertiaLeaves, path: &str) -> Option<LinkInertia> {
+    let mass = cx.positive(&join(path, "mass"), raw.mass, Dimension::MASS);
+    let com = cx.point(&join(path, "centre_of_mass"), raw.centre_of_mass);
+    let pitch = match (raw.pitch_inertia, raw.inertia_tensor) {
         (Some(p), None) => cx.positive(&join(path, "pitch_inertia"), Some(p), Dimension::INERTIA),
         (None, Some(t)) => {
             let tp = join(path, "inertia_tensor");

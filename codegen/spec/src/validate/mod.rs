@@ -26,9 +26,13 @@ pub fn validate(cx: &mut Context, raw: &RawSpec, files: &mut Vec<PathBuf>) -> Op
         if l.urdf.is_some() || l.joints.is_some() || l.tip_frame.is_some() {
             crate::urdf::linkage(cx, l, "linkage", files)
         } else {
-            linkage::linkage(cx, l, "linkage")
+            linkage::linkage(cx, l, "linkage").map(|l| (l, Vec::new()))
         }
     });
+    let (mut linkage, derived) = match linkage {
+        Some((l, d)) => (Some(l), d),
+        None => (None, Vec::new()),
+    };
 
     let hydraulics_raw = cx.required("hydraulics", raw.hydraulics.as_ref(), "the hydraulics section");
     let hydraulics = hydraulics_raw.and_then(|h| hydraulics::hydraulics(cx, h, "hydraulics"));
@@ -40,6 +44,26 @@ pub fn validate(cx: &mut Context, raw: &RawSpec, files: &mut Vec<PathBuf>) -> Op
     let cylinders = cx
         .required("cylinders", raw.cylinders.as_ref(), "the cylinders section (boom, arm, bucket)")
         .and_then(|c| cylinders::cylinders(cx, c, "cylinders", linkage.as_ref(), default_valve.as_ref()));
+
+    if let (Some(l), Some(c)) = (linkage.as_mut(), cylinders.as_ref()) {
+        let mut ok = true;
+        for d in &derived {
+            let (joint, cylinder) = (&mut l.joints[d.joint.index()], &c[d.joint.index()]);
+            match crate::geometry::range_within_stroke(cylinder, joint, d.margin, d.hint) {
+                Ok((lower, upper)) => (joint.lower, joint.upper) = (lower, upper),
+                Err(why) => {
+                    cx.error(&d.path, format!("no range from the {} cylinder: {why}", d.joint.key()));
+                    ok = false;
+                }
+            }
+        }
+        if !ok {
+            linkage = None;
+        }
+    } else if !derived.is_empty() {
+        // The ranges cannot be derived without the cylinders (their problems are reported).
+        linkage = None;
+    }
 
     let valves: Vec<_> = match &cylinders {
         Some(c) => c.iter().map(|c| &c.valve).collect(),

@@ -16,10 +16,7 @@
 #                 assembled right, the cylinder's base pin on the other side of the H-link,
 #                 extension turns the bucket clockwise; the two-pin cylinders' base pins on the
 #                 child bodies, rod pins on the parents
-#   base frame    0.941 m above the ground (base_height 0.941 m); the key linkage.base_height
-#                 is not written yet (WRITE_BASE_HEIGHT in tests/zoo/src/render.rs), so until
-#                 then the spec reads as if the base frame were on the ground, which nothing
-#                 the generated tests check can tell
+#   base frame    0.941 m above the ground (base_height 0.941 m)
 #   class         5.8 t: boom, arm and bucket 1157 kg, the PC05's 299.2 kg for its 1.5 t ×
 #                 3.867 (class = link masses × 1.5 t / 299.2 kg)
 #   units         mm, deg, bar, t; inertias as inertia_tensor in pitched principal axes
@@ -95,6 +92,7 @@ linkage:
   tip: [853.88 mm, 0 mm]                    # in the bucket frame
   bucket_width: 474.8 mm                    # DER: the PC05's × λ
   bucket_capacity: 0.09912 m^3              # DER: the PC05's × λ³
+  base_height: 0.941 m                      # the base frame's height above the ground
 
 cylinders:
   boom:

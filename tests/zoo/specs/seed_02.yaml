@@ -16,10 +16,7 @@
 #                 bucket: four-bar assembled right, the cylinder's base pin on the other side
 #                 of the H-link, extension turns the bucket clockwise; the two-pin cylinders'
 #                 base pins on the child bodies, rod pins on the parents
-#   base frame    1.133 m below the ground (base_height -1.133 m); the key linkage.base_height
-#                 is not written yet (WRITE_BASE_HEIGHT in tests/zoo/src/render.rs), so until
-#                 then the spec reads as if the base frame were on the ground, which nothing
-#                 the generated tests check can tell
+#   base frame    1.133 m below the ground (base_height -1.133 m)
 #   class         27 t: boom, arm and bucket 5386 kg, the PC05's 299.2 kg for its 1.5 t × 18
 #                 (class = link masses × 1.5 t / 299.2 kg)
 #   units         m, rad, MPa, kg; inertias as inertia_tensor in pitched principal axes
@@ -95,6 +92,7 @@ linkage:
   tip: [1.34773 m, -0.4561 m]               # in the bucket frame
   bucket_width: 0.7661 m                    # DER: the PC05's × λ
   bucket_capacity: 0.4164 m^3               # DER: the PC05's × λ³
+  base_height: -1.133 m                     # the base frame's height above the ground
 
 cylinders:
   boom:

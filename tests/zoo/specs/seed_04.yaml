@@ -17,10 +17,7 @@
 #                 four-bar assembled left, the cylinder's base pin on the other side of the
 #                 H-link, extension turns the bucket counterclockwise; the two-pin cylinders'
 #                 base pins on the child bodies, rod pins on the parents
-#   base frame    0.847 m above the ground (base_height 0.847 m); the key linkage.base_height
-#                 is not written yet (WRITE_BASE_HEIGHT in tests/zoo/src/render.rs), so until
-#                 then the spec reads as if the base frame were on the ground, which nothing
-#                 the generated tests check can tell
+#   base frame    0.847 m above the ground (base_height 0.847 m)
 #   class         4.3 t: boom, arm and bucket 857.7 kg, the PC05's 299.2 kg for its 1.5 t ×
 #                 2.867 (class = link masses × 1.5 t / 299.2 kg)
 #   units         mm, deg, bar, t; inertias as pitch_inertia / diagonal tensors
@@ -94,6 +91,7 @@ linkage:
   tip: [687.63 mm, -236.77 mm]              # in the bucket frame
   bucket_width: 424.3 mm                    # DER: the PC05's × λ
   bucket_capacity: 0.07075 m^3              # DER: the PC05's × λ³
+  base_height: 0.847 m                      # the base frame's height above the ground
 
 cylinders:
   boom:

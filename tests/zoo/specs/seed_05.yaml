@@ -16,10 +16,7 @@
 #                 bucket: four-bar assembled right, the cylinder's base pin on the PC05's side
 #                 of the H-link, extension turns the bucket counterclockwise; the two-pin
 #                 cylinders' base pins on the parent bodies
-#   base frame    1.147 m below the ground (base_height -1.147 m); the key linkage.base_height
-#                 is not written yet (WRITE_BASE_HEIGHT in tests/zoo/src/render.rs), so until
-#                 then the spec reads as if the base frame were on the ground, which nothing
-#                 the generated tests check can tell
+#   base frame    1.147 m below the ground (base_height -1.147 m)
 #   class         20 t: boom, arm and bucket 3989 kg, the PC05's 299.2 kg for its 1.5 t × 13.33
 #                 (class = link masses × 1.5 t / 299.2 kg)
 #   units         mm, deg, bar, t; inertias as inertia_tensor in pitched principal axes
@@ -95,6 +92,7 @@ linkage:
   tip: [1183.11 mm, -400.14 mm]             # in the bucket frame
   bucket_width: 696.4 mm                    # DER: the PC05's × λ
   bucket_capacity: 0.3127 m^3               # DER: the PC05's × λ³
+  base_height: -1.147 m                     # the base frame's height above the ground
 
 cylinders:
   boom:

@@ -16,10 +16,7 @@
 #                 assembled right, the cylinder's base pin on the PC05's side of the H-link,
 #                 extension turns the bucket counterclockwise; the two-pin cylinders' base pins
 #                 on the parent bodies
-#   base frame    on the ground (base_height 0); the key linkage.base_height is not written yet
-#                 (WRITE_BASE_HEIGHT in tests/zoo/src/render.rs), so until then the spec reads
-#                 as if the base frame were on the ground, which nothing the generated tests
-#                 check can tell
+#   base frame    on the ground (base_height 0)
 #   class         0.68 t: boom, arm and bucket 135.6 kg, the PC05's 299.2 kg for its 1.5 t ×
 #                 0.4533 (class = link masses × 1.5 t / 299.2 kg)
 #   units         m, rad, MPa, kg; inertias as inertia_tensor in pitched principal axes
@@ -95,6 +92,7 @@ linkage:
   tip: [0.36485 m, 0 m]                     # in the bucket frame
   bucket_width: 0.2332 m                    # DER: the PC05's × λ
   bucket_capacity: 0.01174 m^3              # DER: the PC05's × λ³
+  base_height: 0 m                          # the base frame's height above the ground
 
 cylinders:
   boom:

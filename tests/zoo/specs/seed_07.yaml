@@ -16,10 +16,7 @@
 #                 four-bar assembled left, the cylinder's base pin on the other side of the
 #                 H-link, extension turns the bucket counterclockwise; the two-pin cylinders'
 #                 base pins on the child bodies, rod pins on the parents
-#   base frame    0.915 m above the ground (base_height 0.915 m); the key linkage.base_height
-#                 is not written yet (WRITE_BASE_HEIGHT in tests/zoo/src/render.rs), so until
-#                 then the spec reads as if the base frame were on the ground, which nothing
-#                 the generated tests check can tell
+#   base frame    0.915 m above the ground (base_height 0.915 m)
 #   class         3.2 t: boom, arm and bucket 638.3 kg, the PC05's 299.2 kg for its 1.5 t ×
 #                 2.133 (class = link masses × 1.5 t / 299.2 kg)
 #   units         m, rad, MPa, kg; inertias as pitch_inertia / diagonal tensors
@@ -95,6 +92,7 @@ linkage:
   tip: [0.65144 m, 0 m]                     # in the bucket frame
   bucket_width: 0.3992 m                    # DER: the PC05's × λ
   bucket_capacity: 0.0589 m^3               # DER: the PC05's × λ³
+  base_height: 0.915 m                      # the base frame's height above the ground
 
 cylinders:
   boom:

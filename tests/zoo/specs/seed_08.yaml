@@ -22,10 +22,7 @@
 #                 four-bar assembled left, the cylinder's base pin on the PC05's side of the
 #                 H-link, extension turns the bucket clockwise; the two-pin cylinders' base
 #                 pins on the child bodies, rod pins on the parents
-#   base frame    0.616 m below the ground (base_height -0.616 m); the key linkage.base_height
-#                 is not written yet (WRITE_BASE_HEIGHT in tests/zoo/src/render.rs), so until
-#                 then the spec reads as if the base frame were on the ground, which nothing
-#                 the generated tests check can tell
+#   base frame    0.616 m below the ground (base_height -0.616 m)
 #   class         15 t: boom, arm and bucket 2992 kg, the PC05's 299.2 kg for its 1.5 t × 10
 #                 (class = link masses × 1.5 t / 299.2 kg)
 #   units         mm, deg, bar, t; inertias as pitch_inertia / diagonal tensors
@@ -74,6 +71,7 @@ linkage:
   tip_frame: "cutting_edge"
   bucket_width: 659.7 mm                    # DER: the PC05's × λ
   bucket_capacity: 0.2658 m^3               # DER: the PC05's × λ³
+  base_height: -0.616 m                     # the base frame's height above the ground
 
 cylinders:
   boom:

@@ -19,10 +19,7 @@
 #                 assembled right, the cylinder's base pin on the other side of the H-link,
 #                 extension turns the bucket clockwise; the two-pin cylinders' base pins on the
 #                 parent bodies
-#   base frame    on the ground (base_height 0); the key linkage.base_height is not written yet
-#                 (WRITE_BASE_HEIGHT in tests/zoo/src/render.rs), so until then the spec reads
-#                 as if the base frame were on the ground, which nothing the generated tests
-#                 check can tell
+#   base frame    on the ground (base_height 0)
 #   class         0.5 t: boom, arm and bucket 99.73 kg, the PC05's 299.2 kg for its 1.5 t ×
 #                 0.3333 (class = link masses × 1.5 t / 299.2 kg)
 #   units         mm, deg, bar, t; inertias in pitched <inertial> frames
@@ -71,6 +68,7 @@ linkage:
   tip_frame: "Tip"
   bucket_width: 210.9 mm                    # DER: the PC05's × λ
   bucket_capacity: 0.00869 m^3              # DER: the PC05's × λ³
+  base_height: 0 m                          # the base frame's height above the ground
 
 cylinders:
   boom:

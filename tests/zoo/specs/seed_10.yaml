@@ -21,10 +21,7 @@
 #                 bucket: four-bar assembled right, the cylinder's base pin on the other side
 #                 of the H-link, extension turns the bucket clockwise; the two-pin cylinders'
 #                 base pins on the parent bodies
-#   base frame    0.893 m above the ground (base_height 0.893 m); the key linkage.base_height
-#                 is not written yet (WRITE_BASE_HEIGHT in tests/zoo/src/render.rs), so until
-#                 then the spec reads as if the base frame were on the ground, which nothing
-#                 the generated tests check can tell
+#   base frame    0.893 m above the ground (base_height 0.893 m)
 #   class         2.3 t: boom, arm and bucket 458.8 kg, the PC05's 299.2 kg for its 1.5 t ×
 #                 1.533 (class = link masses × 1.5 t / 299.2 kg)
 #   units         m, rad, MPa, kg; inertias in pitched <inertial> frames
@@ -73,6 +70,7 @@ linkage:
   tip_frame: "edge-M"
   bucket_width: 0.3473 m                    # DER: the PC05's × λ
   bucket_capacity: 0.03877 m^3              # DER: the PC05's × λ³
+  base_height: 0.893 m                      # the base frame's height above the ground
 
 cylinders:
   boom:

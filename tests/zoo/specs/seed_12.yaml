@@ -19,10 +19,7 @@
 #                 four-bar assembled left, the cylinder's base pin on the other side of the
 #                 H-link, extension turns the bucket counterclockwise; the two-pin cylinders'
 #                 base pins on the parent bodies
-#   base frame    on the ground (base_height 0); the key linkage.base_height is not written yet
-#                 (WRITE_BASE_HEIGHT in tests/zoo/src/render.rs), so until then the spec reads
-#                 as if the base frame were on the ground, which nothing the generated tests
-#                 check can tell
+#   base frame    on the ground (base_height 0)
 #   class         50 t: boom, arm and bucket 9973 kg, the PC05's 299.2 kg for its 1.5 t × 33.33
 #                 (class = link masses × 1.5 t / 299.2 kg)
 #   units         mm, deg, bar, t; inertias as pitch_inertia / diagonal tensors
@@ -71,6 +68,7 @@ linkage:
   tip_frame: "Schneide"
   bucket_width: 993.9 mm                    # DER: the PC05's × λ
   bucket_capacity: 0.9092 m^3               # DER: the PC05's × λ³
+  base_height: 0 m                          # the base frame's height above the ground
 
 cylinders:
   boom:

@@ -21,10 +21,7 @@
 #                 assembled right, the cylinder's base pin on the PC05's side of the H-link,
 #                 extension turns the bucket counterclockwise; the two-pin cylinders' base pins
 #                 on the child bodies, rod pins on the parents
-#   base frame    0.858 m below the ground (base_height -0.858 m); the key linkage.base_height
-#                 is not written yet (WRITE_BASE_HEIGHT in tests/zoo/src/render.rs), so until
-#                 then the spec reads as if the base frame were on the ground, which nothing
-#                 the generated tests check can tell
+#   base frame    0.858 m below the ground (base_height -0.858 m)
 #   class         7.9 t: boom, arm and bucket 1576 kg, the PC05's 299.2 kg for its 1.5 t ×
 #                 5.267 (class = link masses × 1.5 t / 299.2 kg)
 #   units         m, rad, MPa, kg; inertias in pitched <inertial> frames
@@ -73,6 +70,7 @@ linkage:
   tip_frame: "arm_tip"
   bucket_width: 0.5151 m                    # DER: the PC05's × λ
   bucket_capacity: 0.1265 m^3               # DER: the PC05's × λ³
+  base_height: -0.858 m                     # the base frame's height above the ground
 
 cylinders:
   boom:

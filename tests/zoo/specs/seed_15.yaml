@@ -20,10 +20,7 @@
 #                 four-bar assembled left, the cylinder's base pin on the other side of the
 #                 H-link, extension turns the bucket counterclockwise; the two-pin cylinders'
 #                 base pins on the parent bodies
-#   base frame    on the ground (base_height 0); the key linkage.base_height is not written yet
-#                 (WRITE_BASE_HEIGHT in tests/zoo/src/render.rs), so until then the spec reads
-#                 as if the base frame were on the ground, which nothing the generated tests
-#                 check can tell
+#   base frame    on the ground (base_height 0)
 #   class         37 t: boom, arm and bucket 7380 kg, the PC05's 299.2 kg for its 1.5 t × 24.67
 #                 (class = link masses × 1.5 t / 299.2 kg)
 #   units         m, rad, MPa, kg; inertias as pitch_inertia / diagonal tensors
@@ -72,6 +69,7 @@ linkage:
   tip_frame: "bucket teeth"
   bucket_width: 0.8674 m                    # DER: the PC05's × λ
   bucket_capacity: 0.6042 m^3               # DER: the PC05's × λ³
+  base_height: 0 m                          # the base frame's height above the ground
 
 cylinders:
   boom:

@@ -722,10 +722,11 @@ pub fn same_physics(
             format!("{what} at the canonical relative angles {:?} deg", alpha.map(|x| (x / DEG * 10.0).round() / 10.0))
         };
         let (xa, xb) = (a.tip_pose(&qa), b.tip_pose(&qb));
-        let tip_error = (xa[0] - xb[0]).hypot(xa[1] - cv.base_height - xb[1]);
+        // base_height puts the loaded model's frame on the ground, where the canonical one is.
+        let tip_error = (xa[0] - xb[0]).hypot(xa[1] - xb[1]);
         if tip_error > 1e-4 * scale {
             return Err(at(&format!(
-                "the tip is at ({:.5}, {:.5}) m, the canonical machine's at ({:.5}, {:.5}) m less the base height",
+                "the tip is at ({:.5}, {:.5}) m, the canonical machine's at ({:.5}, {:.5}) m",
                 xb[0], xb[1], xa[0], xa[1]
             )));
         }

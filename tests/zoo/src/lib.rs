@@ -151,10 +151,10 @@ numbers were made.
   checks that it is the same machine (tip, cylinder lengths, D, G, moment arms at 24 poses),
   that it passes `excavator check`, and that it exercises what the seed asked; a draw that
   fails the check is drawn again from the same stream (at most {draws} draws).
-- **The base height.** `linkage.base_height` is not in the spec language yet: the switch
-  `WRITE_BASE_HEIGHT` in `src/render.rs` is off, so the specs of seeds above or below the
-  ground are written in their base frame without the key (which nothing the generated tests
-  check can tell).
+- **The base height.** A seed whose base frame is above or below the ground writes its
+  linkage (the boom foot and the base's pins) in that frame and says how high it is with
+  `linkage.base_height`; the model's frame is then on the ground, so the check above holds
+  the written machine to the canonical one in the same frame.
 
 ## Coverage
 

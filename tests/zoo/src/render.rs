@@ -8,13 +8,6 @@ use crate::design::{Choices, Conventions, Ground, Physical, Sizing};
 use crate::geometry::{V2, rot, sub};
 use crate::rng::Rng;
 
-/// **The base-height switch.** `linkage.base_height` (the base frame's height above the
-/// ground) is not in the spec language yet: while this is `false` no spec carries the key,
-/// and a seed whose base frame is above or below the ground is written in that frame
-/// without it (which the generated tests cannot tell: the ground enters only the
-/// simulator). Turn it on once the key exists: every spec then says its base height.
-pub const WRITE_BASE_HEIGHT: bool = false;
-
 /// Where comments start.
 const COMMENT_COLUMN: usize = 44;
 
@@ -376,10 +369,6 @@ fn conventions(cx: &Context) -> Vec<(String, String)> {
             Ground::At => "on the ground (base_height 0)".to_owned(),
             Ground::Above => format!("{h} m above the ground (base_height {h} m)"),
             Ground::Below => format!("{} m below the ground (base_height {h} m)", -h),
-        } + if WRITE_BASE_HEIGHT {
-            ""
-        } else {
-            "; the key linkage.base_height is not written yet (WRITE_BASE_HEIGHT in tests/zoo/src/render.rs), so until then the spec reads as if the base frame were on the ground, which nothing the generated tests check can tell"
         },
     ));
     let links: f64 = l.links.iter().map(|b| b.mass).sum();
@@ -547,10 +536,7 @@ fn yaml(cx: &Context) -> String {
         let _ = writeln!(o, "  bucket_width: {}\u{1}DER: the PC05's × λ", st.len(b.width));
         let _ = writeln!(o, "  bucket_capacity: {} m^3\u{1}DER: the PC05's × λ³", round_sig(b.capacity));
     }
-    if WRITE_BASE_HEIGHT {
-        let _ =
-            writeln!(o, "  base_height: {} m\u{1}the base frame's height above the ground", cx.conventions.base_height);
-    }
+    let _ = writeln!(o, "  base_height: {} m\u{1}the base frame's height above the ground", cx.conventions.base_height);
     let _ = writeln!(o, "\ncylinders:");
     let body = &l.body_names;
     let pin = |p: &Pin| format!("{{ link: {}, at: {} }}", quoted(&body[p.body.index()]), st.point(p.at));

@@ -32,6 +32,9 @@ struct Output {
     Jdot_qd: [f64; 3],
     y: [f64; 3],
     A: [f64; 3],
+    /// The joints (`boom`, `arm`, `bucket`) whose angle in `q` is outside the spec's limits:
+    /// the model is evaluated there all the same, but no machine can be in that pose.
+    outside_limits: Vec<&'static str>,
 }
 
 fn rows(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
@@ -63,8 +66,19 @@ fn evaluate<M: Machine>(m: &M, line: &str) -> Result<String, String> {
         Jdot_qd: arr(&terms.jacobian_derivative_times_velocity),
         y: arr(&m.cylinder_positions(&q)),
         A: arr(&m.moment_arms(&q)),
+        outside_limits: outside_limits(m, &q),
     };
     serde_json::to_string(&out).map_err(|e| e.to_string())
+}
+
+fn outside_limits<M: Machine>(m: &M, q: &Vector3<f64>) -> Vec<&'static str> {
+    let p = m.parameters();
+    ["boom", "arm", "bucket"]
+        .into_iter()
+        .enumerate()
+        .filter(|&(k, _)| !(p.joint_lower[k]..=p.joint_upper[k]).contains(&q[k]))
+        .map(|(_, name)| name)
+        .collect()
 }
 
 /// Evaluates every line of `input`; malformed lines are reported on `errors` with their

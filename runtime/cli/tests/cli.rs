@@ -193,6 +193,21 @@ fn eval_of_good_input_exits_0() {
     assert_eq!(stdout(&o).lines().count(), 1);
 }
 
+/// A pose outside the limits is evaluated (the model is defined there) and flagged.
+#[test]
+fn eval_flags_states_outside_the_joint_limits() {
+    // pc05: boom [-25.9, 60.5] deg, arm [-146.3, -31.1] deg, bucket [-158.3, 41] deg.
+    let input = "{\"q\":[0.5,-1.5,-1.0],\"qd\":[0,0,0]}\n{\"q\":[2.0,0.0,-1.0],\"qd\":[0,0,0]}\n";
+    let o = excavator_with_stdin(&["eval", "--spec", "machine-specs/pc05.yaml"], input);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let lines: Vec<serde_json::Value> =
+        stdout(&o).lines().map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}"))).collect();
+    assert_eq!(lines.len(), 2);
+    assert_eq!(lines[0]["outside_limits"], serde_json::json!([]));
+    assert_eq!(lines[1]["outside_limits"], serde_json::json!(["boom", "arm"]));
+}
+
 #[test]
 fn eval_needs_a_valid_spec() {
     let o = excavator_with_stdin(&["eval", "--spec", "tests/corpus/invalid/negative_mass.yaml"], "");

@@ -511,6 +511,22 @@ struct Urdf<'a> {
     elements: &'a Elements,
 }
 
+/// A URDF `<inertial>` as the planar model reads it (the mass, the centre of mass in x–z,
+/// I_yy of the tensor turned into the link frame), and what is physically wrong with it.
+pub fn planar_inertia(inertial: &urdf_rs::Inertial) -> (LinkInertia, Vec<String>) {
+    let mass = inertial.mass.value;
+    let mut problems = Vec::new();
+    if !(mass > 0.0 && mass.is_finite()) {
+        problems.push(format!("the mass must be positive (got {} kg)", num(mass)));
+    }
+    let i = &inertial.inertia;
+    let tensor = [[i.ixx, i.ixy, i.ixz], [i.ixy, i.iyy, i.iyz], [i.ixz, i.iyz, i.izz]];
+    let in_link = rotate_tensor(&rotation(&inertial.origin.rpy), &tensor);
+    problems.extend(inertia_tensor_problem(&in_link));
+    let xyz = &inertial.origin.xyz;
+    (LinkInertia { mass, centre_of_mass: [xyz[0], xyz[2]], pitch_inertia: in_link[1][1] }, problems)
+}
+
 /// R = Rz(yaw) Ry(pitch) Rx(roll), the URDF convention.
 fn rotation(rpy: &[f64; 3]) -> Mat3 {
     let (sr, cr) = rpy[0].sin_cos();
@@ -649,27 +665,13 @@ impl Urdf<'_> {
             ));
             return None;
         }
-        let inertial = &link.inertial;
-        let mass = inertial.mass.value;
-        let mut ok = true;
-        if !(mass > 0.0 && mass.is_finite()) {
-            cx.push(self.at_link(
-                name,
-                format!("the mass must be positive (got {} kg; or give it in the sidecar as {key})", num(mass)),
-            ));
-            ok = false;
-        }
-        let i = &inertial.inertia;
-        let tensor = [[i.ixx, i.ixy, i.ixz], [i.ixy, i.iyy, i.iyz], [i.ixz, i.iyz, i.izz]];
-        let in_link = rotate_tensor(&rotation(&inertial.origin.rpy), &tensor);
-        if let Some(problem) = inertia_tensor_problem(&in_link) {
+        let (inertia, problems) = planar_inertia(&link.inertial);
+        for problem in &problems {
             cx.push(
                 self.at_link(name, format!("{problem} (or give the link's mass properties in the sidecar as {key})")),
             );
-            ok = false;
         }
-        let xyz = &inertial.origin.xyz;
-        ok.then_some(LinkInertia { mass, centre_of_mass: [xyz[0], xyz[2]], pitch_inertia: in_link[1][1] })
+        problems.is_empty().then_some(inertia)
     }
 
     /// The tip point in the bucket frame, following fixed joints from the bucket link.

@@ -26,6 +26,7 @@ use excavator_spec::ir::{Body, CylinderLinkage, MachineSpec, Pin, Vec2, round_si
 use excavator_spec::{Diagnostics, LoadedSpec, SourceFile};
 
 use crate::Failure;
+use crate::urdf_overrides::Overrides;
 
 /// Crate names may have at most 64 characters (crates.io's limit; cargo warns above it).
 const MAX_NAME_LENGTH: usize = 64;
@@ -159,6 +160,9 @@ pub fn new_machine(name: &str, urdf: Option<&Path>) -> Result<(), Failure> {
         let _ = writeln!(out, "\nwarning: {w}");
     }
     print!("{out}");
+    for w in &scaffold.ignored {
+        eprintln!("warning: {w}");
+    }
     Ok(())
 }
 
@@ -335,6 +339,18 @@ struct UrdfSource {
     tip: String,
     /// One line per joint of the URDF, the chosen ones marked.
     listing: Vec<String>,
+    robot: urdf_rs::Robot,
+}
+
+impl UrdfSource {
+    /// The sidecar entries that replace this URDF's placeholders, made from `proto`.
+    fn overrides(&self, proto: &MachineSpec) -> Overrides {
+        let chain: Vec<&urdf_rs::Joint> =
+            self.joints.iter().filter_map(|n| self.robot.joints.iter().find(|j| &j.name == n)).collect();
+        let Ok(chain) = <[&urdf_rs::Joint; 3]>::try_from(chain) else { return Overrides::default() };
+        let tip = crate::urdf_overrides::tip_point(&self.robot, &self.links[3], &self.tip);
+        crate::urdf_overrides::overrides(proto, &self.robot, chain, tip)
+    }
 }
 
 fn is_planar_revolute(j: &urdf_rs::Joint) -> bool {
@@ -450,6 +466,7 @@ fn read_urdf(path: &Path) -> Result<UrdfSource, Failure> {
         tip,
         listing,
         text,
+        robot,
     })
 }
 
@@ -461,6 +478,45 @@ struct Scaffold {
     linkage_summary: String,
     scaling: String,
     warning: Option<String>,
+    /// What the URDF says that the model ignores, with file:line.
+    ignored: Vec<String>,
+}
+
+/// The sidecar entries that replace the URDF's placeholders (see `urdf_overrides`).
+fn render_overrides(o: &mut String, v: &Overrides) {
+    let ph = "PLACEHOLDER";
+    if let Some(h) = v.base_height {
+        let _ = writeln!(
+            o,
+            "  base_height: {} m\u{1}{ph}: the boom foot is not above the URDF's base frame, so that frame is not on the ground; the PC05's boom-foot height × λ",
+            n4(h)
+        );
+    }
+    let keys = ["boom", "arm", "bucket"];
+    if v.limits.iter().any(Option::is_some) {
+        let _ = writeln!(o, "  limits:\u{1}{ph}: the URDF's own limits are placeholders");
+        for (k, range) in v.limits.iter().enumerate() {
+            if let Some((lo, hi)) = range {
+                let _ = writeln!(
+                    o,
+                    "    {}: [{lo} rad, {hi} rad]\u{1}{ph}: the PC05's range between pin lines; or from_cylinder",
+                    keys[k]
+                );
+            }
+        }
+    }
+    if v.inertias.iter().any(Option::is_some) {
+        let _ = writeln!(o, "  inertias:\u{1}{ph}: the URDF's own inertials are placeholders");
+        for (k, inertia) in v.inertias.iter().enumerate() {
+            if let Some(l) = inertia {
+                let _ = writeln!(
+                    o,
+                    "    {}: {{ mass: {} kg, centre_of_mass: [{} m, {} m], pitch_inertia: {} kg m^2 }}\u{1}{ph}: the PC05's {} scaled to this one's length",
+                    keys[k], l.mass, l.centre_of_mass[0], l.centre_of_mass[1], l.pitch_inertia, keys[k]
+                );
+            }
+        }
+    }
 }
 
 /// A YAML string (JSON's double-quoted strings are YAML's).
@@ -782,8 +838,9 @@ fn at(p: Vec2) -> String {
 
 /// How the linkage section is written.
 enum LinkageText<'a> {
-    /// `urdf:` with the joints and tip chosen from it.
-    Urdf { file: String, source: &'a UrdfSource },
+    /// `urdf:` with the joints and tip chosen from it, and the sidecar entries that replace
+    /// its placeholders.
+    Urdf { file: String, source: &'a UrdfSource, overrides: Overrides },
     /// The prototype's own linkage section, verbatim.
     Yaml(&'a str),
 }
@@ -796,7 +853,7 @@ fn render(name: &str, from: &str, linkage: &LinkageText, v: &Values, body: &[Str
     let _ = writeln!(o, "# {name}: a machine spec scaffolded by `excavator new {name}{from}`.");
     let _ = writeln!(o, "#");
     match linkage {
-        LinkageText::Urdf { file, source } => {
+        LinkageText::Urdf { file, source, .. } => {
             let _ = writeln!(
                 o,
                 "# The linkage is the URDF's: {file}, a copy of {}. Its joints (the boom, arm",
@@ -876,7 +933,7 @@ fn render(name: &str, from: &str, linkage: &LinkageText, v: &Values, body: &[Str
     );
     let bucket = s.linkage.bucket.as_ref();
     match linkage {
-        LinkageText::Urdf { file, source } => {
+        LinkageText::Urdf { file, source, overrides } => {
             let j = &source.joints;
             let _ = writeln!(o, "linkage:");
             let _ = writeln!(o, "  urdf: {}", quoted(file));
@@ -892,6 +949,7 @@ fn render(name: &str, from: &str, linkage: &LinkageText, v: &Values, body: &[Str
                 let _ = writeln!(o, "  bucket_width: {}\u{1}{ph}: the PC05's × λ", mm(b.width));
                 let _ = writeln!(o, "  bucket_capacity: {} m^3\u{1}{ph}: the PC05's × λ³", n4(b.capacity));
             }
+            render_overrides(&mut o, overrides);
         }
         LinkageText::Yaml(text) => {
             let _ = writeln!(o, "linkage:\u{1}{ph}: the PC05's linkage, comments and all");
@@ -899,10 +957,19 @@ fn render(name: &str, from: &str, linkage: &LinkageText, v: &Values, body: &[Str
             o.push('\n');
         }
     }
+    let base_height = match linkage {
+        LinkageText::Urdf { overrides, .. } => overrides.base_height.unwrap_or(0.0),
+        LinkageText::Yaml(_) => 0.0,
+    };
     let _ = writeln!(o, "\ncylinders:");
     for (i, c) in s.cylinders.iter().enumerate() {
         let key = ["boom", "arm", "bucket"][i];
-        let pin = |p: &Pin| format!("{{ link: {}, at: {} }}", quoted(&body[p.body.index()]), at(p.at));
+        // Pins on the base are written in the URDF's base frame, `base_height` above the
+        // model's (on the ground).
+        let pin = |p: &Pin| {
+            let z = if p.body == Body::Base { p.at[1] - base_height } else { p.at[1] };
+            format!("{{ link: {}, at: {} }}", quoted(&body[p.body.index()]), at([p.at[0], z]))
+        };
         let _ = writeln!(o, "  {key}:");
         match &c.linkage {
             CylinderLinkage::TwoPin { base, rod } => {
@@ -1257,7 +1324,7 @@ fn scaffold(name: &str, root: &Path, urdf: Option<&UrdfSource>) -> Result<Scaffo
         yaml_linkage(pc05.spec_text).ok_or_else(|| Failure::Internal("the PC05 spec has no linkage section".into()))?;
     let (linkage, body, from) = match urdf {
         Some(u) => (
-            LinkageText::Urdf { file: format!("{name}.urdf"), source: u },
+            LinkageText::Urdf { file: format!("{name}.urdf"), source: u, overrides: u.overrides(&proto.spec) },
             u.links.clone(),
             format!(" --urdf {}", u.display),
         ),
@@ -1290,7 +1357,7 @@ fn scaffold(name: &str, root: &Path, urdf: Option<&UrdfSource>) -> Result<Scaffo
     let reach = Chords::of(&loaded.spec).reach();
     let warning = excavator_sim::tasks::plan("dig", &model, reach, nalgebra::Vector3::zeros()).err().map(|e| {
         format!(
-            "{e}; the simulator digs at z = 0 of the base frame, which must be the ground (docs/conventions.md), so `excavator simulate` and the machine corpus test will fail until the base frame is moved"
+            "{e}; the simulator digs at z = 0 of the base frame, which must be the ground (docs/conventions.md), so `excavator simulate` and the machine corpus test will fail until linkage.base_height in the sidecar says how high the URDF's base frame is above the ground"
         )
     });
     let linkage_summary = match urdf {
@@ -1307,6 +1374,7 @@ fn scaffold(name: &str, root: &Path, urdf: Option<&UrdfSource>) -> Result<Scaffo
         linkage_summary,
         scaling: format!("λ = {}, μ = {}", n4(values.lambda), n4(values.mu)),
         warning,
+        ignored: loaded.warnings.iter().map(ToString::to_string).collect(),
     })
 }
 

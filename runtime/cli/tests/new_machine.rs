@@ -251,9 +251,9 @@ fn an_invalid_urdf_is_a_usage_error_that_says_where() {
             "bad.urdf: the bucket link bucket_link has no link fixed to it to be the bucket tip",
         ),
         (
-            "negative-mass",
-            mini_urdf().replacen("<mass value=\"130.123\"/>", "<mass value=\"-130.123\"/>", 1),
-            "bad.urdf: the URDF cannot be the machine's linkage:\nbad.urdf:",
+            "axis-not-y",
+            mini_urdf().replacen("<axis xyz=\"0 -1 0\"/>", "<axis xyz=\"0 0 1\"/>", 1),
+            "bad.urdf: no boom, arm and bucket",
         ),
         (
             "too-wide",
@@ -268,6 +268,68 @@ fn an_invalid_urdf_is_a_usage_error_that_says_where() {
         assert!(stderr(&o).contains(expected), "{what}: expected {expected:?} in\n{}", stderr(&o));
         w.untouched();
     }
+}
+
+/// A URDF as others write them: its axes +y, its links, joints and tip named otherwise, its
+/// limits and one inertial placeholders, its base frame at the boom foot, elements the model
+/// ignores. The scaffold replaces the placeholders in the sidecar (marked, the URDF copied
+/// as it is), warns of the ignored elements, passes the check and digs.
+#[test]
+fn a_rough_urdf_gets_its_placeholders_replaced_in_the_sidecar() {
+    let w = Workspace::new("rough");
+    let mut urdf = mini_urdf().replace("axis xyz=\"0 -1 0\"", "axis xyz=\"0 1 0\"");
+    for (a, b) in [
+        ("base_link", "chassis"),
+        ("boom_link", "link_a"),
+        ("arm_link", "link_b"),
+        ("bucket_link", "link_c"),
+        ("bucket_tip", "teeth"),
+        ("boom_joint", "j_lift"),
+        ("arm_joint", "j_stick"),
+        ("bucket_joint", "j_curl"),
+        ("tip_joint", "j_teeth"),
+    ] {
+        urdf = urdf.replace(a, b);
+    }
+    for limits in [
+        "lower=\"-0.4553\" upper=\"1.0602\"",
+        "lower=\"-2.5499\" upper=\"-0.5395\"",
+        "lower=\"-2.7157\" upper=\"0.7224\"",
+    ] {
+        urdf = urdf.replacen(limits, "lower=\"-1e6\" upper=\"1e6\"", 1);
+    }
+    let urdf = urdf
+        .replacen("<origin xyz=\"0.28 0 0.95737\"", "<origin xyz=\"0.28 0 0\"", 1)
+        .replacen("<mass value=\"130.123\"/>", "<mass value=\"-130.123\"/>", 1)
+        .replacen(
+            "<link name=\"chassis\"/>",
+            "<link name=\"chassis\"><visual><geometry><box size=\"1 1 1\"/></geometry></visual></link>",
+            1,
+        );
+    w.write("rough.urdf", &urdf);
+    let o = w.run(&["new", "rough", "--urdf", "rough.urdf"]);
+    assert_eq!(exit(&o), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("warning: machine-specs/rough.urdf:"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("<visual> ignored"), "{}", stderr(&o));
+    scaffolded(&w, "rough");
+    assert_eq!(w.read("machine-specs/rough.urdf"), urdf, "the URDF was changed");
+    let spec = w.read("machine-specs/rough.yaml");
+    for entry in [
+        "  base_height: 0.9573 m ",
+        "  limits: ",
+        "    boom: [-1.0559 rad, 0.452 rad] ",
+        "    arm: [0.5428 rad, 2.5534 rad] ",
+        "    bucket: [-0.7155 rad, 2.7628 rad] ",
+        "  inertias: ",
+        "    arm: { mass: ",
+    ] {
+        let line = spec.lines().find(|l| l.starts_with(entry)).unwrap_or_else(|| panic!("no {entry:?} in\n{spec}"));
+        assert!(line.contains("PLACEHOLDER"), "{line}");
+    }
+    // The PC05's ranges between pin lines are the mini's, mirrored for the +y axes: the arm
+    // hangs under the boom (positive angles about +y), as on the mini.
+    let o = w.run(&["simulate", "--spec", "machine-specs/rough.yaml", "--duration", "4", "--no-plots", "--out", "out"]);
+    assert_eq!(exit(&o), Some(0), "{}", stderr(&o));
 }
 
 #[test]

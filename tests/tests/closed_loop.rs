@@ -15,8 +15,20 @@ mod dig;
 
 #[test]
 fn every_machine_digs_under_impedance_control() {
+    digs_within_bounds(dig::specs());
+}
+
+/// The zoo's machines differ from the built-in ones in every convention (axis signs, turned
+/// frames, angle offsets, the base frame off the ground), none of which may change how a
+/// machine digs.
+#[test]
+fn every_zoo_machine_digs_under_impedance_control() {
+    digs_within_bounds(dig::specs_in("tests/zoo/specs", 16));
+}
+
+fn digs_within_bounds(specs: Vec<std::path::PathBuf>) {
     let mut failures = Vec::new();
-    for path in dig::specs() {
+    for path in specs {
         let d = match dig::dig(&path, None) {
             Ok(d) => d,
             Err(e) => {

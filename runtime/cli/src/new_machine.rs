@@ -840,7 +840,7 @@ fn at(p: Vec2) -> String {
 enum LinkageText<'a> {
     /// `urdf:` with the joints and tip chosen from it, and the sidecar entries that replace
     /// its placeholders.
-    Urdf { file: String, source: &'a UrdfSource, overrides: Overrides },
+    Urdf { file: String, source: &'a UrdfSource, overrides: Box<Overrides> },
     /// The prototype's own linkage section, verbatim.
     Yaml(&'a str),
 }
@@ -1324,7 +1324,11 @@ fn scaffold(name: &str, root: &Path, urdf: Option<&UrdfSource>) -> Result<Scaffo
         yaml_linkage(pc05.spec_text).ok_or_else(|| Failure::Internal("the PC05 spec has no linkage section".into()))?;
     let (linkage, body, from) = match urdf {
         Some(u) => (
-            LinkageText::Urdf { file: format!("{name}.urdf"), source: u, overrides: u.overrides(&proto.spec) },
+            LinkageText::Urdf {
+                file: format!("{name}.urdf"),
+                source: u,
+                overrides: Box::new(u.overrides(&proto.spec)),
+            },
             u.links.clone(),
             format!(" --urdf {}", u.display),
         ),
@@ -1355,7 +1359,8 @@ fn scaffold(name: &str, root: &Path, urdf: Option<&UrdfSource>) -> Result<Scaffo
     // The simulator's dig task must fit, or the machine corpus test will say so.
     let model = ReferenceModel::new(&loaded.spec);
     let reach = Chords::of(&loaded.spec).reach();
-    let warning = excavator_sim::tasks::plan("dig", &model, reach, nalgebra::Vector3::zeros()).err().map(|e| {
+    let shape = excavator_sim::tasks::Shape::of(&loaded.spec, reach);
+    let warning = excavator_sim::tasks::plan("dig", &model, shape, nalgebra::Vector3::zeros()).err().map(|e| {
         format!(
             "{e}; the simulator digs at z = 0 of the base frame, which must be the ground (docs/conventions.md), so `excavator simulate` and the machine corpus test will fail until linkage.base_height in the sidecar says how high the URDF's base frame is above the ground"
         )

@@ -71,6 +71,9 @@ pub struct BucketGeometry {
     pub capacity: f64,
     /// The payload's centre of mass in the bucket frame relative to the tip, m.
     pub payload_offset: [f64; 2],
+    /// The angle of the pin-to-tip line in the bucket frame, rad (0 where the frame's x
+    /// axis runs to the tip): the line's absolute angle is θ_O4 + this.
+    pub tip_angle: f64,
 }
 
 /// The state the integrator advances.
@@ -522,14 +525,15 @@ impl<M: Machine> Plant<M> {
         let length = (stretch[0] * stretch[0] + stretch[1] * stretch[1]).sqrt();
         // The resistance is the same in every direction of cut: the direction is that of the
         // stretch, as a unit vector (cos, sin); at zero stretch, along the bucket.
+        let line = x[2] + bucket.tip_angle;
         let direction =
-            if length > 0.0 { (stretch[0] / length, stretch[1] / length) } else { (x[2].cos(), x[2].sin()) };
+            if length > 0.0 { (stretch[0] / length, stretch[1] / length) } else { (line.cos(), line.sin()) };
         // The rake angle (for the FEE only) is that of the bucket's pin-to-tip line
         // against the cut.
         let rake = if !soil.uses_rake() {
             0.0
         } else if length > 0.0 {
-            let back = (-x[2].cos(), -x[2].sin());
+            let back = (-line.cos(), -line.sin());
             (-(back.0 * direction.0 + back.1 * direction.1)).clamp(-1.0, 1.0).acos()
         } else {
             0.8

@@ -246,8 +246,9 @@ pub fn prepare_with<C: Machine, P: Machine>(
     // controller's force set-point: F_t against the drag (+x, the tip moves towards the
     // machine) and F_n = ψF_t pushing the bucket up.
     let width = spec.linkage.bucket.as_ref().map_or(0.0, |b| b.width);
-    let planned = tasks::plan(&scenario.task, controller_machine, reach(&ReferenceModel::new(spec)), Vector3::zeros())
-        .map_err(ScenarioError::Task)?;
+    let shape = tasks::Shape::of(spec, reach(&ReferenceModel::new(spec)));
+    let planned =
+        tasks::plan(&scenario.task, controller_machine, shape, Vector3::zeros()).map_err(ScenarioError::Task)?;
     let contact_force = scenario.soil.map_or(Vector3::zeros(), |soil| {
         let ft = soil.tangential_force(planned.depth, width, std::f64::consts::FRAC_PI_4);
         Vector3::new(ft, soil.psi * ft, 0.0)
@@ -276,7 +277,12 @@ pub fn prepare_with<C: Machine, P: Machine>(
     plant.bucket = spec.linkage.bucket.as_ref().map(|b| {
         let com = spec.linkage.links[2].centre_of_mass;
         let tip = spec.linkage.tip;
-        BucketGeometry { width: b.width, capacity: b.capacity, payload_offset: [com[0] - tip[0], com[1] - tip[1]] }
+        BucketGeometry {
+            width: b.width,
+            capacity: b.capacity,
+            payload_offset: [com[0] - tip[0], com[1] - tip[1]],
+            tip_angle: tip[1].atan2(tip[0]),
+        }
     });
     let controller = Controller::new(scenario.controller, controller_machine, &gains).ok_or_else(|| {
         ScenarioError::Controller(format!(

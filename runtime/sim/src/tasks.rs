@@ -137,12 +137,32 @@ fn deg(d: f64) -> f64 {
     d.to_radians()
 }
 
-fn geometry<M: Machine>(m: &M, reach: f64) -> Result<Geometry, TaskError> {
-    let mut far = None;
+/// What the planner needs of a machine besides its kinematics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shape {
+    /// |boom| + |arm| + |tip|, m.
+    pub reach: f64,
+    /// The angle of the bucket's pin-to-tip line in the bucket frame, rad: 0 where the
+    /// bucket frame's x axis runs to the tip (the built-in specs), anything in a frame drawn
+    /// otherwise. The planner's bucket attitudes are that line's, as a digger sees them:
+    /// θ_O4 = attitude − `tip_angle`.
+    pub tip_angle: f64,
+}
+
+impl Shape {
+    /// The shape of `spec`, whose reach the caller has measured.
+    pub fn of(spec: &excavator_spec::MachineSpec, reach: f64) -> Shape {
+        let tip = spec.linkage.tip;
+        Shape { reach, tip_angle: tip[1].atan2(tip[0]) }
+    }
+}
+
+fn geometry<M: Machine>(m: &M, shape: Shape) -> Result<Geometry, TaskError> {
+    let (reach, mut far) = (shape.reach, None);
     let n = 400;
     for k in (1..=n).rev() {
         let x = reach * f64::from(k) / f64::from(n);
-        if m.inverse_kinematics(&Vector3::new(x, 0.0, deg(-90.0))).is_ok() {
+        if m.inverse_kinematics(&Vector3::new(x, 0.0, deg(-90.0) - shape.tip_angle)).is_ok() {
             far = Some(x);
             break;
         }
@@ -154,14 +174,29 @@ fn geometry<M: Machine>(m: &M, reach: f64) -> Result<Geometry, TaskError> {
     Ok(Geometry { far, reach })
 }
 
-/// The nearest bucket angle to `psi` (within ±60°) at which the tip reaches (x, z).
-fn feasible<M: Machine>(m: &M, x: f64, z: f64, psi: f64, task: &'static str) -> Result<Vector3<f64>, TaskError> {
+/// The nearest bucket attitude to `psi` (the pin-to-tip line's angle, within ±60°) at
+/// which the tip reaches (x, z), as a pose: θ_O4 = attitude − `tip_angle`.
+///
+/// The pose's θ_O4 is the machine's own: the sum of its relative joint angles, which with
+/// angle offsets may lie whole turns away from `psi` (−80° may be 280° on a machine whose
+/// frames are turned). The inverse kinematics does not mind, but the outer law compares
+/// the reference with the tip's θ_O4, so the reference takes the turn of the pose it asks
+/// for.
+fn feasible<M: Machine>(
+    m: &M,
+    (x, z, psi): (f64, f64, f64),
+    tip_angle: f64,
+    task: &'static str,
+) -> Result<Vector3<f64>, TaskError> {
     let mut last: Option<KinematicsError> = None;
     for k in 0..=24 {
         let offset = deg(5.0 * f64::from((k + 1) / 2)) * if k % 2 == 0 { 1.0 } else { -1.0 };
-        let pose = Vector3::new(x, z, psi + offset);
+        let pose = Vector3::new(x, z, psi + offset - tip_angle);
         match m.inverse_kinematics(&pose) {
-            Ok(_) => return Ok(pose),
+            Ok(q) => {
+                let turns = ((m.tip_pose(&q)[2] - pose[2]) / std::f64::consts::TAU).round();
+                return Ok(Vector3::new(x, z, pose[2] + turns * std::f64::consts::TAU));
+            }
             Err(e) => last = Some(e),
         }
     }
@@ -179,10 +214,11 @@ fn waypoint(time: f64, pose: Vector3<f64>, phase: Phase) -> Waypoint {
     Waypoint { time, pose, phase, step: false }
 }
 
-/// Plans the named task for machine `m`. `reach` is |boom| + |arm| + |tip| and
-/// `contact_force` the soil's expected reaction while digging.
-pub fn plan<M: Machine>(name: &str, m: &M, reach: f64, contact_force: Vector3<f64>) -> Result<Task, TaskError> {
-    let g = geometry(m, reach)?;
+/// Plans the named task for machine `m` of shape `shape`; `contact_force` is the soil's
+/// expected reaction while digging.
+pub fn plan<M: Machine>(name: &str, m: &M, shape: Shape, contact_force: Vector3<f64>) -> Result<Task, TaskError> {
+    let g = geometry(m, shape)?;
+    let tip_angle = shape.tip_angle;
     let (far, r) = (g.far, g.reach);
     // The paper's 0.2 m cut for the 1.5 t PC05 (reach 3.3 m) is 6 % of the reach.
     let depth = 0.06 * r;
@@ -203,7 +239,7 @@ pub fn plan<M: Machine>(name: &str, m: &M, reach: f64, contact_force: Vector3<f6
     let task = match name {
         // The digging pass and a hold (Figs. 5–6).
         "dig" => {
-            let f = |x: f64, z: f64, psi: f64| feasible(m, x * far, z, deg(psi), "dig");
+            let f = |x: f64, z: f64, psi: f64| feasible(m, (x * far, z, deg(psi)), tip_angle, "dig");
             let mut waypoints = digging_pass(&f)?;
             waypoints.push(waypoint(12.0, f(0.48, air, -200.0)?, Phase::Free));
             Task { name: "dig", waypoints, contact_force, depth }
@@ -235,7 +271,7 @@ pub fn plan<M: Machine>(name: &str, m: &M, reach: f64, contact_force: Vector3<f6
         // One truck-loading pass (Figs. 11–12): dig as above, lift over the truck, dump,
         // return.
         "load" => {
-            let f = |x: f64, z: f64, psi: f64| feasible(m, x * far, z, deg(psi), "load");
+            let f = |x: f64, z: f64, psi: f64| feasible(m, (x * far, z, deg(psi)), tip_angle, "load");
             let truck = 0.35 * r;
             let mut waypoints = digging_pass(&f)?;
             waypoints.extend([
@@ -249,7 +285,7 @@ pub fn plan<M: Machine>(name: &str, m: &M, reach: f64, contact_force: Vector3<f6
         }
         // Free-space tracking: a rectangle in the air.
         "free" => {
-            let f = |x: f64, z: f64, psi: f64| feasible(m, x * far, z, deg(psi), "free");
+            let f = |x: f64, z: f64, psi: f64| feasible(m, (x * far, z, deg(psi)), tip_angle, "free");
             let (lo, hi) = (0.15 * r, 0.35 * r);
             let corners = [f(0.8, lo, -90.0)?, f(0.55, lo, -110.0)?, f(0.55, hi, -110.0)?, f(0.8, hi, -90.0)?];
             let mut waypoints = vec![waypoint(0.0, corners[0], Phase::Free), waypoint(1.0, corners[0], Phase::Free)];

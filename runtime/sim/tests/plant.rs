@@ -99,7 +99,12 @@ fn a_buried_bucket_stays_finite() {
     // The ground a metre above the tip, in clay, the valves driving the bucket deeper.
     plant.ground = Ground::flat(plant.tip()[1] + 1.0);
     plant.soil = soil::preset("clay");
-    plant.bucket = Some(excavator_sim::plant::BucketGeometry { width: 0.3, capacity: 0.025, payload_offset: [0.0; 2] });
+    plant.bucket = Some(excavator_sim::plant::BucketGeometry {
+        width: 0.3,
+        capacity: 0.025,
+        payload_offset: [0.0; 2],
+        tip_angle: 0.0,
+    });
     for k in 0..3000 {
         let u = if k % 1000 < 500 { [10.0, -10.0, 10.0] } else { [-10.0, 10.0, -10.0] };
         plant.advance(&u, 1e-3).unwrap_or_else(|e| panic!("{e}"));
@@ -115,7 +120,8 @@ fn only_a_bucket_out_of_the_soil_empties() {
     let spec = pc05();
     let mut plant = at_rest(&spec);
     plant.soil = soil::preset("sandy-loam");
-    let bucket = excavator_sim::plant::BucketGeometry { width: 0.3, capacity: 0.025, payload_offset: [0.0; 2] };
+    let bucket =
+        excavator_sim::plant::BucketGeometry { width: 0.3, capacity: 0.025, payload_offset: [0.0; 2], tip_angle: 0.0 };
     plant.bucket = Some(bucket);
     let full = bucket.capacity * plant.soil.map_or(0.0, |s| s.density);
     // Buried: the ground a metre above the tip.

@@ -13,14 +13,19 @@ use nalgebra::{Matrix3, Vector3};
 
 /// Every spec in `machine-specs/`, sorted.
 pub fn specs() -> Vec<PathBuf> {
-    let dir = excavator_tests::workspace_root().join("machine-specs");
+    specs_in("machine-specs", 1)
+}
+
+/// Every spec in the workspace's folder `dir`, sorted; at least `at_least` of them.
+pub fn specs_in(dir: &str, at_least: usize) -> Vec<PathBuf> {
+    let dir = excavator_tests::workspace_root().join(dir);
     let entries = std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
     let mut specs: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
         .collect();
     specs.sort();
-    assert!(!specs.is_empty(), "no spec in {}", dir.display());
+    assert!(specs.len() >= at_least, "{} specs in {}, expected at least {at_least}", specs.len(), dir.display());
     specs
 }
 

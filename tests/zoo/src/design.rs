@@ -787,6 +787,9 @@ pub struct Seed {
     pub yaml: String,
     pub urdf: Option<String>,
     pub loaded: LoadedSpec,
+    /// The same machine in the canonical frames (the PC05's conventions): the loaded spec
+    /// with its linkage and cylinder pins written as the PC05's are.
+    pub canonical: MachineSpec,
     pub margins: Margins,
     /// Which draw of the seed's stream gave the machine (1 = the first).
     pub draw: usize,
@@ -857,8 +860,24 @@ fn attempt(proto: &Proto, ch: &Choices, rng: &mut Rng, draw: usize) -> Result<Se
             "the written machine is not the canonical one (a convention is read otherwise than written): {e}"
         ))
     })?;
-    let seed =
-        Seed { choices: ch.clone(), physical: ph, conventions: cv, style, sizing, yaml, urdf, loaded, margins, draw };
+    let twin = MachineSpec {
+        linkage: canonical.linkage.clone(),
+        cylinders: canonical.cylinders.clone(),
+        ..loaded.spec.clone()
+    };
+    let seed = Seed {
+        choices: ch.clone(),
+        physical: ph,
+        conventions: cv,
+        style,
+        sizing,
+        yaml,
+        urdf,
+        loaded,
+        canonical: twin,
+        margins,
+        draw,
+    };
     crate::coverage::check_intent(proto, &seed).map_err(Failure::Bug)?;
     Ok(seed)
 }

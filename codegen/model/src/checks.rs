@@ -11,7 +11,8 @@
 use std::fmt::Write;
 
 use excavator_control::Machine;
-use excavator_spec::ir::{Joint, round_sig};
+use excavator_spec::fmt::{faithful, number as n, pair};
+use excavator_spec::ir::Joint;
 use excavator_spec::{Diagnostics, LoadedSpec};
 use nalgebra::{Matrix3, Vector3};
 
@@ -73,16 +74,11 @@ pub struct Margins {
 }
 
 fn deg(x: f64) -> String {
-    format!("{} deg", round_sig(x.to_degrees()))
+    format!("{} deg", n(x.to_degrees()))
 }
 
 fn pose_deg(q: &[f64; 3]) -> String {
-    format!(
-        "(boom {}, arm {}, bucket {})",
-        round_sig(q[0].to_degrees()),
-        round_sig(q[1].to_degrees()),
-        round_sig(q[2].to_degrees())
-    )
+    format!("(boom {}, arm {}, bucket {})", n(q[0].to_degrees()), n(q[1].to_degrees()), n(q[2].to_degrees()))
 }
 
 fn samples(lower: f64, upper: f64, n: usize) -> impl Iterator<Item = f64> {
@@ -189,48 +185,45 @@ fn one_joint(
     };
     if margin.retracted.0 < 0.0 {
         let (y, at) = margin.retracted;
+        let (length, retracted) = pair(y + map.retracted_length, map.retracted_length);
         d.push(loaded.diagnostic(
             &format!("{path}.retracted_length"),
             format!(
-                "the {name} cylinder cannot reach its joint's whole range: {} the pin-to-pin length is {} m, {} mm shorter than the retracted length {} m",
+                "the {name} cylinder cannot reach its joint's whole range: {} the pin-to-pin length is {length} m, {} mm shorter than the retracted length {retracted} m",
                 limit_name(at),
-                round_sig(y + map.retracted_length),
-                round_sig(-y * 1e3),
-                map.retracted_length
+                n(-y * 1e3)
             ),
         ));
     }
     if margin.extended.0 < 0.0 {
         let (gap, at) = margin.extended;
+        let (length, extended) = pair(map.retracted_length + map.stroke - gap, map.retracted_length + map.stroke);
         d.push(loaded.diagnostic(
             &format!("{path}.stroke"),
             format!(
-                "the {name} cylinder cannot reach its joint's whole range: {} the pin-to-pin length is {} m, {} mm longer than retracted length + stroke = {} m",
+                "the {name} cylinder cannot reach its joint's whole range: {} the pin-to-pin length is {length} m, {} mm longer than retracted length + stroke = {extended} m",
                 limit_name(at),
-                round_sig(map.retracted_length + map.stroke - gap),
-                round_sig(-gap * 1e3),
-                round_sig(map.retracted_length + map.stroke)
+                n(-gap * 1e3)
             ),
         ));
     }
     let mut transmission = None;
     if let MapKind::FourBar { r_jh, r_hk, .. } = &map.kind {
         if let Some((at, jk)) = open_at {
+            let (jk, sum) = pair(jk, r_jh + r_hk);
             d.push(loaded.diagnostic(
                 &format!("{path}.four_bar"),
                 format!(
-                    "the four-bar cannot close at {}: the H-link pivot and the bucket-link pin are {} m apart, more than |JH| + |HK| = {} m or less than their difference",
-                    deg(at),
-                    round_sig(jk),
-                    round_sig(r_jh + r_hk)
+                    "the four-bar cannot close at {}: the H-link pivot and the bucket-link pin are {jk} m apart, more than |JH| + |HK| = {sum} m or less than their difference",
+                    deg(at)
                 ),
             ));
         } else if min_transmission < MIN_TRANSMISSION_ANGLE_DEG {
+            let (angle, limit) = pair(min_transmission, MIN_TRANSMISSION_ANGLE_DEG);
             d.push(loaded.diagnostic(
                 &format!("{path}.four_bar"),
                 format!(
-                    "the four-bar comes within {} deg of a toggle position at {} (the angle between H-link and bucket link must stay {MIN_TRANSMISSION_ANGLE_DEG} deg from 0 and 180 deg)",
-                    round_sig(min_transmission),
+                    "the four-bar comes within {angle} deg of a toggle position at {} (the angle between H-link and bucket link must stay {limit} deg from 0 and 180 deg)",
                     deg(min_transmission_at)
                 ),
             ));
@@ -238,24 +231,23 @@ fn one_joint(
         transmission = Some(min_transmission);
     }
     if let Some(at) = sign_change {
+        // Half a sample inside the range at the least: printed inside it.
+        let [at, lower, upper] =
+            faithful([at, lower, upper].map(f64::to_degrees), |[at, lower, upper]| lower < at && at < upper);
         d.push(loaded.diagnostic(
             &path,
             format!(
-                "dead point: the {name} cylinder's moment arm changes sign near {}, inside the joint range [{}, {}]",
-                deg(at),
-                deg(lower),
-                deg(upper)
+                "dead point: the {name} cylinder's moment arm changes sign near {at} deg, inside the joint range [{lower} deg, {upper} deg]"
             ),
         ));
     } else if min_arm < MIN_MOMENT_ARM_FRACTION * max_arm {
+        let [min, max] = faithful([min_arm * 1e3, max_arm * 1e3], |[a, b]| a < MIN_MOMENT_ARM_FRACTION * b);
         d.push(loaded.diagnostic(
             &path,
             format!(
-                "near a dead point: the {name} cylinder's moment arm drops to {} mm/rad at {}, under {} % of its largest value {} mm/rad",
-                round_sig(min_arm * 1e3),
+                "near a dead point: the {name} cylinder's moment arm drops to {min} mm/rad at {}, under {} % of its largest value {max} mm/rad",
                 deg(min_arm_at),
-                100.0 * MIN_MOMENT_ARM_FRACTION,
-                round_sig(max_arm * 1e3)
+                n(100.0 * MIN_MOMENT_ARM_FRACTION)
             ),
         ));
     }
@@ -309,12 +301,12 @@ fn jacobian(loaded: &LoadedSpec, model: &ReferenceModel, d: &mut Diagnostics) ->
             ),
         ));
     } else if worst.0 > MAX_JACOBIAN_CONDITION {
+        let (condition, limit) = pair(worst.0, MAX_JACOBIAN_CONDITION);
         d.push(loaded.diagnostic(
             "linkage",
             format!(
-                "the tip Jacobian is nearly singular at {}: condition number {} (position rows normalised by the reach; expected at most {MAX_JACOBIAN_CONDITION})",
-                pose_deg(&worst.1),
-                round_sig(worst.0)
+                "the tip Jacobian is nearly singular at {}: condition number {condition} (position rows normalised by the reach; expected at most {limit})",
+                pose_deg(&worst.1)
             ),
         ));
     }
@@ -348,13 +340,12 @@ fn gravity(loaded: &LoadedSpec, model: &ReferenceModel, d: &mut Diagnostics) -> 
         if m.ratio() < 1.0 {
             let name = Joint::ALL[i].key();
             let (verb, area) = if m.force >= 0.0 { ("push", "A1") } else { ("pull", "A2") };
+            let (force, capacity) = pair(m.force.abs() / 1e3, m.capacity / 1e3);
             d.push(loaded.diagnostic(
                 "hydraulics.supply_pressure",
                 format!(
-                    "the supply pressure cannot hold the machine against gravity: at {} the {name} cylinder must {verb} {} kN, more than {area}·P_S = {} kN",
-                    pose_deg(&m.pose),
-                    round_sig(m.force.abs() / 1e3),
-                    round_sig(m.capacity / 1e3)
+                    "the supply pressure cannot hold the machine against gravity: at {} the {name} cylinder must {verb} {force} kN, more than {area}·P_S = {capacity} kN",
+                    pose_deg(&m.pose)
                 ),
             ));
         }
@@ -387,15 +378,14 @@ fn boundary_layer(loaded: &LoadedSpec, model: &ReferenceModel, d: &mut Diagnosti
         let per_volt = largest_valve_gain(cyl, &p.hydraulics) / cyl.moving_mass * c.axis_sample_time;
         let gain = per_volt * (c.hydraulic.switching_gain + c.hydraulic.fuzzy_gain) / phi;
         if gain > 1.0 {
+            let (gain, one) = pair(gain, 1.0);
+            let (phi, least) = pair(phi, per_volt * (c.hydraulic.switching_gain + c.hydraulic.fuzzy_gain));
             d.push(loaded.diagnostic(
                 "controller.hydraulic.boundary_layer",
                 format!(
-                    "the boundary layer {} m/s^2 is too thin for the {} ms axis sample time: the {} cylinder's switching terms would move S by {} times itself per sample (expected at most 1); use at least {} m/s^2, or `sampled`",
-                    phi,
-                    round_sig(c.axis_sample_time * 1e3),
-                    j.key(),
-                    round_sig(gain),
-                    round_sig(per_volt * (c.hydraulic.switching_gain + c.hydraulic.fuzzy_gain))
+                    "the boundary layer {phi} m/s^2 is too thin for the {} ms axis sample time: the {} cylinder's switching terms would move S by {gain} times itself per sample (expected at most {one}); use at least {least} m/s^2, or `sampled`",
+                    n(c.axis_sample_time * 1e3),
+                    j.key()
                 ),
             ));
         }
@@ -419,33 +409,29 @@ fn write_summary(s: &mut String, m: &Margins) -> std::fmt::Result {
             s,
             "  {:<7} stroke margin {} mm retracted (at {}), {} mm extended (at {}); moment arm {}-{} mm/rad",
             j.key(),
-            round_sig(r.retracted.0 * 1e3),
+            n(r.retracted.0 * 1e3),
             deg(r.retracted.1),
-            round_sig(r.extended.0 * 1e3),
+            n(r.extended.0 * 1e3),
             deg(r.extended.1),
-            round_sig(min_arm * 1e3),
-            round_sig(max_arm * 1e3)
+            n(min_arm * 1e3),
+            n(max_arm * 1e3)
         )?;
     }
     if let Some(t) = m.transmission_angle {
-        writeln!(s, "  bucket four-bar: smallest transmission angle {} deg", round_sig(t))?;
+        writeln!(s, "  bucket four-bar: smallest transmission angle {} deg", n(t))?;
     }
     let (c, q) = m.jacobian_condition;
-    writeln!(
-        s,
-        "  tip Jacobian: worst condition number {} at {} (limit {MAX_JACOBIAN_CONDITION})",
-        round_sig(c),
-        pose_deg(&q)
-    )?;
+    let (c, limit) = pair(c, MAX_JACOBIAN_CONDITION);
+    writeln!(s, "  tip Jacobian: worst condition number {c} at {} (limit {limit})", pose_deg(&q))?;
     for j in Joint::ALL {
         let g = &m.gravity[j.index()];
+        // What it needs against what it has, and the margin against 1: told apart when close.
+        let (force, capacity) = pair(g.force.abs() / 1e3, g.capacity / 1e3);
         writeln!(
             s,
-            "  gravity: the {} cylinder needs at most {} kN of {} kN available ({}x margin) at {}",
+            "  gravity: the {} cylinder needs at most {force} kN of {capacity} kN available ({}x margin) at {}",
             j.key(),
-            round_sig(g.force.abs() / 1e3),
-            round_sig(g.capacity / 1e3),
-            round_sig(g.ratio()),
+            pair(g.ratio(), 1.0).0,
             pose_deg(&g.pose)
         )?;
     }
@@ -454,5 +440,5 @@ fn write_summary(s: &mut String, m: &Margins) -> std::fmt::Result {
 
 /// A point, for tests and messages.
 pub fn fmt_point(p: &Point) -> String {
-    format!("({}, {})", round_sig(p.x), round_sig(p.y))
+    format!("({}, {})", n(p.x), n(p.y))
 }

@@ -100,11 +100,8 @@ pub fn range_within_stroke(
 ) -> Result<(f64, f64), String> {
     let (lo, hi) = (cylinder.retracted_length + margin, cylinder.retracted_length + cylinder.stroke - margin);
     if lo >= hi {
-        return Err(format!(
-            "the margin leaves no stroke (margin {} m at each end of a {} m stroke)",
-            crate::fmt::number(margin),
-            crate::fmt::number(cylinder.stroke)
-        ));
+        let [margin, stroke] = crate::fmt::faithful([margin, cylinder.stroke], |[m, s]| 2.0 * m >= s);
+        return Err(format!("the margin leaves no stroke (margin {margin} m at each end of a {stroke} m stroke)"));
     }
     let inside = |theta: f64| pin_to_pin_length(cylinder, joint, theta).is_some_and(|l| (lo..=hi).contains(&l));
     // Two turns, so that every interval is found whole at least once.

@@ -404,23 +404,30 @@ pub struct Complex {
 
 impl std::fmt::Display for Complex {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let n = crate::fmt::number;
         if self.im == 0.0 {
-            write!(f, "{}", round_sig(self.re))
+            write!(f, "{}", n(self.re))
         } else if self.im > 0.0 {
-            write!(f, "{}+{}j", round_sig(self.re), round_sig(self.im))
+            write!(f, "{}+{}j", n(self.re), n(self.im))
         } else {
-            write!(f, "{}-{}j", round_sig(self.re), round_sig(-self.im))
+            write!(f, "{}-{}j", n(self.re), n(-self.im))
         }
     }
 }
 
-/// Four significant digits, for messages and summaries.
+/// `x` rounded to four significant digits, for the values `excavator new` writes into a
+/// spec. Messages and summaries print numbers with [`crate::fmt`] instead, which never
+/// prints the long tails (`0.33330000000000004`) a rounded double can still have.
 pub fn round_sig(x: f64) -> f64 {
     if x == 0.0 || !x.is_finite() {
         return x;
     }
     let digits = 4 - 1 - x.abs().log10().floor() as i32;
     let scale = 10f64.powi(digits);
+    if !scale.is_finite() {
+        // A subnormal x: 10^digits overflows (and x·scale / scale would be NaN).
+        return crate::fmt::significant(x, 4).parse().unwrap_or(x);
+    }
     (x * scale).round() / scale
 }
 
@@ -608,4 +615,24 @@ pub struct Signal {
     /// Declared physical range, SI.
     pub min: f64,
     pub max: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Complex, round_sig};
+
+    #[test]
+    fn round_sig_of_a_subnormal_is_a_number() {
+        assert_eq!(round_sig(1234.5678), 1235.0);
+        // 10^327 overflows: without care, x·∞/∞ is NaN.
+        assert_eq!(round_sig(5e-324), 5e-324);
+        assert_eq!(round_sig(1.23456e-310), 1.235e-310);
+    }
+
+    #[test]
+    fn poles_print_four_digits() {
+        assert_eq!(Complex { re: -35.0, im: 35.714_285_714_285_715 }.to_string(), "-35+35.71j");
+        assert_eq!(Complex { re: -1.0 / 3.0, im: -2e-9 }.to_string(), "-0.3333-2e-9j");
+        assert_eq!(Complex { re: -1e-20, im: 0.0 }.to_string(), "-1e-20");
+    }
 }

@@ -627,7 +627,8 @@ impl Urdf<'_> {
             let (l, h) = crate::fmt::pair(lo, hi);
             format!("the lower limit must be below the upper limit (got lower {l} rad; upper {h} rad)")
         } else if hi - lo > 2.0 * std::f64::consts::PI {
-            format!("the joint range spans more than a full turn (got {} rad)", num(hi - lo))
+            let span = crate::fmt::pair(hi - lo, 2.0 * std::f64::consts::PI).0;
+            format!("the joint range spans more than a full turn (got {span} rad)")
         } else {
             return Some((lo, hi));
         };

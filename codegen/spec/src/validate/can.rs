@@ -8,6 +8,7 @@ use serde_yaml::Value;
 
 use super::context::{Context, item, join, num, written};
 use crate::can::{MAX_BUS_LOAD, bus_load, representable_range, signal_bits};
+use crate::fmt::pair;
 use crate::ir::{AxisLoops, ByteOrder, CanLayout, CanMessage, Cylinder, Direction, Joint, Signal, SignalKind};
 use crate::raw::{RawCan, RawCanMessage, RawSignal};
 use crate::units::Dimension;
@@ -21,7 +22,7 @@ pub fn can_layout(cx: &mut Context, raw: &RawCan, path: &str, cylinders: Option<
     if let Some(b) = bitrate
         && b > MAX_BITRATE
     {
-        cx.error(&bitrate_path, format!("classic CAN runs at most 1 Mbit/s (got {} bit/s)", num(b)));
+        cx.error(&bitrate_path, format!("classic CAN runs at most 1 Mbit/s (got {} bit/s)", pair(b, MAX_BITRATE).0));
     }
     let mp = join(path, "messages");
     let raw_messages = cx.required(&mp, raw.messages.as_ref(), "a list of messages")?;
@@ -43,13 +44,12 @@ pub fn can_layout(cx: &mut Context, raw: &RawCan, path: &str, cylinders: Option<
     }
     let load = bus_load(&layout);
     if load > MAX_BUS_LOAD {
+        let (load, limit) = pair(100.0 * load, 100.0 * MAX_BUS_LOAD);
         cx.error(
             path,
             format!(
-                "the bus load is {:.1} % at {} kbit/s (expected under {} %); lengthen cycle times or raise the bitrate",
-                100.0 * load,
-                num(layout.bitrate / 1e3),
-                100.0 * MAX_BUS_LOAD
+                "the bus load is {load} % at {} kbit/s (expected under {limit} %); lengthen cycle times or raise the bitrate",
+                num(layout.bitrate / 1e3)
             ),
         );
     }
@@ -239,19 +239,21 @@ fn signal(
     let (lo, hi) = representable_range(&s);
     let tol = 1e-9 * (lo.abs() + hi.abs());
     if min < lo - tol || max > hi + tol {
+        // The represented ends are scaled raw integers: printed as exactly as the check
+        // reads them ([-32768, 32767], not [-32770, 32770]), and the declared range with the
+        // same digits, which keep it outside.
+        let [lo, hi, min, max] = crate::fmt::faithful([lo, hi, min, max], |[l, h, min, max]| {
+            (l - lo).abs() <= tol && (h - hi).abs() <= tol && (min < l - tol || max > h + tol)
+        });
         cx.error(
             &range_path,
             format!(
-                "a {}-bit {} signal with scale {} and offset {} represents [{}, {}] {}, which does not cover the declared range [{}, {}]",
+                "a {}-bit {} signal with scale {} and offset {} represents [{lo}, {hi}] {}, which does not cover the declared range [{min}, {max}]",
                 length,
                 if s.signed { "signed" } else { "unsigned" },
                 num(s.scale),
                 num(s.offset),
-                num(lo),
-                num(hi),
                 s.kind.unit(),
-                num(min),
-                num(max)
             ),
         );
     }

@@ -46,9 +46,11 @@ pub fn written(v: &Value) -> String {
     }
 }
 
-/// A number for messages: shortest exact form, as Rust prints it.
+/// A number for messages: four significant digits ([`crate::fmt::number`]). A message that
+/// compares two numbers prints them with [`crate::fmt::pair`] instead, so that they differ
+/// when the numbers do.
 pub fn num(x: f64) -> String {
-    format!("{x}")
+    crate::fmt::number(x)
 }
 
 impl<'a> Context<'a> {

@@ -7,7 +7,7 @@ use super::context::{Context, item, join, num, written};
 use super::matrix;
 use crate::ir::{
     BoundaryLayer, Complex, Controller, HybridGains, HydraulicGains, ImpedanceGains, Mat3, ObserverGains,
-    PositionGains, Valve, round_sig,
+    PositionGains, Valve,
 };
 use crate::raw::{RawController, RawHybridControl, RawHydraulicControl, RawImpedance, RawObserver, RawPositionControl};
 use crate::units::Dimension;
@@ -15,22 +15,27 @@ use crate::units::Dimension;
 /// Remark 5: the observer should be three to five times faster than the sliding surface.
 pub const OBSERVER_SPEED_BAND: (f64, f64) = (3.0, 5.0);
 
+/// Whether the axis sample time `a` divides the controller's sample time `t` a whole
+/// number of times (to a part in a million).
+fn divides(a: f64, t: f64) -> bool {
+    let ratio = t / a;
+    ratio >= 1.0 - 1e-9 && (ratio - ratio.round()).abs() <= 1e-6 * ratio
+}
+
 pub fn controller(cx: &mut Context, raw: &RawController, path: &str, valves: &[&Valve]) -> Option<Controller> {
     let sample_time = cx.positive(&join(path, "sample_time"), raw.sample_time.as_ref(), Dimension::TIME);
     let ap = join(path, "axis_sample_time");
     let axis = cx.positive(&ap, raw.axis_sample_time.as_ref(), Dimension::TIME);
-    if let (Some(t), Some(a)) = (sample_time, axis) {
-        let ratio = t / a;
-        if ratio < 1.0 - 1e-9 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
-            cx.error(
-                &ap,
-                format!(
-                    "the axis sample time must divide the controller's sample time a whole number of times (got {} ms into {} ms)",
-                    num(a * 1e3),
-                    num(t * 1e3)
-                ),
-            );
-        }
+    if let (Some(t), Some(a)) = (sample_time, axis)
+        && !divides(a, t)
+    {
+        let [a, t] = crate::fmt::faithful([a * 1e3, t * 1e3], |[a, t]| !divides(a, t));
+        cx.error(
+            &ap,
+            format!(
+                "the axis sample time must divide the controller's sample time a whole number of times (got {a} ms into {t} ms)"
+            ),
+        );
     }
     let ip = join(path, "impedance");
     let impedance = cx
@@ -52,10 +57,7 @@ pub fn controller(cx: &mut Context, raw: &RawController, path: &str, valves: &[&
     let yp = join(path, "hybrid");
     let hybrid = cx.required(&yp, raw.hybrid.as_ref(), "the hybrid baseline's gains").and_then(|r| hybrid(cx, r, &yp));
     Some(Controller {
-        axis_sample_time: axis.filter(|a| {
-            let r = sample_time.unwrap_or(*a) / a;
-            r >= 1.0 - 1e-9 && (r - r.round()).abs() <= 1e-6 * r
-        })?,
+        axis_sample_time: axis.filter(|a| divides(*a, sample_time.unwrap_or(*a)))?,
         sample_time: sample_time?,
         impedance: impedance?,
         hydraulic: hydraulic?,
@@ -177,7 +179,7 @@ fn impedance_matrix(
         }
     };
     if !matrix::is_symmetric(&m) {
-        cx.error(path, format!("the target impedance {symbol} must be symmetric (got {m:?})"));
+        cx.error(path, format!("the target impedance {symbol} must be symmetric (got {})", crate::fmt::matrix(&m)));
         return None;
     }
     if !matrix::is_positive_definite(&m) {
@@ -186,9 +188,9 @@ fn impedance_matrix(
             path,
             format!(
                 "the target impedance {symbol} must be positive definite (got eigenvalues [{}, {}, {}]; expected all > 0)",
-                round_sig(e[0]),
-                round_sig(e[1]),
-                round_sig(e[2])
+                num(e[0]),
+                num(e[1]),
+                num(e[2])
             ),
         );
         return None;
@@ -247,13 +249,10 @@ fn hydraulic(cx: &mut Context, raw: &RawHydraulicControl, path: &str, valves: &[
         if let Some(g) = gain
             && g > limit
         {
+            let (g, limit) = crate::fmt::pair(g, limit);
             cx.error(
                 p,
-                format!(
-                    "{} V exceeds the smallest valve voltage limit ±{} V: the valve would always saturate",
-                    num(g),
-                    num(limit)
-                ),
+                format!("{g} V exceeds the smallest valve voltage limit ±{limit} V: the valve would always saturate"),
             );
         }
     }
@@ -304,13 +303,22 @@ fn remark_5(cx: &mut Context, path: &str, h: &HydraulicGains, o: &ObserverGains)
         cx.error(
             path,
             format!(
-                "the observer poles {} are {} times as fast as the sliding-surface poles {} (expected {lo} to {hi} times, paper Remark 5)",
+                "the observer poles {} are {} times as fast as the sliding-surface poles {} (expected {} to {} times, paper Remark 5)",
                 poles(&obs),
-                round_sig(ratio),
-                poles(&surface)
+                speed_ratio(ratio),
+                poles(&surface),
+                crate::fmt::number(lo),
+                crate::fmt::number(hi)
             ),
         );
     }
+}
+
+/// The observer's speed relative to the sliding surface's against Remark 5's band: with
+/// the digits to tell it from the band's nearer end (3 and 5 print as they are).
+pub fn speed_ratio(ratio: f64) -> String {
+    let (lo, hi) = OBSERVER_SPEED_BAND;
+    crate::fmt::pair(ratio, if ratio > 0.5 * (lo + hi) { hi } else { lo }).0
 }
 
 fn position(cx: &mut Context, raw: &RawPositionControl, path: &str) -> Option<PositionGains> {
@@ -329,12 +337,11 @@ fn hybrid(cx: &mut Context, raw: &RawHybridControl, path: &str) -> Option<Hybrid
     if let (Some(c), Some(r)) = (contact, release)
         && r >= c
     {
+        let (r, c) = crate::fmt::pair(r, c);
         cx.error(
             &rp,
             format!(
-                "the release threshold must be below the contact threshold, or contact chatters (got release {} N; contact {} N)",
-                num(r),
-                num(c)
+                "the release threshold must be below the contact threshold, or contact chatters (got release {r} N; contact {c} N)"
             ),
         );
     }

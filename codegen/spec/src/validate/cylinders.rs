@@ -4,6 +4,7 @@ use serde_yaml::Value;
 
 use super::context::{Context, join, num, written};
 use super::hydraulics::valve;
+use crate::fmt::pair;
 use crate::ir::{Assembly, Body, Cylinder, CylinderLinkage, FourBar, Friction, Joint, Linkage, Pin, Valve};
 use crate::raw::{RawCylinder, RawCylinders, RawFourBar, RawFriction, RawPin};
 use crate::units::Dimension;
@@ -43,12 +44,11 @@ fn cylinder(
     if let (Some(b), Some(r)) = (bore, rod)
         && r >= b
     {
+        let (rod, bore) = pair(r * 1e3, b * 1e3);
         cx.error(
             &join(path, "rod_diameter"),
             format!(
-                "the rod must be thinner than the bore (got rod {} mm; bore {} mm): the annulus area A2 would be {}",
-                num(r * 1e3),
-                num(b * 1e3),
+                "the rod must be thinner than the bore (got rod {rod} mm; bore {bore} mm): the annulus area A2 would be {}",
                 if r == b { "zero" } else { "negative" }
             ),
         );
@@ -60,13 +60,10 @@ fn cylinder(
     if let (Some(s), Some(l)) = (stroke, retracted)
         && l <= s
     {
+        let (l, s) = pair(l, s);
         cx.error(
             &retracted_path,
-            format!(
-                "a cylinder's retracted pin-to-pin length must exceed its stroke (got {} m; stroke {} m)",
-                num(l),
-                num(s)
-            ),
+            format!("a cylinder's retracted pin-to-pin length must exceed its stroke (got {l} m; stroke {s} m)"),
         );
     }
     let hose = cx.positive(&join(path, "hose_volume"), raw.hose_volume.as_ref(), Dimension::VOLUME);
@@ -115,14 +112,8 @@ fn friction(cx: &mut Context, raw: &RawFriction, path: &str) -> Option<Friction>
     let coulomb = coulomb?;
     let breakaway = breakaway.unwrap_or(coulomb);
     if breakaway < coulomb {
-        cx.error(
-            &bp,
-            format!(
-                "the breakaway force must be at least the Coulomb force (got {} N; Coulomb {} N)",
-                num(breakaway),
-                num(coulomb)
-            ),
-        );
+        let (b, c) = pair(breakaway, coulomb);
+        cx.error(&bp, format!("the breakaway force must be at least the Coulomb force (got {b} N; Coulomb {c} N)"));
         return None;
     }
     let velocity = match velocity {

@@ -102,14 +102,10 @@ pub fn valve(cx: &mut Context, raw: &RawValve, path: &str) -> Option<Valve> {
     if let Some(r) = &rating
         && r.voltage > lo.abs().max(hi)
     {
+        let [u, lo, hi] = crate::fmt::faithful([r.voltage, lo, hi], |[u, lo, hi]| u > lo.abs().max(hi));
         cx.error(
             &join(path, "rated_voltage"),
-            format!(
-                "the rated voltage {} V lies outside the voltage range [{} V, {} V]",
-                num(r.voltage),
-                num(lo),
-                num(hi)
-            ),
+            format!("the rated voltage {u} V lies outside the voltage range [{lo} V, {hi} V]"),
         );
     }
     Some(Valve { flow_gain: flow_gain?, voltage_min: lo, voltage_max: hi, spool_time_constant: tau, rating })

@@ -233,13 +233,10 @@ pub fn range(cx: &mut Context, path: &str, lower: f64, upper: f64) -> Option<(f6
 
 fn checked_range(cx: &mut Context, lower_path: &str, upper_path: &str, lower: f64, upper: f64) -> Option<(f64, f64)> {
     if lower >= upper {
+        let (lower, upper) = angle_pair(lower, upper);
         cx.error(
             lower_path,
-            format!(
-                "the lower limit must be below the upper limit (got lower {}; upper {})",
-                angle(lower),
-                angle(upper)
-            ),
+            format!("the lower limit must be below the upper limit (got lower {lower}; upper {upper})"),
         );
         return None;
     }
@@ -248,7 +245,7 @@ fn checked_range(cx: &mut Context, lower_path: &str, upper_path: &str, lower: f6
             upper_path,
             format!(
                 "the joint range spans more than a full turn (got {}; expected at most 360 deg)",
-                angle(upper - lower)
+                angle_pair(upper - lower, TWO_PI).0
             ),
         );
         return None;
@@ -329,7 +326,7 @@ pub fn check_inertia_tensor(cx: &mut Context, path: &str, m: &Mat3) -> bool {
 /// What is physically wrong with an inertia tensor, if anything.
 pub fn inertia_tensor_problem(m: &Mat3) -> Option<String> {
     if !matrix::is_symmetric(m) {
-        return Some(format!("the inertia tensor is not symmetric (got {m:?})"));
+        return Some(format!("the inertia tensor is not symmetric (got {})", crate::fmt::matrix(m)));
     }
     if !matrix::is_positive_definite(m) {
         let e = matrix::symmetric_eigenvalues(m);
@@ -340,19 +337,24 @@ pub fn inertia_tensor_problem(m: &Mat3) -> Option<String> {
     }
     if !matrix::satisfies_triangle_inequality(m) {
         let e = matrix::symmetric_eigenvalues(m);
+        // Printed with the digits that keep I1 + I2 short of I3.
+        let [i1, i2, i3] = crate::fmt::faithful(e, |e| !matrix::triangle_holds(e));
         return Some(format!(
-            "the principal moments {} kg m^2 violate the triangle inequality (expected I1 + I2 >= I3)",
-            fmt3(e)
+            "the principal moments [{i1}, {i2}, {i3}] kg m^2 violate the triangle inequality (expected I1 + I2 >= I3)"
         ));
     }
     None
 }
 
 fn fmt3(e: [f64; 3]) -> String {
-    format!("[{}, {}, {}]", crate::ir::round_sig(e[0]), crate::ir::round_sig(e[1]), crate::ir::round_sig(e[2]))
+    let n = crate::fmt::number;
+    format!("[{}, {}, {}]", n(e[0]), n(e[1]), n(e[2]))
 }
 
-/// An angle for messages: degrees, as specs usually write them, and radians.
-pub fn angle(rad: f64) -> String {
-    format!("{} deg = {} rad", crate::ir::round_sig(rad.to_degrees()), crate::ir::round_sig(rad))
+/// Two angles a message compares, each in degrees, as specs usually write them, and in
+/// radians, with the digits to tell them apart in both units.
+pub fn angle_pair(a: f64, b: f64) -> (String, String) {
+    let (a_deg, b_deg) = crate::fmt::pair(a.to_degrees(), b.to_degrees());
+    let (a_rad, b_rad) = crate::fmt::pair(a, b);
+    (format!("{a_deg} deg = {a_rad} rad"), format!("{b_deg} deg = {b_rad} rad"))
 }

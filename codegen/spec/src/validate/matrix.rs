@@ -52,7 +52,11 @@ pub fn symmetric_eigenvalues(m: &Mat3) -> [f64; 3] {
 /// The principal moments of an inertia tensor must obey I_a + I_b ≥ I_c for every
 /// permutation (a physical body has no moment larger than the sum of the other two).
 pub fn satisfies_triangle_inequality(m: &Mat3) -> bool {
-    let [a, b, c] = symmetric_eigenvalues(m);
+    triangle_holds(symmetric_eigenvalues(m))
+}
+
+/// I1 + I2 >= I3 for principal moments in ascending order (to a part in a billion).
+pub fn triangle_holds([a, b, c]: [f64; 3]) -> bool {
     let tol = 1e-9 * (a.abs() + b.abs() + c.abs());
     a + b >= c - tol
 }

@@ -32,6 +32,9 @@ impl fmt::Display for BusError {
 impl std::error::Error for BusError {}
 
 /// A CAN bus as one node sees it.
+/// Frames taken from the bus per sample at most (a babbling node cannot stall the loop).
+pub const MAX_FRAMES_PER_SAMPLE: usize = 256;
+
 pub trait CanBus {
     /// Puts a frame on the bus (or in the transmit queue); never blocks.
     fn send(&mut self, frame: &Frame) -> Result<(), BusError>;

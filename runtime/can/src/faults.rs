@@ -135,7 +135,7 @@ impl FaultInjector for FaultPlan {
             .collect()
     }
 
-    fn as_plan(&self) -> Option<&FaultPlan> {
-        Some(self)
+    fn as_any(&self) -> &dyn core::any::Any {
+        self
     }
 }

@@ -24,9 +24,10 @@ use excavator_sim::tasks::{Phase, Task};
 use excavator_spec::ir::{Direction, SignalKind};
 
 use crate::bus::CanBus;
+use crate::bus::MAX_FRAMES_PER_SAMPLE;
 use crate::codec::{Codec, MAX_SIGNALS};
 use crate::frame::{Micros, micros};
-use crate::pc::{MAX_FRAMES_PER_SAMPLE, timeout_us};
+use crate::pc::timeout_us;
 use crate::record::{EventLog, Source, clip, decode_or_count, encode_and_send, next_frame};
 use crate::roles::{Roles, setpoint_fields};
 

@@ -23,14 +23,11 @@ use excavator_control::position::PositionLaw;
 use excavator_control::{ControllerGains, Machine};
 use excavator_sim::run::ControllerKind;
 
-use crate::bus::CanBus;
+use crate::bus::{CanBus, MAX_FRAMES_PER_SAMPLE};
 use crate::codec::{Codec, MAX_SIGNALS};
 use crate::frame::{Micros, micros};
 use crate::record::{EventLog, Source, Unused, clip, decode_or_count, encode_and_send, next_frame};
 use crate::roles::{Roles, Slot, setpoint_fields};
-
-/// Frames taken from the bus per sample at most (a babbling node cannot stall the loop).
-pub const MAX_FRAMES_PER_SAMPLE: usize = 256;
 
 /// Any of the three outer laws, chosen at run time.
 #[derive(Clone, Copy, Debug)]

@@ -6,12 +6,12 @@ use std::io::{self, Write};
 
 use excavator_spec::ir::Signal;
 
+use crate::bus::MAX_FRAMES_PER_SAMPLE;
 use crate::bus::{BusError, CanBus};
 use crate::candump::CandumpWriter;
 use crate::codec::{Codec, DecodeError, Decoded, Explain};
 use crate::frame::{Micros, Received, Timestamp};
 use crate::meter::BusMeter;
-use crate::pc::MAX_FRAMES_PER_SAMPLE;
 
 /// Logs and meters every frame it is shown.
 pub struct Recorder {

@@ -36,10 +36,9 @@ pub trait FaultInjector {
         Vec::new()
     }
 
-    /// The seeded fault plan, if this is one (for tests that check against its records).
-    fn as_plan(&self) -> Option<&crate::faults::FaultPlan> {
-        None
-    }
+    /// The injector itself, for a caller that knows its concrete type (a test reading a
+    /// seeded plan's records).
+    fn as_any(&self) -> &dyn core::any::Any;
 }
 
 /// A fixed-capacity FIFO.
@@ -261,6 +260,10 @@ mod tests {
     impl FaultInjector for DelayAll {
         fn on_send(&mut self, _: Micros, _: usize, _: &Frame) -> Fault {
             Fault::Delay(self.0)
+        }
+
+        fn as_any(&self) -> &dyn core::any::Any {
+            self
         }
     }
 

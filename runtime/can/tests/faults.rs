@@ -32,7 +32,7 @@ fn sensor_ids(spec: &MachineSpec) -> Vec<u32> {
 }
 
 fn plan(run: &SilRun) -> &FaultPlan {
-    run.faults.as_ref().and_then(|f| f.as_plan()).unwrap()
+    run.faults.as_ref().and_then(|f| f.as_any().downcast_ref::<FaultPlan>()).unwrap()
 }
 
 /// The valves are zero from the trip's own axis sample to the end, and the trip and its

@@ -15,7 +15,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::arm::{ArmState, Flags, JointCommand, TipReference, joint_rates};
-use crate::cascade::OuterLaw;
+use crate::arm_controller::OuterLaw;
 use crate::gains::ImpedanceGains;
 use crate::machine::Machine;
 use crate::math::exp;

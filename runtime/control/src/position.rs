@@ -10,7 +10,7 @@
 use nalgebra::Vector3;
 
 use crate::arm::{ArmState, Flags, JointCommand, TipReference, joint_rates};
-use crate::cascade::OuterLaw;
+use crate::arm_controller::OuterLaw;
 use crate::gains::PositionGains;
 use crate::machine::Machine;
 

@@ -89,11 +89,11 @@ pub fn linkage(
     let file_path = yaml_dir.join(&written);
     let display = normalize(&display_dir.join(&written));
     let in_memory = cx.companions.iter().find(|c| normalize(&c.path) == normalize(&file_path));
-    let read = match in_memory {
+    let file = match in_memory {
         Some(c) => Ok(SourceFile { display: display.clone(), ..c.clone() }),
         None => read_source(&file_path, &display),
     };
-    let source = match read {
+    let source = match file {
         Ok(s) => s,
         Err(e) => {
             cx.error(&urdf_path, format!("cannot use the URDF {display}: {}", e.message));
@@ -101,26 +101,14 @@ pub fn linkage(
         }
     };
     files.push(file_path.clone());
-    let doc = match roxmltree::Document::parse(&source.text) {
-        Ok(d) => d,
-        Err(e) => {
-            let p = e.pos();
-            cx.push(source.error(
-                Location { line: p.row as usize, column: p.col as usize },
-                "",
-                format!("not well-formed XML: {}", strip_xml_position(&e.to_string())),
-            ));
+    let (doc, robot) = match read(&source) {
+        Ok(read) => read,
+        Err(d) => {
+            cx.push(d);
             return None;
         }
     };
     let elements = Elements::index(&doc);
-    let robot = match urdf_rs::read_from_string(&source.text) {
-        Ok(r) => r,
-        Err(e) => {
-            cx.push(source.error(elements.robot, "robot", format!("not a valid URDF: {e}")));
-            return None;
-        }
-    };
     let u = Urdf { source: &source, robot: &robot, elements: &elements };
 
     // The three joints, by name.
@@ -436,6 +424,33 @@ fn ignored_elements(
             warn(**first, String::new(), format!("<{kind}> ignored{more}: geometry does not enter the model"));
         }
     }
+}
+
+/// A URDF file read: well-formed XML (with positions, for diagnostics on its elements) whose
+/// root is `<robot>` and which urdf-rs accepts; or the first reason it is not, positioned.
+/// The one reader of URDFs: the linkage of a spec and `excavator new` both use it.
+pub fn read(source: &SourceFile) -> Result<(roxmltree::Document<'_>, urdf_rs::Robot), Diagnostic> {
+    let doc = roxmltree::Document::parse(&source.text).map_err(|e| {
+        let p = e.pos();
+        source.error(
+            Location { line: p.row as usize, column: p.col as usize },
+            "",
+            format!("not well-formed XML: {}", strip_xml_position(&e.to_string())),
+        )
+    })?;
+    let root = doc.root_element();
+    let p = doc.text_pos_at(root.range().start);
+    let at = Location { line: p.row as usize, column: p.col as usize };
+    if root.tag_name().name() != "robot" {
+        return Err(source.error(
+            at,
+            "",
+            format!("not a URDF: the root element is <{}>, expected <robot>", root.tag_name().name()),
+        ));
+    }
+    let robot = urdf_rs::read_from_string(&source.text)
+        .map_err(|e| source.error(at, "robot", format!("not a valid URDF: {e}")))?;
+    Ok((doc, robot))
 }
 
 /// `a/b/../c` → `a/c`, lexically, with forward slashes: for the file names in messages.

@@ -10,7 +10,6 @@ mod machines;
 mod new_machine;
 mod simulate;
 mod spec_arg;
-mod urdf_overrides;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -238,7 +238,7 @@ fn an_invalid_urdf_is_a_usage_error_that_says_where() {
         (
             "bad-joint-type",
             "<robot name=\"r\">\n  <link name=\"a\"/>\n  <link name=\"b\"/>\n  <joint name=\"j\" type=\"hinge\"><parent link=\"a\"/><child link=\"b\"/></joint>\n</robot>\n".into(),
-            "bad.urdf: not a valid URDF: ",
+            "bad.urdf:1:1: robot: not a valid URDF: ",
         ),
         (
             "no-chain",

@@ -20,8 +20,7 @@ use excavator_control::axis::Setpoint;
 use excavator_control::hybrid::HybridLaw;
 use excavator_control::impedance::ImpedanceLaw;
 use excavator_control::position::PositionLaw;
-use excavator_control::{ControllerGains, Machine};
-use excavator_sim::run::ControllerKind;
+use excavator_control::{ControllerGains, ControllerKind, Machine};
 
 use crate::bus::{CanBus, MAX_FRAMES_PER_SAMPLE};
 use crate::codec::{Codec, MAX_SIGNALS};

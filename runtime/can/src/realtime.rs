@@ -3,23 +3,19 @@
 //! counted — measured and reported, never assumed.
 //!
 //! - [`run_pc`]: the PC alone on a bus (SocketCAN), one controller sample per period.
-//! - [`run_machine`]: the virtual machine alone on a bus, one axis sample per period.
-//! - [`run_both`]: both on the in-process virtual bus, on one thread (`--can virtual`).
+//!
+//! The virtual machine's loops (alone, or beside the PC on the in-process bus) are
+//! `excavator-sil`'s, on the same [`Timing`] and [`wait_until`].
 
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use excavator_control::{Machine, TipReference};
-use excavator_sim::plant::PlantError;
 
 use crate::bus::{BusError, CanBus};
 use crate::codec::Codec;
 use crate::frame::{Frame, Micros, Received};
-use crate::machine::MachineNode;
 use crate::pc::PcNode;
 use crate::record::Recorder;
-use crate::virtual_bus::VirtualBus;
 
 /// A histogram of durations in 10 µs bins up to 100 ms (and one bin beyond): fixed size, so
 /// recording allocates nothing.
@@ -96,7 +92,7 @@ impl Timing {
 }
 
 /// Sleeps until `deadline`; how late it woke.
-fn wait_until(deadline: Instant) -> Duration {
+pub fn wait_until(deadline: Instant) -> Duration {
     let now = Instant::now();
     if deadline > now {
         std::thread::sleep(deadline - now);
@@ -139,7 +135,8 @@ pub enum End {
     Done,
     /// Stopped: SIGINT, or the safe state (after it was held for a few samples).
     Stopped(String),
-    Plant(PlantError),
+    /// A node on this side of the bus could not go on (a simulated plant that diverged).
+    Failed(String),
 }
 
 /// Samples the PC keeps sending the safe state after a trip before the loop ends.
@@ -180,97 +177,6 @@ pub fn run_pc<M: Machine, C: Codec, B: CanBus>(
         }
     }
     (timing, End::Done)
-}
-
-/// The virtual machine alone: every axis sample, sense then actuate.
-pub fn run_machine<P: Machine, A: Machine, C: Codec, B: CanBus>(
-    machine: &mut MachineNode<P, A, C>,
-    bus: &mut B,
-    duration: f64,
-    stop: &Arc<AtomicBool>,
-) -> (Timing, End) {
-    let ta = machine.axis_sample_time().max(1);
-    let period = Duration::from_micros(ta);
-    let mut timing = Timing { period_us: ta, ..Timing::default() };
-    let start = Instant::now();
-    let n = (duration * 1e6 / ta as f64).round() as u64;
-    for k in 0..n {
-        if stop.load(Ordering::Relaxed) {
-            return (timing, End::Stopped("interrupted (SIGINT)".into()));
-        }
-        let deadline = start + period * k as u32;
-        timing.lateness.record(wait_until(deadline));
-        let began = Instant::now();
-        let now = epoch_us();
-        machine.sense(now, bus);
-        if let Err(e) = machine.actuate(now, bus) {
-            return (timing, End::Plant(e));
-        }
-        timing.compute.record(began.elapsed());
-        timing.samples += 1;
-        if Instant::now() > deadline + period {
-            timing.misses += 1;
-        }
-    }
-    (timing, End::Done)
-}
-
-/// Both on the virtual bus, in real time on one thread: each axis sample the machine
-/// senses, the PC runs when due, the machine actuates. The bus clock is the schedule
-/// (start + k·T_a, µs since the epoch); the PC's own timing is measured separately.
-pub fn run_both<MP: Machine, P: Machine, A: Machine, C: Codec>(
-    pc: &mut PcNode<MP, C>,
-    machine: &mut MachineNode<P, A, C>,
-    bus: &VirtualBus,
-    reference: &dyn Fn(f64) -> TipReference,
-    duration: f64,
-) -> (Timing, Timing, End) {
-    let mut pc_end = bus.endpoint();
-    let mut machine_end = bus.endpoint();
-    let ta = machine.axis_sample_time().max(1);
-    let outer = ((pc.sample_time() * 1e6 / ta as f64).round() as u64).max(1);
-    let period = Duration::from_micros(ta);
-    let mut tick = Timing { period_us: ta, ..Timing::default() };
-    let mut pc_timing = Timing { period_us: ta * outer, ..Timing::default() };
-    let start = Instant::now();
-    let epoch = epoch_us();
-    let n = (duration * 1e6 / ta as f64).round() as u64;
-    let mut safe_for = 0;
-    for k in 0..n {
-        let deadline = start + period * k as u32;
-        let late = wait_until(deadline);
-        tick.lateness.record(late);
-        let began = Instant::now();
-        let now = epoch + k * ta;
-        bus.set_time(now);
-        machine.sense(now, &mut machine_end);
-        if k.is_multiple_of(outer) {
-            pc_timing.lateness.record(late);
-            let t = Instant::now();
-            pc.step(now, &reference(k as f64 * ta as f64 * 1e-6), &mut pc_end);
-            pc_timing.compute.record(t.elapsed());
-            pc_timing.samples += 1;
-            if Instant::now() > deadline + period * outer as u32 {
-                pc_timing.misses += 1;
-            }
-            if pc.trip().is_some() {
-                safe_for += 1;
-                if safe_for > SAFE_STATE_SAMPLES {
-                    let cause = pc.trip().map(|t| t.cause.to_string()).unwrap_or_default();
-                    return (pc_timing, tick, End::Stopped(cause));
-                }
-            }
-        }
-        if let Err(e) = machine.actuate(now, &mut machine_end) {
-            return (pc_timing, tick, End::Plant(e));
-        }
-        tick.compute.record(began.elapsed());
-        tick.samples += 1;
-        if Instant::now() > deadline + period {
-            tick.misses += 1;
-        }
-    }
-    (pc_timing, tick, End::Done)
 }
 
 #[cfg(test)]

@@ -111,9 +111,15 @@ impl Roles {
 mod tests {
     use super::*;
 
+    fn pc05() -> excavator_spec::MachineSpec {
+        let text = include_str!("../../../machine-specs/pc05.yaml");
+        let source = excavator_spec::SourceFile::in_memory("pc05.yaml", "pc05.yaml", text);
+        excavator_spec::load_source(source).unwrap_or_else(|d| panic!("{d}")).spec
+    }
+
     #[test]
     fn the_pc05_layout_has_every_role() {
-        let spec = crate::builtin::pc05_spec().unwrap().spec;
+        let spec = pc05();
         let r = Roles::new(&spec.can).unwrap();
         let name = |(m, s): Slot| format!("{}.{}", spec.can.messages[m].name, spec.can.messages[m].signals[s].name);
         assert_eq!(name(r.joint_angle[1]), "arm_status.arm_angle");
@@ -126,7 +132,7 @@ mod tests {
 
     #[test]
     fn a_layout_without_set_points_is_refused_with_reasons() {
-        let mut layout = crate::builtin::pc05_spec().unwrap().spec.can;
+        let mut layout = pc05().can;
         layout.messages.retain(|m| m.name != "arm_setpoint");
         let problems = Roles::new(&layout).unwrap_err();
         assert_eq!(problems.len(), 4, "{problems:?}");

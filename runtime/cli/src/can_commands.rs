@@ -8,18 +8,18 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use clap::{Args, Subcommand};
-use excavator_can::builtin::AnyCodec;
 use excavator_can::candump::{CandumpWriter, LogReplay, parse_log};
 use excavator_can::codec::{Codec, DecodeError, Explain};
 use excavator_can::frame::Timestamp;
-use excavator_can::machine::MachineNode;
 use excavator_can::pc::{AnyLaw, DEFAULT_TIMEOUT_SAMPLES, PcConfig, PcNode};
 use excavator_can::realtime::{self, End, Recorded, Timing};
 use excavator_can::record::{EventLog, Recorder};
-use excavator_can::sil::{self, SilOptions, SilRun};
 use excavator_can::socketcan_bus::SocketCanBus;
-use excavator_can::virtual_bus::VirtualBus;
 use excavator_control::{Machine, TipReference};
+use excavator_sil::builtin::AnyCodec;
+use excavator_sil::machine::MachineNode;
+use excavator_sil::sil::{self, SilOptions, SilRun};
+use excavator_sil::virtual_bus::VirtualBus;
 use excavator_sim::run::ControllerKind;
 use excavator_sim::scenario::{self, Prepared, Scenario};
 use excavator_spec::LoadedSpec;
@@ -322,7 +322,7 @@ fn run_realtime(a: RealtimeArgs, side: Side) -> Result<(), Failure> {
         End::Done => Ok(()),
         End::Stopped(cause) if cause.contains("SIGINT") => Ok(()),
         End::Stopped(cause) => Err(Failure::Run(format!("the watchdog put the machine in the safe state: {cause}"))),
-        End::Plant(e) => Err(Failure::Run(format!("the plant stopped: {e}"))),
+        End::Failed(why) => Err(Failure::Run(why)),
     }
 }
 
@@ -381,7 +381,8 @@ impl Realtime<'_> {
                 let mut machine = make_machine()?;
                 let bus = VirtualBus::new(256);
                 bus.set_recorder(self.recorder);
-                let (pc_timing, tick, end) = realtime::run_both(&mut pc, &mut machine, &bus, &reference, duration);
+                let (pc_timing, tick, end) =
+                    excavator_sil::realtime::run_both(&mut pc, &mut machine, &bus, &reference, duration);
                 text.push_str(&format!(
                     "controller and virtual machine on the in-process virtual bus, in real time ({})\n",
                     self.codec.describe()
@@ -407,7 +408,8 @@ impl Realtime<'_> {
             (Some(bus), Side::Machine) => {
                 let mut machine = make_machine()?;
                 let mut bus = Recorded { bus, recorder: self.recorder };
-                let (timing, end) = realtime::run_machine(&mut machine, &mut bus, duration, &self.interrupt);
+                let (timing, end) =
+                    excavator_sil::realtime::run_machine(&mut machine, &mut bus, duration, &self.interrupt);
                 text.push_str(&timing_line(&timing, "virtual machine"));
                 text.push_str(&format!(
                     "machine: {} frames received, {} bad, {} unknown IDs; {} axis samples with the valves held at zero\n",
@@ -448,7 +450,7 @@ fn finish(rec: &mut Option<Recorder>) -> Result<Option<excavator_can::meter::Bus
 
 fn counters<M: Machine, C: Codec>(
     pc: &PcNode<M, C>,
-    machine: Option<excavator_can::machine::MachineCounters>,
+    machine: Option<excavator_sil::machine::MachineCounters>,
 ) -> String {
     let c = pc.counters;
     let mut t = format!(

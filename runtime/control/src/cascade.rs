@@ -24,6 +24,31 @@ use crate::impedance::ImpedanceLaw;
 use crate::machine::Machine;
 use crate::position::PositionLaw;
 
+/// Which outer law runs: the paper's impedance law or one of the baselines it is judged
+/// against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ControllerKind {
+    Impedance,
+    Position,
+    Hybrid,
+}
+
+impl ControllerKind {
+    pub const ALL: [ControllerKind; 3] = [ControllerKind::Impedance, ControllerKind::Position, ControllerKind::Hybrid];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::Impedance => "impedance",
+            ControllerKind::Position => "position",
+            ControllerKind::Hybrid => "hybrid",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<ControllerKind> {
+        ControllerKind::ALL.into_iter().find(|k| k.name() == s)
+    }
+}
+
 /// One sample of sensor readings, SI.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sensors {

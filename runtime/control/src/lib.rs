@@ -30,7 +30,9 @@ pub mod parameters;
 pub mod position;
 
 pub use arm::{ArmState, Flags, JointCommand, TipReference};
-pub use cascade::{Cascade, HybridCascade, ImpedanceCascade, OuterLaw, Output, PositionCascade, Sensors};
+pub use cascade::{
+    Cascade, ControllerKind, HybridCascade, ImpedanceCascade, OuterLaw, Output, PositionCascade, Sensors,
+};
 pub use gains::{ControllerGains, HybridGains, HydraulicGains, ImpedanceGains, ObserverGains, PositionGains};
 pub use machine::{CartesianDynamics, DynamicsTerms, KinematicsError, Machine};
 pub use nalgebra::{Matrix3, Vector3};

@@ -11,29 +11,7 @@ use crate::rng::Rng;
 use crate::sensors::SensorModel;
 use crate::tasks::{Phase, Task};
 
-/// Which outer law runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ControllerKind {
-    Impedance,
-    Position,
-    Hybrid,
-}
-
-impl ControllerKind {
-    pub const ALL: [ControllerKind; 3] = [ControllerKind::Impedance, ControllerKind::Position, ControllerKind::Hybrid];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            ControllerKind::Impedance => "impedance",
-            ControllerKind::Position => "position",
-            ControllerKind::Hybrid => "hybrid",
-        }
-    }
-
-    pub fn parse(s: &str) -> Option<ControllerKind> {
-        ControllerKind::ALL.into_iter().find(|k| k.name() == s)
-    }
-}
+pub use excavator_control::ControllerKind;
 
 /// One of the three cascades (each a few kilobytes of fixed-size state, kept inline so that
 /// a run allocates nothing per step).

@@ -4,10 +4,10 @@
 use std::sync::LazyLock;
 
 use can_dbc::{ByteOrder, Dbc, MessageId, NumericValue, ValueType};
-use excavator_can::builtin::{Pc05Codec, pc05_spec};
 use excavator_can::codec::Codec;
 use excavator_can::dbc::{dbc, identifier};
 use excavator_can::frame::Frame;
+use excavator_sil::builtin::{Pc05Codec, pc05_spec};
 use excavator_spec::ir::MachineSpec;
 use proptest::prelude::*;
 

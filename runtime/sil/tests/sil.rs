@@ -2,11 +2,11 @@
 //! exchange only CAN frames, and the digging run matches `excavator simulate`'s to within
 //! what the CAN scalings' quantisation moves it.
 
-use excavator_can::builtin::{Pc05Codec, pc05_spec};
 use excavator_can::candump::parse_log;
 use excavator_can::codec::{Codec, LayoutCodec};
-use excavator_can::sil::{self, SilOptions, SilRun};
 use excavator_model::ReferenceModel;
+use excavator_sil::builtin::{Pc05Codec, pc05_spec};
+use excavator_sil::sil::{self, SilOptions, SilRun};
 use excavator_sim::run::Recording;
 use excavator_sim::scenario::{Scenario, simulate};
 

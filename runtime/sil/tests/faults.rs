@@ -2,13 +2,13 @@
 //! when it should (predicted from what the fault injector did) and not otherwise; the
 //! valves are at zero from the sample in which it acts; and every event is in the log.
 
-use excavator_can::builtin::{Pc05Codec, pc05_spec};
 use excavator_can::codec::{Codec, DecodeError};
-use excavator_can::faults::{FaultKind, FaultPlan, Rule};
 use excavator_can::frame::{Frame, Micros, micros};
 use excavator_can::pc::{Cause, timeout_us};
-use excavator_can::sil::{self, Injection, SilOptions, SilRun};
-use excavator_can::virtual_bus::Fault;
+use excavator_sil::builtin::{Pc05Codec, pc05_spec};
+use excavator_sil::faults::{FaultKind, FaultPlan, Rule};
+use excavator_sil::sil::{self, Injection, SilOptions, SilRun};
+use excavator_sil::virtual_bus::Fault;
 use excavator_sim::scenario::Scenario;
 use excavator_spec::ir::{Direction, MachineSpec};
 
@@ -168,7 +168,7 @@ fn flipped_bits_trip_the_watchdog_at_the_first_frame_that_does_not_decode() {
         let rules = vec![Rule::always(&sensor_ids(&spec), FaultKind::FlipBit { probability: 0.03 })];
         let r = run(4.0, SilOptions { faults: Some(Box::new(FaultPlan::new(rules, seed))), ..SilOptions::default() });
         let flips = &plan(&r).records;
-        let corrupted = |rec: &excavator_can::faults::FaultRecord| match rec.result {
+        let corrupted = |rec: &excavator_sil::faults::FaultRecord| match rec.result {
             Fault::Replace(f) => Some(f),
             _ => None,
         };

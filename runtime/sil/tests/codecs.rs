@@ -2,13 +2,13 @@
 //! frame and every value; no frame makes a decoder panic; a frame that does not decode is
 //! counted by the PC and never used.
 
-use excavator_can::builtin::{Pc05Codec, pc05_spec};
 use excavator_can::bus::CanBus;
 use excavator_can::codec::{Codec, DecodeError, LayoutCodec, quantise};
 use excavator_can::frame::Frame;
 use excavator_can::pc::{AnyLaw, PcConfig, PcNode};
-use excavator_can::virtual_bus::VirtualBus;
 use excavator_control::TipReference;
+use excavator_sil::builtin::{Pc05Codec, pc05_spec};
+use excavator_sil::virtual_bus::VirtualBus;
 use excavator_sim::run::ControllerKind;
 use std::sync::LazyLock;
 

@@ -4,9 +4,10 @@
 
 mod common;
 
-use excavator_can::realtime::{End, run_both};
+use excavator_can::realtime::End;
 use excavator_can::record::Recorder;
-use excavator_can::virtual_bus::VirtualBus;
+use excavator_sil::realtime::run_both;
+use excavator_sil::virtual_bus::VirtualBus;
 
 #[test]
 fn the_real_time_loop_runs_every_sample_and_measures_it() {

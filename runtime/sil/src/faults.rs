@@ -5,9 +5,9 @@
 
 use excavator_sim::rng::Rng;
 
-use crate::frame::{Frame, Micros};
-use crate::record::{Event, Source};
 use crate::virtual_bus::{Fault, FaultInjector};
+use excavator_can::frame::{Frame, Micros};
+use excavator_can::record::{Event, Source};
 
 /// What a rule does to a matching frame.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -4,7 +4,7 @@
 //! set-points in, cylinder controllers and plant (the machine) — the order of the
 //! in-process cascade, so that a fault-free run differs from
 //! `excavator_sim::scenario::simulate` only by the CAN scalings' quantisation (and by
-//! what the bus does not carry: see [`PcNode::step`](crate::pc::PcNode::step) on valve
+//! what the bus does not carry: see [`PcNode::step`](excavator_can::pc::PcNode::step) on valve
 //! saturation).
 //!
 //! Faults come in three ways: a [`FaultInjector`] on the wire (drop, delay, corrupt),
@@ -15,22 +15,22 @@ use std::io::Write;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use excavator_control::ControllerKind;
 use excavator_control::{Machine, TipReference, Vector3};
 use excavator_sim::plant::PlantError;
-use excavator_sim::run::ControllerKind;
 use excavator_sim::scenario::{Scenario, ScenarioError, prepare};
 use excavator_sim::tasks::Phase;
 use excavator_spec::ir::MachineSpec;
 
-use crate::bus::CanBus;
-use crate::candump::CandumpWriter;
-use crate::codec::Codec;
-use crate::frame::{Frame, Micros, micros};
 use crate::machine::{Hold, MachineCounters, MachineNode};
-use crate::meter::BusMeter;
-use crate::pc::{AnyLaw, DEFAULT_TIMEOUT_SAMPLES, PcConfig, PcCounters, PcNode, PcStatus, Trip};
-use crate::record::{Event, EventLog, Recorder, Source};
 use crate::virtual_bus::{FaultInjector, VirtualBus};
+use excavator_can::bus::CanBus;
+use excavator_can::candump::CandumpWriter;
+use excavator_can::codec::Codec;
+use excavator_can::frame::{Frame, Micros, micros};
+use excavator_can::meter::BusMeter;
+use excavator_can::pc::{AnyLaw, DEFAULT_TIMEOUT_SAMPLES, PcConfig, PcCounters, PcNode, PcStatus, Trip};
+use excavator_can::record::{Event, EventLog, Recorder, Source};
 
 /// A frame a third node puts on the bus at a given time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

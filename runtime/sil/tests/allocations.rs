@@ -6,7 +6,7 @@ mod common;
 
 use excavator_can::candump::CandumpWriter;
 use excavator_can::record::Recorder;
-use excavator_can::virtual_bus::VirtualBus;
+use excavator_sil::virtual_bus::VirtualBus;
 use excavator_tests::allocations::{Counting, allocations};
 
 #[global_allocator]

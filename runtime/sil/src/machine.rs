@@ -23,13 +23,13 @@ use excavator_sim::sensors::SensorModel;
 use excavator_sim::tasks::{Phase, Task};
 use excavator_spec::ir::{Direction, SignalKind};
 
-use crate::bus::CanBus;
-use crate::bus::MAX_FRAMES_PER_SAMPLE;
-use crate::codec::{Codec, MAX_SIGNALS};
-use crate::frame::{Micros, micros};
-use crate::pc::timeout_us;
-use crate::record::{EventLog, Source, clip, decode_or_count, encode_and_send, next_frame};
-use crate::roles::{Roles, setpoint_fields};
+use excavator_can::bus::CanBus;
+use excavator_can::bus::MAX_FRAMES_PER_SAMPLE;
+use excavator_can::codec::{Codec, MAX_SIGNALS};
+use excavator_can::frame::{Micros, micros};
+use excavator_can::pc::timeout_us;
+use excavator_can::record::{EventLog, Source, clip, decode_or_count, encode_and_send, next_frame};
+use excavator_can::roles::{Roles, setpoint_fields};
 
 /// Counts of what the machine received and did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

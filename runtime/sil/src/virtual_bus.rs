@@ -11,9 +11,9 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use crate::bus::{BusError, CanBus};
-use crate::frame::{Frame, Micros, Received};
-use crate::record::Recorder;
+use excavator_can::bus::{BusError, CanBus};
+use excavator_can::frame::{Frame, Micros, Received};
+use excavator_can::record::Recorder;
 
 /// What happens to a frame on the wire.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -32,7 +32,7 @@ pub trait FaultInjector {
     fn on_send(&mut self, now: Micros, from: usize, frame: &Frame) -> Fault;
 
     /// What it did, as events of the run.
-    fn events(&self) -> Vec<crate::record::Event> {
+    fn events(&self) -> Vec<excavator_can::record::Event> {
         Vec::new()
     }
 

@@ -1,10 +1,10 @@
 //! What several tests start from: the PC05's PC and machine nodes for the default digging
 //! scenario, built by hand (as `sil::run` builds them) so that a test can drive them.
 
-use excavator_can::builtin::{Pc05Codec, pc05_spec};
-use excavator_can::machine::MachineNode;
 use excavator_can::pc::{AnyLaw, PcConfig, PcNode};
 use excavator_model::ReferenceModel;
+use excavator_sil::builtin::{Pc05Codec, pc05_spec};
+use excavator_sil::machine::MachineNode;
 use excavator_sim::scenario::{Scenario, prepare};
 use excavator_sim::tasks::Task;
 

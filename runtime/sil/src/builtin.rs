@@ -1,6 +1,6 @@
 //! The built-in machines' generated CAN codecs behind the [`Codec`] trait, so that
 //! `--machine pc05` runs on the code the compiler generated (one struct per message, the
-//! bit layout unrolled) and `--spec` on the [`LayoutCodec`](crate::codec::LayoutCodec); the
+//! bit layout unrolled) and `--spec` on the [`LayoutCodec`](excavator_can::codec::LayoutCodec); the
 //! runtime around them is the same.
 //!
 //! The generated crate has no trait over its messages, so each machine's adapter lists its
@@ -12,8 +12,8 @@
 use excavator_spec::ir::CanLayout;
 use excavator_spec::{Diagnostics, LoadedSpec, SourceFile};
 
-use crate::codec::{Codec, DecodeError, Decoded, EncodeError};
-use crate::frame::Frame;
+use excavator_can::codec::{Codec, DecodeError, Decoded, EncodeError};
+use excavator_can::frame::Frame;
 
 /// The PC05 spec the generated crate was compiled from.
 pub const PC05_SPEC: &str = include_str!("../../../machine-specs/pc05.yaml");
@@ -142,7 +142,7 @@ generated_codec!(
 #[derive(Clone, Debug)]
 pub enum AnyCodec {
     Pc05(Pc05Codec),
-    Layout(crate::codec::LayoutCodec),
+    Layout(excavator_can::codec::LayoutCodec),
 }
 
 impl AnyCodec {
@@ -151,7 +151,7 @@ impl AnyCodec {
     pub fn for_machine(name: Option<&str>, layout: &CanLayout) -> AnyCodec {
         match name {
             Some("pc05") => AnyCodec::Pc05(Pc05Codec::new(layout)),
-            _ => AnyCodec::Layout(crate::codec::LayoutCodec::new(layout)),
+            _ => AnyCodec::Layout(excavator_can::codec::LayoutCodec::new(layout)),
         }
     }
 

@@ -6,7 +6,7 @@
 //! the in-process bus, fault injection and software in the loop are `excavator-sil`.
 //!
 //! - [`bus::CanBus`], the seam, and its implementation [`socketcan_bus::SocketCanBus`], and
-//!   [`candump`] logs (writer and replay).
+//!   [`candump`] logs (writer and replay); [`replay`] decodes a log back into signals.
 //! - [`codec::Codec`]: the spec's layout as frames ⇄ SI values ([`codec::LayoutCodec`] from
 //!   the IR); [`dbc`] writes it as a DBC file.
 //! - [`pc::PcNode`]: the controller (the arm controller of `excavator-control` and the
@@ -24,5 +24,6 @@ pub mod meter;
 pub mod pc;
 pub mod realtime;
 pub mod record;
+pub mod replay;
 pub mod roles;
 pub mod socketcan_bus;

@@ -8,20 +8,19 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
 use clap::{Args, Subcommand};
-use excavator_can::candump::{CandumpWriter, LogReplay, parse_log};
-use excavator_can::codec::{Codec, DecodeError, Explain};
+use excavator_can::candump::CandumpWriter;
+use excavator_can::codec::Codec;
 use excavator_can::frame::Timestamp;
-use excavator_can::pc::{AnyLaw, DEFAULT_TIMEOUT_SAMPLES, PcConfig, PcNode};
-use excavator_can::realtime::{self, End, Recorded, Timing};
+use excavator_can::pc::DEFAULT_TIMEOUT_SAMPLES;
+use excavator_can::realtime::{self, End};
 use excavator_can::record::{EventLog, Recorder};
+use excavator_can::replay;
 use excavator_can::socketcan_bus::SocketCanBus;
-use excavator_control::{Machine, TipReference};
+use excavator_control::Machine;
 use excavator_sil::builtin::AnyCodec;
-use excavator_sil::machine::MachineNode;
+use excavator_sil::session::{Realtime, SessionError, Side};
 use excavator_sil::sil::{self, SilOptions, SilRun};
-use excavator_sil::virtual_bus::VirtualBus;
-use excavator_sim::run::ControllerKind;
-use excavator_sim::scenario::{self, Prepared, Scenario};
+use excavator_sim::scenario::{self, Scenario};
 use excavator_spec::LoadedSpec;
 use excavator_spec::ir::{Direction, MachineSpec};
 
@@ -278,12 +277,6 @@ fn sil_summary(machine: &str, codec: &AnyCodec, run: &SilRun) -> String {
     t
 }
 
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Side {
-    Pc,
-    Machine,
-}
-
 fn default_log(side: Side) -> PathBuf {
     let name = match side {
         Side::Pc => "run",
@@ -310,8 +303,8 @@ fn run_realtime(a: RealtimeArgs, side: Side) -> Result<(), Failure> {
     let recorder = Recorder::new(Some(CandumpWriter::new(Box::new(create(&log, "candump log")?), can)));
     let job = Realtime { spec, scenario: &s, codec, bus, recorder, interrupt, side, timeout: args.timeout_samples };
     let report = match &name {
-        Some(n) => with_machine!(n.as_str(), |m| job.go(m)),
-        None => job.go(&excavator_model::ReferenceModel::new(spec)),
+        Some(n) => with_machine!(n.as_str(), |m| job.go(m).map_err(session_failure)),
+        None => job.go(&excavator_model::ReferenceModel::new(spec)).map_err(session_failure),
     }?;
     let events_path = beside(&log, "events");
     write_events(&events_path, &report.events)?;
@@ -326,148 +319,12 @@ fn run_realtime(a: RealtimeArgs, side: Side) -> Result<(), Failure> {
     }
 }
 
-struct Realtime<'a> {
-    spec: &'a MachineSpec,
-    scenario: &'a Scenario,
-    codec: AnyCodec,
-    bus: Option<SocketCanBus>,
-    recorder: Recorder,
-    interrupt: Arc<AtomicBool>,
-    side: Side,
-    timeout: u32,
-}
-
-struct RealtimeReport {
-    text: String,
-    end: End,
-    events: EventLog,
-}
-
-impl Realtime<'_> {
-    fn go<M: Machine + Clone>(self, m: &M) -> Result<RealtimeReport, Failure> {
-        let Prepared { task, plant, gains, duration, .. } =
-            scenario::prepare(m, self.spec, self.scenario).map_err(crate::simulate::scenario_failure)?;
-        let law = AnyLaw::new(self.scenario.controller, &gains)
-            .ok_or_else(|| Failure::Run("the controller cannot be built from the spec's gains".into()))?;
-        let layout_error = |p: Vec<String>| Failure::Run(format!("the CAN layout does not fit: {}", p.join("; ")));
-        let config = PcConfig { timeout_samples: self.timeout, interrupt: Some(Arc::clone(&self.interrupt)) };
-        let make_pc = |law| PcNode::new(m.clone(), law, &gains, self.codec.clone(), config).map_err(layout_error);
-        let make_machine = || {
-            MachineNode::new(
-                plant.clone(),
-                self.scenario.sensors,
-                self.scenario.seed,
-                m.clone(),
-                &gains,
-                self.codec.clone(),
-                self.timeout,
-                Some(task.clone()),
-            )
-            .map_err(layout_error)
-        };
-        let hybrid = self.scenario.controller == ControllerKind::Hybrid;
-        let reference = |t: f64| -> TipReference {
-            let (mut r, phase) = task.reference(t);
-            if hybrid && phase == excavator_sim::tasks::Phase::Digging {
-                r.force = task.contact_force;
-            }
-            r
-        };
-        let mut text = String::new();
-        let mut events = EventLog::default();
-        let (end, meter) = match (self.bus, self.side) {
-            (None, _) => {
-                let mut pc = make_pc(law)?;
-                let mut machine = make_machine()?;
-                let bus = VirtualBus::new(256);
-                bus.set_recorder(self.recorder);
-                let (pc_timing, tick, end) =
-                    excavator_sil::realtime::run_both(&mut pc, &mut machine, &bus, &reference, duration);
-                text.push_str(&format!(
-                    "controller and virtual machine on the in-process virtual bus, in real time ({})\n",
-                    self.codec.describe()
-                ));
-                text.push_str(&pc_timing.report("controller"));
-                text.push('\n');
-                text.push_str(&tick.report("axis sample (machine and controller)"));
-                text.push('\n');
-                text.push_str(&counters(&pc, Some(machine.counters)));
-                events.events.extend(pc.events.events.iter().cloned());
-                events.events.extend(machine.events.events.iter().cloned());
-                (end, finish(&mut bus.take_recorder())?)
-            }
-            (Some(bus), Side::Pc) => {
-                let mut pc = make_pc(law)?;
-                let mut bus = Recorded { bus, recorder: self.recorder };
-                let (timing, end) = realtime::run_pc(&mut pc, &mut bus, &reference, duration);
-                text.push_str(&timing_line(&timing, "controller"));
-                text.push_str(&counters(&pc, None));
-                events = pc.events.clone();
-                finish(&mut Some(bus.recorder)).map(|m| (end, m))?
-            }
-            (Some(bus), Side::Machine) => {
-                let mut machine = make_machine()?;
-                let mut bus = Recorded { bus, recorder: self.recorder };
-                let (timing, end) =
-                    excavator_sil::realtime::run_machine(&mut machine, &mut bus, duration, &self.interrupt);
-                text.push_str(&timing_line(&timing, "virtual machine"));
-                text.push_str(&format!(
-                    "machine: {} frames received, {} bad, {} unknown IDs; {} axis samples with the valves held at zero\n",
-                    machine.counters.frames, machine.counters.bad_frames, machine.counters.unknown_ids, machine.counters.safe_samples
-                ));
-                events = machine.events.clone();
-                finish(&mut Some(bus.recorder)).map(|m| (end, m))?
-            }
-        };
-        if let Some(meter) = meter {
-            let (actual, worst) = meter.load(duration, self.spec.can.bitrate);
-            text.push_str(&format!(
-                "bus load (frames this node saw): {:.1} % measured, {:.1} % worst-case stuffing; predicted {:.1} %\n",
-                actual * 100.0,
-                worst * 100.0,
-                excavator_spec::can::bus_load(&self.spec.can) * 100.0
-            ));
-        }
-        events.events.sort_by_key(|e| e.time);
-        Ok(RealtimeReport { text, end, events })
+fn session_failure(e: SessionError) -> Failure {
+    match e {
+        SessionError::Scenario(e) => crate::simulate::scenario_failure(e),
+        SessionError::Run(m) => Failure::Run(m),
+        SessionError::Output(m) => Failure::Usage(m),
     }
-}
-
-fn timing_line(t: &Timing, what: &str) -> String {
-    format!("{}\n", t.report(what))
-}
-
-/// Flushes a recorder; its meter.
-fn finish(rec: &mut Option<Recorder>) -> Result<Option<excavator_can::meter::BusMeter>, Failure> {
-    match rec.take() {
-        Some(mut r) => {
-            r.finish().map_err(|e| Failure::Usage(format!("cannot write the candump log: {e}")))?;
-            Ok(Some(r.meter))
-        }
-        None => Ok(None),
-    }
-}
-
-fn counters<M: Machine, C: Codec>(
-    pc: &PcNode<M, C>,
-    machine: Option<excavator_sil::machine::MachineCounters>,
-) -> String {
-    let c = pc.counters;
-    let mut t = format!(
-        "controller: {} samples, {} frames received ({} bad, {} unknown IDs, {} foreign commands), {} sent, {} set-points clamped\n",
-        c.samples, c.frames, c.bad_frames, c.unknown_ids, c.foreign_commands, c.frames_sent, c.clamped
-    );
-    match pc.trip() {
-        Some(trip) => t.push_str(&format!("watchdog: safe state at {} s: {}\n", Timestamp(trip.time), trip.cause)),
-        None => t.push_str("watchdog: never tripped\n"),
-    }
-    if let Some(m) = machine {
-        t.push_str(&format!(
-            "machine: {} bad frames, {} axis samples with the valves held at zero\n",
-            m.bad_frames, m.safe_samples
-        ));
-    }
-    t
 }
 
 fn replay(log: &Path, arg: &MachineArg, out_dir: &Path, no_plots: bool) -> Result<(), Failure> {
@@ -477,85 +334,35 @@ fn replay(log: &Path, arg: &MachineArg, out_dir: &Path, no_plots: bool) -> Resul
     let display = log.display().to_string();
     let text =
         std::fs::read_to_string(log).map_err(|e| Failure::Usage(format!("{display}: cannot read the log: {e}")))?;
-    let (records, errors) = parse_log(&text);
-    for e in &errors {
+    let r = replay::decode(&text, &codec, codec.layout());
+    for e in r.malformed.iter().chain(&r.unused) {
         eprintln!("{display}:{}: {}", e.line, e.message);
-    }
-    let layout = codec.layout();
-    let columns: Vec<(usize, usize)> =
-        layout.messages.iter().enumerate().flat_map(|(m, msg)| (0..msg.signals.len()).map(move |s| (m, s))).collect();
-    let mut latest: Vec<Option<f64>> = vec![None; columns.len()];
-    let mut rows: Vec<(u64, Vec<Option<f64>>)> = Vec::new();
-    let mut bad = 0usize;
-    let start = records.first().map_or(0, |r| r.time);
-    let n_records = records.len();
-    let mut replay = LogReplay::new(records);
-    while let Ok(Some(r)) = excavator_can::bus::CanBus::recv(&mut replay) {
-        let line = replay.last_record().map_or(0, |rec| rec.line);
-        match codec.decode(&r.frame) {
-            Ok(d) => {
-                for (k, &(m, s)) in columns.iter().enumerate() {
-                    if m == d.message {
-                        latest[k] = Some(d.values[s]);
-                    }
-                }
-            }
-            Err(e) => {
-                bad += 1;
-                let kind =
-                    if matches!(e, DecodeError::UnknownId { .. }) { "not in the layout" } else { "does not decode" };
-                eprintln!("{display}:{line}: {} {kind}: {} (not used)", r.frame, Explain(layout, e));
-                continue;
-            }
-        }
-        let t = r.time.saturating_sub(start);
-        match rows.last_mut() {
-            Some((time, values)) if *time == t => *values = latest.clone(),
-            _ => rows.push((t, latest.clone())),
-        }
     }
     std::fs::create_dir_all(out_dir)
         .map_err(|e| Failure::Usage(format!("{}: cannot create the output directory: {e}", out_dir.display())))?;
     let csv_path = out_dir.join("replay.csv");
-    let mut csv = String::from("time [s]");
-    for &(m, s) in &columns {
-        let signal = &layout.messages[m].signals[s];
-        let unit = signal.kind.unit();
-        csv.push_str(&format!(",{} [{}]", signal.name, if unit.is_empty() { "1" } else { unit }));
-    }
-    csv.push('\n');
-    for (t, values) in &rows {
-        csv.push_str(&format!("{:.6}", *t as f64 * 1e-6));
-        for v in values {
-            match v {
-                Some(v) => csv.push_str(&format!(",{v}")),
-                None => csv.push(','),
-            }
-        }
-        csv.push('\n');
-    }
-    write_text(&csv_path, "CSV", &csv)?;
+    write_text(&csv_path, "CSV", &r.csv(codec.layout()))?;
     let mut files = vec![csv_path];
-    if !no_plots && !rows.is_empty() {
+    if !no_plots && !r.rows.is_empty() {
         files.extend(
-            excavator_sim::report::plots::write(&replay_figures(spec, &columns, &rows), out_dir)
+            excavator_sim::report::plots::write(&replay_figures(spec, &r.columns, &r.rows), out_dir)
                 .map_err(Failure::Run)?,
         );
     }
-    let mut text = format!(
+    let mut summary = format!(
         "{display}: {} frames in {} lines, {} rows decoded with {}; {} malformed lines, {} frames not used\n",
-        n_records,
+        r.frames,
         text.lines().count(),
-        rows.len(),
+        r.rows.len(),
         codec.describe(),
-        errors.len(),
-        bad
+        r.malformed.len(),
+        r.unused.len()
     );
     for f in &files {
-        text.push_str(&format!("wrote {}\n", f.display()));
+        summary.push_str(&format!("wrote {}\n", f.display()));
     }
-    out(&text)?;
-    match errors.len() {
+    out(&summary)?;
+    match r.malformed.len() {
         0 => Ok(()),
         n => Err(Failure::Run(format!(
             "{display}: {n} malformed line{} (reported above, not used)",

@@ -6,7 +6,8 @@
 //! - [`virtual_bus::VirtualBus`]: an in-process bus of fixed capacity, with [`faults`]
 //!   injected into it.
 //! - [`sil`]: the PC node and the machine node on the virtual bus in simulated time;
-//!   [`realtime`]: the machine node against the wall clock, alone or beside the PC.
+//!   [`realtime`]: the machine node against the wall clock, alone or beside the PC;
+//!   [`session`]: the real-time session of `run` and `sim-machine` around those loops.
 //! - [`builtin`]: the built-in PC05's generated codec behind `excavator-can`'s `Codec`.
 
 #![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
@@ -15,5 +16,6 @@ pub mod builtin;
 pub mod faults;
 pub mod machine;
 pub mod realtime;
+pub mod session;
 pub mod sil;
 pub mod virtual_bus;

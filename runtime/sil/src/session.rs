@@ -1,0 +1,188 @@
+//! The real-time session of `run` and `sim-machine`: the controller, the virtual machine or
+//! both (on the in-process bus), against the wall clock, with every frame recorded as a
+//! candump log and what happened reported. The task comes from the simulator's planner,
+//! so this lives beside the virtual machine rather than in the deployable crate.
+
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+use excavator_can::codec::Codec;
+use excavator_can::frame::Timestamp;
+use excavator_can::pc::{AnyLaw, PcConfig, PcNode};
+use excavator_can::realtime::{self, End, Recorded, Timing};
+use excavator_can::record::{EventLog, Recorder};
+use excavator_can::socketcan_bus::SocketCanBus;
+use excavator_control::{ControllerKind, Machine, TipReference};
+use excavator_sim::scenario::{self, Prepared, Scenario, ScenarioError};
+use excavator_spec::ir::MachineSpec;
+
+use crate::builtin::AnyCodec;
+use crate::machine::MachineNode;
+use crate::virtual_bus::VirtualBus;
+
+/// Which node runs on a real bus.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    /// The controller (`run`).
+    Pc,
+    /// The virtual machine (`sim-machine`).
+    Machine,
+}
+
+/// Why a session could not run.
+#[derive(Debug)]
+pub enum SessionError {
+    /// The scenario does not fit the machine (its task, its settings).
+    Scenario(ScenarioError),
+    /// The controller or the layout cannot be built.
+    Run(String),
+    /// The log could not be written.
+    Output(String),
+}
+
+pub struct Realtime<'a> {
+    pub spec: &'a MachineSpec,
+    pub scenario: &'a Scenario,
+    pub codec: AnyCodec,
+    /// `None`: both nodes on the in-process virtual bus.
+    pub bus: Option<SocketCanBus>,
+    pub recorder: Recorder,
+    pub interrupt: Arc<AtomicBool>,
+    pub side: Side,
+    /// The watchdog's silence limit, controller samples.
+    pub timeout: u32,
+}
+
+pub struct RealtimeReport {
+    /// What to tell the user: timing, counters, the bus load.
+    pub text: String,
+    pub end: End,
+    /// Both nodes' events, by time.
+    pub events: EventLog,
+}
+
+impl Realtime<'_> {
+    /// Runs the job with `m`'s kinematics and dynamics for the controller (and the plant's
+    /// rigid-body terms).
+    pub fn go<M: Machine + Clone>(self, m: &M) -> Result<RealtimeReport, SessionError> {
+        let Prepared { task, plant, gains, duration, .. } =
+            scenario::prepare(m, self.spec, self.scenario).map_err(SessionError::Scenario)?;
+        let law = AnyLaw::new(self.scenario.controller, &gains)
+            .ok_or_else(|| SessionError::Run("the controller cannot be built from the spec's gains".into()))?;
+        let layout_error = |p: Vec<String>| SessionError::Run(format!("the CAN layout does not fit: {}", p.join("; ")));
+        let config = PcConfig { timeout_samples: self.timeout, interrupt: Some(Arc::clone(&self.interrupt)) };
+        let make_pc = |law| PcNode::new(m.clone(), law, &gains, self.codec.clone(), config).map_err(layout_error);
+        let make_machine = || {
+            MachineNode::new(
+                plant.clone(),
+                self.scenario.sensors,
+                self.scenario.seed,
+                m.clone(),
+                &gains,
+                self.codec.clone(),
+                self.timeout,
+                Some(task.clone()),
+            )
+            .map_err(layout_error)
+        };
+        let hybrid = self.scenario.controller == ControllerKind::Hybrid;
+        let reference = |t: f64| -> TipReference {
+            let (mut r, phase) = task.reference(t);
+            if hybrid && phase == excavator_sim::tasks::Phase::Digging {
+                r.force = task.contact_force;
+            }
+            r
+        };
+        let mut text = String::new();
+        let mut events = EventLog::default();
+        let (end, meter) = match (self.bus, self.side) {
+            (None, _) => {
+                let mut pc = make_pc(law)?;
+                let mut machine = make_machine()?;
+                let bus = VirtualBus::new(256);
+                bus.set_recorder(self.recorder);
+                let (pc_timing, tick, end) =
+                    crate::realtime::run_both(&mut pc, &mut machine, &bus, &reference, duration);
+                text.push_str(&format!(
+                    "controller and virtual machine on the in-process virtual bus, in real time ({})\n",
+                    self.codec.describe()
+                ));
+                text.push_str(&pc_timing.report("controller"));
+                text.push('\n');
+                text.push_str(&tick.report("axis sample (machine and controller)"));
+                text.push('\n');
+                text.push_str(&counters(&pc, Some(machine.counters)));
+                events.events.extend(pc.events.events.iter().cloned());
+                events.events.extend(machine.events.events.iter().cloned());
+                (end, finish(&mut bus.take_recorder())?)
+            }
+            (Some(bus), Side::Pc) => {
+                let mut pc = make_pc(law)?;
+                let mut bus = Recorded { bus, recorder: self.recorder };
+                let (timing, end) = realtime::run_pc(&mut pc, &mut bus, &reference, duration);
+                text.push_str(&timing_line(&timing, "controller"));
+                text.push_str(&counters(&pc, None));
+                events = pc.events.clone();
+                finish(&mut Some(bus.recorder)).map(|m| (end, m))?
+            }
+            (Some(bus), Side::Machine) => {
+                let mut machine = make_machine()?;
+                let mut bus = Recorded { bus, recorder: self.recorder };
+                let (timing, end) = crate::realtime::run_machine(&mut machine, &mut bus, duration, &self.interrupt);
+                text.push_str(&timing_line(&timing, "virtual machine"));
+                text.push_str(&format!(
+                    "machine: {} frames received, {} bad, {} unknown IDs; {} axis samples with the valves held at zero\n",
+                    machine.counters.frames, machine.counters.bad_frames, machine.counters.unknown_ids, machine.counters.safe_samples
+                ));
+                events = machine.events.clone();
+                finish(&mut Some(bus.recorder)).map(|m| (end, m))?
+            }
+        };
+        if let Some(meter) = meter {
+            let (actual, worst) = meter.load(duration, self.spec.can.bitrate);
+            text.push_str(&format!(
+                "bus load (frames this node saw): {:.1} % measured, {:.1} % worst-case stuffing; predicted {:.1} %\n",
+                actual * 100.0,
+                worst * 100.0,
+                excavator_spec::can::bus_load(&self.spec.can) * 100.0
+            ));
+        }
+        events.events.sort_by_key(|e| e.time);
+        Ok(RealtimeReport { text, end, events })
+    }
+}
+
+fn timing_line(t: &Timing, what: &str) -> String {
+    format!("{}\n", t.report(what))
+}
+
+/// Flushes a recorder; its meter.
+fn finish(rec: &mut Option<Recorder>) -> Result<Option<excavator_can::meter::BusMeter>, SessionError> {
+    match rec.take() {
+        Some(mut r) => {
+            r.finish().map_err(|e| SessionError::Output(format!("cannot write the candump log: {e}")))?;
+            Ok(Some(r.meter))
+        }
+        None => Ok(None),
+    }
+}
+
+/// The counters of the controller (and the machine, when it ran here) as text.
+pub fn counters<M: Machine, C: Codec>(pc: &PcNode<M, C>, machine: Option<crate::machine::MachineCounters>) -> String {
+    let c = pc.counters;
+    let mut t = format!(
+        "controller: {} samples, {} frames received ({} bad, {} unknown IDs, {} foreign commands), {} sent, {} set-points clamped\n",
+        c.samples, c.frames, c.bad_frames, c.unknown_ids, c.foreign_commands, c.frames_sent, c.clamped
+    );
+    match pc.trip() {
+        Some(trip) => t.push_str(&format!("watchdog: safe state at {} s: {}\n", Timestamp(trip.time), trip.cause)),
+        None => t.push_str("watchdog: never tripped\n"),
+    }
+    if let Some(m) = machine {
+        t.push_str(&format!(
+            "machine: {} bad frames, {} axis samples with the valves held at zero\n",
+            m.bad_frames, m.safe_samples
+        ));
+    }
+    t
+}

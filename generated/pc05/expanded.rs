@@ -3,9 +3,11 @@
 
 /// The machine's type, its constants and its `Machine` implementation.
 pub mod machine {
+    use ::excavator::__private::{
+        acos, atan2, closing_angle, cylinder_length, distance_to_range, sin_cos, sqrt,
+        wrap_into, Absolute, Links, Rates, Relative,
+    };
     use ::excavator::hydraulics::{self, ForceModel};
-    use ::excavator::math::{acos, atan2, sin_cos, sqrt};
-    use ::excavator::support::{distance_to_range, wrap_into};
     use ::excavator::{
         CylinderParameters, DynamicsTerms, HydraulicParameters, KinematicsError, Machine,
         Matrix3, Parameters, Vector3,
@@ -128,203 +130,48 @@ pub mod machine {
                 internal_leakage: 5e-13,
             },
         };
-        /// y = f(θ) of the boom cylinder, m; θ in rad.
-        #[inline]
-        pub fn boom_cylinder_position(theta: f64) -> f64 {
-            Self::boom_cylinder_kinematics(theta).0
-        }
-        /// dy/dθ of the boom cylinder, m/rad, its entry of Ã (eq. 1): a two-pin cylinder; dy/dθ = sign·(u·v sin α + u×v cos α)/|R(α)v − u|.
-        #[inline]
-        pub fn boom_moment_arm(theta: f64) -> f64 {
-            Self::boom_cylinder_kinematics(theta).1
-        }
-        /// y = f(θ), m, and dy/dθ, m/rad, of the boom cylinder from one prelude; θ in rad.
+        /// y = f(θ), m, and dy/dθ, m/rad (its entry of Ã, eq. 1), of the boom cylinder, θ in rad: a two-pin cylinder; dy/dθ = sign·(u·v sin α + u×v cos α)/|R(α)v − u|.
         #[inline]
         pub fn boom_cylinder_kinematics(theta: f64) -> (f64, f64) {
             let (s, c) = sin_cos(theta);
             Self::boom_cylinder_kinematics_of(s, c)
         }
-        /// [`Self::boom_cylinder_kinematics`] from (sin α, cos α) of the boom joint's angle α to its parent (shared with the chain).
-        #[inline]
-        pub fn boom_cylinder_kinematics_of(s: f64, c: f64) -> (f64, f64) {
-            /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
-            /// from the joint).
-            let dx = 0.9225 * c - 0.2502 * s - 0.1215;
-            let dz = 0.9225 * s + 0.2502 * c + 0.23760000000000003;
-            let length = sqrt(dx * dx + dz * dz);
-            (length - 0.8145, (0.05263622999999999 * s + 0.2495853 * c) / length)
-        }
-        /// θ = f⁻¹(y) of the boom cylinder, rad, wrapped into the joint's range.
-        #[inline]
-        pub fn boom_joint_angle(y: f64) -> Result<f64, KinematicsError> {
-            if !y.is_finite() {
-                return Err(KinematicsError::NotFinite);
-            }
-            if !(0.0..=0.36).contains(&y) {
-                return Err(KinematicsError::OutsideStroke {
-                    cylinder: 0,
-                    position: y,
-                    stroke: 0.36,
-                });
-            }
-            let length = y + 0.8145;
-            /// The law of cosines: ℓ² = |u|² + |v|² − 2|u||v|cos φ, φ = α + ∠v − ∠u.
-            let c = (0.9848222999999999 - length * length) / 0.5101505451715322;
-            if !(-1.0..=1.0).contains(&c) {
-                return Err(KinematicsError::LinkageCannotClose {
-                    cylinder: 0,
-                    position: y,
-                });
-            }
-            let alpha = acos(c) - 1.3629473267097898;
-            Ok(wrap_into(alpha, -0.4520402762665313, 1.0559241974565694))
-        }
-        /// F = A₁P₁ − A₂P₂ (eq. 27) of the boom cylinder, N.
-        #[inline]
-        pub fn boom_ram_force(p1: f64, p2: f64) -> f64 {
-            hydraulics::ram_force(&Self::PARAMETERS.cylinders[0], p1, p2)
-        }
-        /// eq. 28 (corrected, see docs/paper-notes.md) of the boom cylinder at y (m), P₁, P₂ (Pa); u (V) selects the flow direction.
-        #[inline]
-        pub fn boom_force_model(y: f64, p1: f64, p2: f64, u: f64) -> ForceModel {
-            hydraulics::force_model(
-                &Self::PARAMETERS.cylinders[0],
-                &Self::PARAMETERS.hydraulics,
-                y,
-                p1,
-                p2,
-                u,
-            )
-        }
-        /// Ṗ₁, Ṗ₂ of eq. 25 (leakage sign corrected) of the boom cylinder, Pa/s, at y (m), v (m/s), P₁, P₂ (Pa), u (V).
-        #[inline]
-        pub fn boom_pressure_rates(
-            y: f64,
-            v: f64,
-            p1: f64,
-            p2: f64,
-            u: f64,
-        ) -> (f64, f64) {
-            hydraulics::pressure_rates(
-                &Self::PARAMETERS.cylinders[0],
-                &Self::PARAMETERS.hydraulics,
-                y,
-                v,
-                p1,
-                p2,
-                u,
-            )
-        }
-        /// y = f(θ) of the arm cylinder, m; θ in rad.
-        #[inline]
-        pub fn arm_cylinder_position(theta: f64) -> f64 {
-            Self::arm_cylinder_kinematics(theta).0
-        }
-        /// dy/dθ of the arm cylinder, m/rad, its entry of Ã (eq. 1): a two-pin cylinder; dy/dθ = sign·(u·v sin α + u×v cos α)/|R(α)v − u|.
-        #[inline]
-        pub fn arm_moment_arm(theta: f64) -> f64 {
-            Self::arm_cylinder_kinematics(theta).1
-        }
-        /// y = f(θ), m, and dy/dθ, m/rad, of the arm cylinder from one prelude; θ in rad.
+        /// y = f(θ), m, and dy/dθ, m/rad (its entry of Ã, eq. 1), of the arm cylinder, θ in rad: a two-pin cylinder; dy/dθ = sign·(u·v sin α + u×v cos α)/|R(α)v − u|.
         #[inline]
         pub fn arm_cylinder_kinematics(theta: f64) -> (f64, f64) {
             let (s, c) = sin_cos(theta);
             Self::arm_cylinder_kinematics_of(s, c)
         }
-        /// [`Self::arm_cylinder_kinematics`] from (sin α, cos α) of the arm joint's angle α to its parent (shared with the chain).
-        #[inline]
-        pub fn arm_cylinder_kinematics_of(s: f64, c: f64) -> (f64, f64) {
-            /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
-            /// from the joint).
-            let dx = -0.2259 * c - 0.1422 * s + 0.9657;
-            let dz = -0.2259 * s + 0.1422 * c - 0.6633;
-            let length = sqrt(dx * dx + dz * dz);
-            (length - 0.9414, (0.31247289 * s + 0.01251693000000001 * c) / length)
-        }
-        /// θ = f⁻¹(y) of the arm cylinder, rad, wrapped into the joint's range.
-        #[inline]
-        pub fn arm_joint_angle(y: f64) -> Result<f64, KinematicsError> {
-            if !y.is_finite() {
-                return Err(KinematicsError::NotFinite);
-            }
-            if !(0.0..=0.46).contains(&y) {
-                return Err(KinematicsError::OutsideStroke {
-                    cylinder: 1,
-                    position: y,
-                    stroke: 0.46,
-                });
-            }
-            let length = y + 0.9414;
-            /// The law of cosines: ℓ² = |u|² + |v|² − 2|u||v|cos φ, φ = α + ∠v − ∠u.
-            let c = (1.4437950299999998 - length * length) / 0.6254469778376964;
-            if !(-1.0..=1.0).contains(&c) {
-                return Err(KinematicsError::LinkageCannotClose {
-                    cylinder: 1,
-                    position: y,
-                });
-            }
-            let alpha = -acos(c) - 0.04003624597767308;
-            Ok(wrap_into(alpha, -2.5534166956677042, -0.5427973973702365))
-        }
-        /// F = A₁P₁ − A₂P₂ (eq. 27) of the arm cylinder, N.
-        #[inline]
-        pub fn arm_ram_force(p1: f64, p2: f64) -> f64 {
-            hydraulics::ram_force(&Self::PARAMETERS.cylinders[1], p1, p2)
-        }
-        /// eq. 28 (corrected, see docs/paper-notes.md) of the arm cylinder at y (m), P₁, P₂ (Pa); u (V) selects the flow direction.
-        #[inline]
-        pub fn arm_force_model(y: f64, p1: f64, p2: f64, u: f64) -> ForceModel {
-            hydraulics::force_model(
-                &Self::PARAMETERS.cylinders[1],
-                &Self::PARAMETERS.hydraulics,
-                y,
-                p1,
-                p2,
-                u,
-            )
-        }
-        /// Ṗ₁, Ṗ₂ of eq. 25 (leakage sign corrected) of the arm cylinder, Pa/s, at y (m), v (m/s), P₁, P₂ (Pa), u (V).
-        #[inline]
-        pub fn arm_pressure_rates(
-            y: f64,
-            v: f64,
-            p1: f64,
-            p2: f64,
-            u: f64,
-        ) -> (f64, f64) {
-            hydraulics::pressure_rates(
-                &Self::PARAMETERS.cylinders[1],
-                &Self::PARAMETERS.hydraulics,
-                y,
-                v,
-                p1,
-                p2,
-                u,
-            )
-        }
-        /// y = f(θ) of the bucket cylinder, m; θ in rad.
-        #[inline]
-        pub fn bucket_cylinder_position(theta: f64) -> f64 {
-            Self::bucket_cylinder_kinematics(theta).0
-        }
-        /// dy/dθ of the bucket cylinder, m/rad, its entry of Ã (eq. 1): the bucket's four-bar; dy/dθ from the rate at which H turns about J.
-        #[inline]
-        pub fn bucket_moment_arm(theta: f64) -> f64 {
-            Self::bucket_cylinder_kinematics(theta).1
-        }
-        /// y = f(θ), m, and dy/dθ, m/rad, of the bucket cylinder from one prelude; θ in rad.
+        /// y = f(θ), m, and dy/dθ, m/rad (its entry of Ã, eq. 1), of the bucket cylinder, θ in rad: the bucket's four-bar; dy/dθ from the rate at which H turns about J.
         #[inline]
         pub fn bucket_cylinder_kinematics(theta: f64) -> (f64, f64) {
             let (s, c) = sin_cos(theta);
             Self::bucket_cylinder_kinematics_of(s, c)
         }
-        /// [`Self::bucket_cylinder_kinematics`] from (sin α, cos α) of the bucket joint's angle α to its parent (shared with the chain).
+        /// [`Self::boom_cylinder_kinematics`] from (sin α, cos α) of the boom joint's angle α to its parent (shared with the chain):
+        /// (dx, dz) = R(α)·v − u, the pin-to-pin vector (v the pin on the child, u the other, from the joint).
+        #[inline]
+        pub fn boom_cylinder_kinematics_of(s: f64, c: f64) -> (f64, f64) {
+            let dx = 0.9225 * c - 0.2502 * s - 0.1215;
+            let dz = 0.9225 * s + 0.2502 * c + 0.23760000000000003;
+            let length = sqrt(dx * dx + dz * dz);
+            (length - 0.8145, (0.05263622999999999 * s + 0.2495853 * c) / length)
+        }
+        /// [`Self::arm_cylinder_kinematics`] from (sin α, cos α) of the arm joint's angle α to its parent (shared with the chain):
+        /// (dx, dz) = R(α)·v − u, the pin-to-pin vector (v the pin on the child, u the other, from the joint).
+        #[inline]
+        pub fn arm_cylinder_kinematics_of(s: f64, c: f64) -> (f64, f64) {
+            let dx = -0.2259 * c - 0.1422 * s + 0.9657;
+            let dz = -0.2259 * s + 0.1422 * c - 0.6633;
+            let length = sqrt(dx * dx + dz * dz);
+            (length - 0.9414, (0.31247289 * s + 0.01251693000000001 * c) / length)
+        }
+        /// [`Self::bucket_cylinder_kinematics`] from (sin α, cos α) of the bucket joint's angle α to its parent (shared with the chain):
+        /// (rkx, rkz) = K − O = R(α)·K, the bucket-link pin from the bucket joint O; H (`h_x`, `h_z`) where the H-link (about J) meets the bucket link (about K); dy/dθ: K moves along perp(K − O) = (dk_x, dk_z) at dθ, and H turns about J (perp(H − J) = (pj_x, pj_z)) at the rate that keeps |H − K| fixed.
         #[inline]
         pub fn bucket_cylinder_kinematics_of(s: f64, c: f64) -> (f64, f64) {
-            /// K − O = R(α)·K (the bucket-link pin, from the bucket joint O).
             let (rkx, rkz) = (-0.0126 * c - 0.1476 * s, -0.0126 * s + 0.1476 * c);
             let (kx, kz) = (0.945 + rkx, rkz);
-            /// H: where the H-link (about J) meets the bucket link (about K).
             let (h_dx, h_dz) = (kx - 0.792, kz);
             let h_dist = sqrt(h_dx * h_dx + h_dz * h_dz);
             let (h_ex, h_ez) = (h_dx / h_dist, h_dz / h_dist);
@@ -345,11 +192,8 @@ pub mod machine {
             (
                 length - 0.756,
                 {
-                    /// K moves along perp(K − O) at dθ; H turns about J at the rate that keeps
-                    /// |H − K| fixed.
                     let (dk_x, dk_z) = (-rkz, rkx);
                     let (hk_x, hk_z) = (h_x - kx, h_z - kz);
-                    /// perp(H − J).
                     let (pj_x, pj_z) = (-h_z, h_x - 0.792);
                     let along = hk_x * pj_x + hk_z * pj_z;
                     let omega_h = if along == 0.0 {
@@ -361,22 +205,29 @@ pub mod machine {
                 },
             )
         }
-        /// θ = f⁻¹(y) of the bucket cylinder, rad, wrapped into the joint's range.
+        /// θ = f⁻¹(y) of the boom cylinder, rad, wrapped into the joint's range:
+        /// c = cos φ by the law of cosines: ℓ² = |u|² + |v|² − 2|u||v|cos φ, φ = α + ∠v − ∠u (`closing_angle` is acos c, or the error when |c| > 1).
+        #[inline]
+        pub fn boom_joint_angle(y: f64) -> Result<f64, KinematicsError> {
+            let length = cylinder_length(0, y, 0.36, 0.8145)?;
+            let c = (0.9848222999999999 - length * length) / 0.5101505451715322;
+            let alpha = closing_angle(0, y, c)? - 1.3629473267097898;
+            Ok(wrap_into(alpha, -0.4520402762665313, 1.0559241974565694))
+        }
+        /// θ = f⁻¹(y) of the arm cylinder, rad, wrapped into the joint's range:
+        /// c = cos φ by the law of cosines: ℓ² = |u|² + |v|² − 2|u||v|cos φ, φ = α + ∠v − ∠u (`closing_angle` is acos c, or the error when |c| > 1).
+        #[inline]
+        pub fn arm_joint_angle(y: f64) -> Result<f64, KinematicsError> {
+            let length = cylinder_length(1, y, 0.46, 0.9414)?;
+            let c = (1.4437950299999998 - length * length) / 0.6254469778376964;
+            let alpha = -closing_angle(1, y, c)? - 0.04003624597767308;
+            Ok(wrap_into(alpha, -2.5534166956677042, -0.5427973973702365))
+        }
+        /// θ = f⁻¹(y) of the bucket cylinder, rad, wrapped into the joint's range:
+        /// H from the cylinder length (about G) and the H-link (about J); then K from the bucket link (about H) and the bucket joint (about O).
         #[inline]
         pub fn bucket_joint_angle(y: f64) -> Result<f64, KinematicsError> {
-            if !y.is_finite() {
-                return Err(KinematicsError::NotFinite);
-            }
-            if !(0.0..=0.38).contains(&y) {
-                return Err(KinematicsError::OutsideStroke {
-                    cylinder: 2,
-                    position: y,
-                    stroke: 0.38,
-                });
-            }
-            let length = y + 0.756;
-            /// H from the cylinder length (about G) and the H-link (about J); then K
-            /// from the bucket link (about H) and the bucket joint (about O).
+            let length = cylinder_length(2, y, 0.38, 0.756)?;
             let h_along = (length * length - 0.046655999999999996 + 0.91578276)
                 / 1.913930782447474;
             let h_h2 = length * length - h_along * h_along;
@@ -410,16 +261,23 @@ pub mod machine {
             let alpha = atan2(k_z, k_x - 0.945) - 1.6559557194146033;
             Ok(wrap_into(alpha, -2.762856205907024, 0.7155849933176751))
         }
-        /// F = A₁P₁ − A₂P₂ (eq. 27) of the bucket cylinder, N.
+        /// F = A₁P₁ − A₂P₂ (eq. 27) of cylinder `cylinder` (0 boom, 1 arm, 2 bucket), N.
         #[inline]
-        pub fn bucket_ram_force(p1: f64, p2: f64) -> f64 {
-            hydraulics::ram_force(&Self::PARAMETERS.cylinders[2], p1, p2)
+        pub fn ram_force(cylinder: usize, p1: f64, p2: f64) -> f64 {
+            hydraulics::ram_force(&Self::PARAMETERS.cylinders[cylinder], p1, p2)
         }
-        /// eq. 28 (corrected, see docs/paper-notes.md) of the bucket cylinder at y (m), P₁, P₂ (Pa); u (V) selects the flow direction.
+        /// eq. 28 (corrected, see docs/paper-notes.md) of cylinder `cylinder` (0 boom, 1 arm,
+        /// 2 bucket) at y (m), P₁, P₂ (Pa); u (V) selects the flow direction.
         #[inline]
-        pub fn bucket_force_model(y: f64, p1: f64, p2: f64, u: f64) -> ForceModel {
+        pub fn force_model(
+            cylinder: usize,
+            y: f64,
+            p1: f64,
+            p2: f64,
+            u: f64,
+        ) -> ForceModel {
             hydraulics::force_model(
-                &Self::PARAMETERS.cylinders[2],
+                &Self::PARAMETERS.cylinders[cylinder],
                 &Self::PARAMETERS.hydraulics,
                 y,
                 p1,
@@ -427,28 +285,24 @@ pub mod machine {
                 u,
             )
         }
-        /// Ṗ₁, Ṗ₂ of eq. 25 (leakage sign corrected) of the bucket cylinder, Pa/s, at y (m), v (m/s), P₁, P₂ (Pa), u (V).
+        /// Ṗ₁, Ṗ₂ of eq. 25 (leakage sign corrected) of cylinder `cylinder` (0 boom, 1 arm,
+        /// 2 bucket), Pa/s, at y (m), v (m/s), P₁, P₂ (Pa), u (V).
         #[inline]
-        pub fn bucket_pressure_rates(
+        pub fn pressure_rates(
+            cylinder: usize,
             y: f64,
             v: f64,
             p1: f64,
             p2: f64,
             u: f64,
         ) -> (f64, f64) {
-            hydraulics::pressure_rates(
-                &Self::PARAMETERS.cylinders[2],
-                &Self::PARAMETERS.hydraulics,
-                y,
-                v,
-                p1,
-                p2,
-                u,
-            )
+            let c = &Self::PARAMETERS.cylinders[cylinder];
+            hydraulics::pressure_rates(c, &Self::PARAMETERS.hydraulics, y, v, p1, p2, u)
         }
         /// One elbow solution of the inverse kinematics for the arm angle β (with its sine
         /// and cosine), the direction `heading` of the wrist from the boom foot and θ_O4:
-        /// the joint angles wrapped into their ranges and their total distance outside them.
+        /// the joint angles wrapped into their ranges and their total distance outside them;
+        /// (vx, vz) = O₃ − O₁ in the boom frame, ARM_PIN + R(β)·BUCKET_PIN.
         #[inline]
         fn elbow_solution(
             beta: f64,
@@ -457,7 +311,6 @@ pub mod machine {
             heading: f64,
             psi: f64,
         ) -> (Vector3<f64>, f64) {
-            /// O₃ − O₁ in the boom frame: ARM_PIN + R(β)·BUCKET_PIN.
             let vx = 1.845 + 0.945 * c_beta;
             let vz = 0.945 * s_beta;
             let a2 = heading - atan2(vz, vx);
@@ -472,6 +325,256 @@ pub mod machine {
                     + distance_to_range(q4, -2.762856205907024, 0.7155849933176751),
             )
         }
+        /// sin and cos of the relative angles, what D and C depend on:
+        /// - α₃ = θ₃, the arm frame's angle to the boom frame.
+        /// - α₄ = θ₄, the bucket frame's angle to the arm frame.
+        /// - α₃ + α₄, the bucket's angle to the boom (D depends on it).
+        #[inline(always)]
+        fn relative_angles(q: &Vector3<f64>) -> Relative {
+            let (s3, c3) = sin_cos(q[1]);
+            let (s4, c4) = sin_cos(q[2]);
+            let s34 = s3 * c4 + c3 * s4;
+            let c34 = c3 * c4 - s3 * s4;
+            Relative::new(s3, c3, s4, c4, s34, c34)
+        }
+        /// sin and cos of the absolute angles, what the positions and G depend on:
+        /// - α₂ = θ₂, the boom frame's angle to the base frame.
+        /// - φ₂₃ = α₂ + α₃, the arm's absolute angle (angle addition).
+        /// - φ₂₃₄ = φ₂₃ + α₄, the bucket's absolute angle (= θ_O4).
+        #[inline(always)]
+        fn absolute_angles(q: &Vector3<f64>, r: &Relative) -> Absolute {
+            let Relative { s3, c3, s4, c4, .. } = *r;
+            let (s2, c2) = sin_cos(q[0]);
+            let s23 = s2 * c3 + c2 * s3;
+            let c23 = c2 * c3 - s2 * s3;
+            let s234 = s23 * c4 + c23 * s4;
+            let c234 = c23 * c4 - s23 * s4;
+            Absolute::new(s2, c2, s23, c23, s234, c234)
+        }
+        /// The link vectors in the base frame, m:
+        /// - O₂ − O₁ = R(φ₂)·ARM_PIN.
+        /// - O₃ − O₂ = R(φ₂₃)·BUCKET_PIN.
+        /// - O₄ − O₃ = R(φ₂₃₄)·TIP.
+        /// - O₄ − O₂.
+        /// - O₄ − O₁.
+        #[inline(always)]
+        fn links(a: &Absolute) -> Links {
+            let Absolute { s2, c2, s23, c23, s234, c234 } = *a;
+            let (x12, z12) = (Self::ARM_PIN_X * c2, Self::ARM_PIN_X * s2);
+            let (x23, z23) = (Self::BUCKET_PIN_X * c23, Self::BUCKET_PIN_X * s23);
+            let (x34, z34) = (Self::TIP_X * c234, Self::TIP_X * s234);
+            let (x24, z24) = (x23 + x34, z23 + z34);
+            let (x14, z14) = (x12 + x24, z12 + z24);
+            Links::new(x12, z12, x23, z23, x34, z34, x24, z24, x14, z14)
+        }
+        /// The link vectors at θ.
+        #[inline(always)]
+        fn links_at(q: &Vector3<f64>) -> Links {
+            Self::links(&Self::absolute_angles(q, &Self::relative_angles(q)))
+        }
+        /// x = L(θ) = [x₄, z₄, θ_O4] from the link vectors:
+        /// - The tip O₄ = O₁ + (O₄ − O₁).
+        /// - θ_O4 = α₂ + α₃ + α₄.
+        #[inline(always)]
+        fn tip_of(q: &Vector3<f64>, l: &Links) -> Vector3<f64> {
+            let Links { x14, z14, .. } = *l;
+            let (x4, z4) = (Self::BOOM_FOOT_X + x14, Self::BOOM_FOOT_Z + z14);
+            let theta_o4 = q[0] + q[1] + q[2];
+            Vector3::new(x4, z4, theta_o4)
+        }
+        /// J(θ) of eq. 4 from the link vectors: column k is sign_k·perp(O₄ − O_k) over sign_k.
+        #[inline(always)]
+        fn jacobian_of(l: &Links) -> Matrix3<f64> {
+            let Links { x34, z34, x24, z24, x14, z14, .. } = *l;
+            Matrix3::new(-z14, -z24, -z34, x14, x24, x34, 1.0, 1.0, 1.0)
+        }
+        /// The rates of the link vectors at θ̇:
+        /// - ω₂ = φ̇₂, rad/s.
+        /// - ω₃ = φ̇₂₃.
+        /// - ω₄ = φ̇₂₃₄.
+        /// - ω₂·(O₂ − O₁).
+        /// - ω₃·(O₃ − O₂).
+        /// - ω₄·(O₄ − O₃).
+        /// - Their partial sums ω₃(O₃ − O₂) + ω₄(O₄ − O₃) and ω₂(O₂ − O₁) + ….
+        #[inline(always)]
+        fn rates(l: &Links, qd: &Vector3<f64>) -> Rates {
+            let Links { x12, z12, x23, z23, x34, z34, .. } = *l;
+            let (qd2, qd3, qd4) = (qd[0], qd[1], qd[2]);
+            let w2 = qd2;
+            let w3 = w2 + qd3;
+            let w4 = w3 + qd4;
+            let (wx12, wz12) = (w2 * x12, w2 * z12);
+            let (wx23, wz23) = (w3 * x23, w3 * z23);
+            let (wx34, wz34) = (w4 * x34, w4 * z34);
+            let (wx24, wz24) = (wx23 + wx34, wz23 + wz34);
+            let (wx14, wz14) = (wx12 + wx24, wz12 + wz24);
+            Rates::new(
+                w2,
+                w3,
+                w4,
+                wx12,
+                wz12,
+                wx23,
+                wz23,
+                wx34,
+                wz34,
+                wx24,
+                wz24,
+                wx14,
+                wz14,
+            )
+        }
+        /// J̇(θ, θ̇) from the rates: column k is −sign_k Σ_{i≥k} ω_i (O_{i+1} − O_i).
+        #[inline(always)]
+        fn jacobian_derivative_of(w: &Rates) -> Matrix3<f64> {
+            let Rates { wx34, wz34, wx24, wz24, wx14, wz14, .. } = *w;
+            Matrix3::new(-wx14, -wx24, -wx34, -wz14, -wz24, -wz34, 0.0, 0.0, 0.0)
+        }
+        /// J̇θ̇ = −Σ ω_i² (O_{i+1} − O_i) from the rates.
+        #[inline(always)]
+        fn drift_of(w: &Rates) -> Vector3<f64> {
+            let Rates { w2, w3, w4, wx12, wz12, wx23, wz23, wx34, wz34, .. } = *w;
+            Vector3::new(
+                -(w2 * wx12 + w3 * wx23 + w4 * wx34),
+                -(w2 * wz12 + w3 * wz23 + w4 * wz34),
+                0.0,
+            )
+        }
+        /// D(θ) of eq. 1, kg·m²: D = Σ mᵢ J_vᵢᵀ J_vᵢ + Iᵢ J_ωᵢᵀ J_ωᵢ expanded in the relative angles, the upper
+        /// triangle mirrored. Its numbers, where mᵢ, Iᵢ and cᵢ are body i's mass, pitch inertia and centre of mass (in its frame: `BOOM_CENTRE_OF_MASS_X`, …; 2 boom, 3 arm, 4 bucket), l₂ = `ARM_PIN` and l₃ = `BUCKET_PIN`, g the gravity vector and O₁ = `BOOM_FOOT`; u·v = u_x v_x + u_z v_z and u×v = u_x v_z − u_z v_x, the axis signs folded in.
+        /// - `720.9160901` in D₂₂: I₂ + I₃ + I₄ + m₂(c₂·c₂) + m₃(c₃·c₃) + m₃(l₂·l₂) + m₄(c₄·c₄) + m₄(l₂·l₂) + m₄(l₃·l₃).
+        /// - `205.686873`·cos α₃ in D₂₂: 2m₃(l₂·c₃) + 2m₄(l₂·l₃).
+        /// - `-71.436924`·sin α₃ in D₂₂: −2m₃(l₂×c₃) − 2m₄(l₂×l₃).
+        /// - `18.968040000000002`·cos α₄ in D₂₂: 2m₄(l₃·c₄).
+        /// - `-10.870146`·sin α₄ in D₂₂: −2m₄(l₃×c₄).
+        /// - `37.03284`·cos (α₃ + α₄) in D₂₂: 2m₄(l₂·c₄).
+        /// - `-21.222666`·sin (α₃ + α₄) in D₂₂: −2m₄(l₂×c₄).
+        /// - `65.4771761` in D₂₃: I₃ + I₄ + m₃(c₃·c₃) + m₄(c₄·c₄) + m₄(l₃·l₃).
+        /// - `102.8434365`·cos α₃ in D₂₃: m₃(l₂·c₃) + m₄(l₂·l₃).
+        /// - `-35.718462`·sin α₃ in D₂₃: −m₃(l₂×c₃) − m₄(l₂×l₃).
+        /// - `18.968040000000002`·cos α₄ in D₂₃: 2m₄(l₃·c₄).
+        /// - `-10.870146`·sin α₄ in D₂₃: −2m₄(l₃×c₄).
+        /// - `18.51642`·cos (α₃ + α₄) in D₂₃: m₄(l₂·c₄).
+        /// - `-10.611333`·sin (α₃ + α₄) in D₂₃: −m₄(l₂×c₄).
+        /// - `5.2463186` in D₂₄: I₄ + m₄(c₄·c₄).
+        /// - `9.484020000000001`·cos α₄ in D₂₄: m₄(l₃·c₄).
+        /// - `-5.435073`·sin α₄ in D₂₄: −m₄(l₃×c₄).
+        /// - `18.51642`·cos (α₃ + α₄) in D₂₄: m₄(l₂·c₄).
+        /// - `-10.611333`·sin (α₃ + α₄) in D₂₄: −m₄(l₂×c₄).
+        /// - `65.4771761` in D₃₃: I₃ + I₄ + m₃(c₃·c₃) + m₄(c₄·c₄) + m₄(l₃·l₃).
+        /// - `18.968040000000002`·cos α₄ in D₃₃: 2m₄(l₃·c₄).
+        /// - `-10.870146`·sin α₄ in D₃₃: −2m₄(l₃×c₄).
+        /// - `5.2463186` in D₃₄: I₄ + m₄(c₄·c₄).
+        /// - `9.484020000000001`·cos α₄ in D₃₄: m₄(l₃·c₄).
+        /// - `-5.435073`·sin α₄ in D₃₄: −m₄(l₃×c₄).
+        /// - `5.2463186` in D₄₄: I₄ + m₄(c₄·c₄).
+        #[inline(always)]
+        fn inertia_of(r: &Relative) -> Matrix3<f64> {
+            let Relative { s3, c3, s4, c4, s34, c34 } = *r;
+            let d22 = 720.9160901 + 205.686873 * c3 - 71.436924 * s3
+                + 18.968040000000002 * c4 - 10.870146 * s4 + 37.03284 * c34
+                - 21.222666 * s34;
+            let d23 = 65.4771761 + 102.8434365 * c3 - 35.718462 * s3
+                + 18.968040000000002 * c4 - 10.870146 * s4 + 18.51642 * c34
+                - 10.611333 * s34;
+            let d24 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4 + 18.51642 * c34
+                - 10.611333 * s34;
+            let d33 = 65.4771761 + 18.968040000000002 * c4 - 10.870146 * s4;
+            let d34 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4;
+            let d44 = 5.2463186;
+            Matrix3::new(d22, d23, d24, d23, d33, d34, d24, d34, d44)
+        }
+        /// The Christoffel symbols c_kjm = ½(∂D_kj/∂θ_m + ∂D_km/∂θ_j − ∂D_jm/∂θ_k) of D, each distinct one
+        /// once (the others are 0 or ±these). Their numbers, in the notation of [`Self::inertia_of`]:
+        /// - `-35.718462`·cos α₃ in c₂₂₃: −m₃(l₂×c₃) − m₄(l₂×l₃).
+        /// - `-102.8434365`·sin α₃ in c₂₂₃: −m₃(l₂·c₃) − m₄(l₂·l₃).
+        /// - `-10.611333`·cos (α₃ + α₄) in c₂₂₃: −m₄(l₂×c₄).
+        /// - `-18.51642`·sin (α₃ + α₄) in c₂₂₃: −m₄(l₂·c₄).
+        /// - `-5.435073`·cos α₄ in c₂₂₄: −m₄(l₃×c₄).
+        /// - `-9.484020000000001`·sin α₄ in c₂₂₄: −m₄(l₃·c₄).
+        /// - `-10.611333`·cos (α₃ + α₄) in c₂₂₄: −m₄(l₂×c₄).
+        /// - `-18.51642`·sin (α₃ + α₄) in c₂₂₄: −m₄(l₂·c₄).
+        /// - `-5.435073`·cos α₄ in c₃₂₄: −m₄(l₃×c₄).
+        /// - `-9.484020000000001`·sin α₄ in c₃₂₄: −m₄(l₃·c₄).
+        #[inline(always)]
+        fn christoffel_symbols(r: &Relative) -> [f64; 3] {
+            let Relative { s3, c3, s4, c4, s34, c34 } = *r;
+            let christoffel_2_23 = -35.718462 * c3 - 102.8434365 * s3 - 10.611333 * c34
+                - 18.51642 * s34;
+            let christoffel_2_24 = -5.435073 * c4 - 9.484020000000001 * s4
+                - 10.611333 * c34 - 18.51642 * s34;
+            let christoffel_3_24 = -5.435073 * c4 - 9.484020000000001 * s4;
+            [christoffel_2_23, christoffel_2_24, christoffel_3_24]
+        }
+        /// Cθ̇, N·m: (Cθ̇)_k = Σ_jm c_kjm θ̇_j θ̇_m.
+        #[inline(always)]
+        fn coriolis_of(symbols: &[f64; 3], qd: &Vector3<f64>) -> Vector3<f64> {
+            let [christoffel_2_23, christoffel_2_24, christoffel_3_24] = *symbols;
+            let (qd2, qd3, qd4) = (qd[0], qd[1], qd[2]);
+            let coriolis2 = 2.0 * christoffel_2_23 * qd2 * qd3
+                + 2.0 * christoffel_2_24 * qd2 * qd4 + christoffel_2_23 * qd3 * qd3
+                + 2.0 * christoffel_2_24 * qd3 * qd4 + christoffel_2_24 * qd4 * qd4;
+            let coriolis3 = -christoffel_2_23 * qd2 * qd2
+                + 2.0 * christoffel_3_24 * qd2 * qd4 + 2.0 * christoffel_3_24 * qd3 * qd4
+                + christoffel_3_24 * qd4 * qd4;
+            let coriolis4 = -christoffel_2_24 * qd2 * qd2
+                - 2.0 * christoffel_3_24 * qd2 * qd3 - christoffel_3_24 * qd3 * qd3;
+            Vector3::new(coriolis2, coriolis3, coriolis4)
+        }
+        /// C(θ, θ̇): C_kj = Σ_m c_kjm θ̇_m.
+        #[inline(always)]
+        fn coriolis_matrix_of(symbols: &[f64; 3], qd: &Vector3<f64>) -> Matrix3<f64> {
+            let [christoffel_2_23, christoffel_2_24, christoffel_3_24] = *symbols;
+            let (qd2, qd3, qd4) = (qd[0], qd[1], qd[2]);
+            Matrix3::new(
+                christoffel_2_23 * qd3 + christoffel_2_24 * qd4,
+                christoffel_2_23 * qd2 + christoffel_2_23 * qd3 + christoffel_2_24 * qd4,
+                christoffel_2_24 * qd2 + christoffel_2_24 * qd3 + christoffel_2_24 * qd4,
+                -christoffel_2_23 * qd2 + christoffel_3_24 * qd4,
+                christoffel_3_24 * qd4,
+                christoffel_3_24 * qd2 + christoffel_3_24 * qd3 + christoffel_3_24 * qd4,
+                -christoffel_2_24 * qd2 - christoffel_3_24 * qd3,
+                -christoffel_3_24 * qd2 - christoffel_3_24 * qd3,
+                0.0,
+            )
+        }
+        /// G(θ), N·m: G = ∂V/∂θ with V = −Σ mᵢ g·cᵢ, expanded in the absolute angles. Its numbers, in the
+        /// notation of [`Self::inertia_of`]:
+        /// - `3916.6287660000003`·cos φ₂ in G₂: m₂(g×c₂) + m₃(g×l₂) + m₄(g×l₂).
+        /// - `-562.4288819999999`·sin φ₂ in G₂: m₂(g·c₂) + m₃(g·l₂) + m₄(g·l₂).
+        /// - `546.826077`·cos φ₂₃ in G₂: m₃(g×c₃) + m₄(g×l₃).
+        /// - `-189.91767600000003`·sin φ₂₃ in G₂: m₃(g·c₃) + m₄(g·l₃).
+        /// - `98.45316000000001`·cos φ₂₃₄ in G₂: m₄(g×c₄).
+        /// - `-56.421234`·sin φ₂₃₄ in G₂: m₄(g·c₄).
+        /// - `546.826077`·cos φ₂₃ in G₃: m₃(g×c₃) + m₄(g×l₃).
+        /// - `-189.91767600000003`·sin φ₂₃ in G₃: m₃(g·c₃) + m₄(g·l₃).
+        /// - `98.45316000000001`·cos φ₂₃₄ in G₃: m₄(g×c₄).
+        /// - `-56.421234`·sin φ₂₃₄ in G₃: m₄(g·c₄).
+        /// - `98.45316000000001`·cos φ₂₃₄ in G₄: m₄(g×c₄).
+        /// - `-56.421234`·sin φ₂₃₄ in G₄: m₄(g·c₄).
+        #[inline(always)]
+        fn gravity_of(a: &Absolute) -> Vector3<f64> {
+            let Absolute { s2, c2, s23, c23, s234, c234 } = *a;
+            let g2 = 3916.6287660000003 * c2 - 562.4288819999999 * s2 + 546.826077 * c23
+                - 189.91767600000003 * s23 + 98.45316000000001 * c234 - 56.421234 * s234;
+            let g3 = 546.826077 * c23 - 189.91767600000003 * s23
+                + 98.45316000000001 * c234 - 56.421234 * s234;
+            let g4 = 98.45316000000001 * c234 - 56.421234 * s234;
+            Vector3::new(g2, g3, g4)
+        }
+        /// y = f(θ) and dy/dθ from the chain's own sines and cosines of α₂, α₃, α₄.
+        #[inline(always)]
+        fn cylinders_of(r: &Relative, a: &Absolute) -> (Vector3<f64>, Vector3<f64>) {
+            let Relative { s3, c3, s4, c4, .. } = *r;
+            let Absolute { s2, c2, .. } = *a;
+            let (boom_y, boom_arm) = Self::boom_cylinder_kinematics_of(s2, c2);
+            let (arm_y, arm_arm) = Self::arm_cylinder_kinematics_of(s3, c3);
+            let (bucket_y, bucket_arm) = Self::bucket_cylinder_kinematics_of(s4, c4);
+            (
+                Vector3::new(boom_y, arm_y, bucket_y),
+                Vector3::new(boom_arm, arm_arm, bucket_arm),
+            )
+        }
     }
     impl Machine for Pc05 {
         fn parameters(&self) -> &Parameters {
@@ -480,60 +583,12 @@ pub mod machine {
         /// x = L(θ) = [x₄, z₄, θ_O4]: the tip O₄ = O₁ + R(φ₂)·ARM_PIN + R(φ₂₃)·BUCKET_PIN + R(φ₂₃₄)·TIP.
         #[inline]
         fn tip_pose(&self, q: &Vector3<f64>) -> Vector3<f64> {
-            /// α₂ = θ₂, the boom frame's angle to the base frame.
-            let (s2, c2) = sin_cos(q[0]);
-            /// α₃ = θ₃, the arm frame's angle to the boom frame.
-            let (s3, c3) = sin_cos(q[1]);
-            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
-            let (s4, c4) = sin_cos(q[2]);
-            /// φ₂₃ = α₂ + α₃, the arm's absolute angle (angle addition).
-            let s23 = s2 * c3 + c2 * s3;
-            let c23 = c2 * c3 - s2 * s3;
-            /// φ₂₃₄ = φ₂₃ + α₄, the bucket's absolute angle (= θ_O4).
-            let s234 = s23 * c4 + c23 * s4;
-            let c234 = c23 * c4 - s23 * s4;
-            /// O₂ − O₁ = R(φ₂)·ARM_PIN.
-            let (x12, z12) = (Self::ARM_PIN_X * c2, Self::ARM_PIN_X * s2);
-            /// O₃ − O₂ = R(φ₂₃)·BUCKET_PIN.
-            let (x23, z23) = (Self::BUCKET_PIN_X * c23, Self::BUCKET_PIN_X * s23);
-            /// O₄ − O₃ = R(φ₂₃₄)·TIP.
-            let (x34, z34) = (Self::TIP_X * c234, Self::TIP_X * s234);
-            /// O₄ − O₂.
-            let (x24, z24) = (x23 + x34, z23 + z34);
-            /// O₄ − O₁.
-            let (x14, z14) = (x12 + x24, z12 + z24);
-            /// The tip O₄ in the base frame.
-            let (x4, z4) = (Self::BOOM_FOOT_X + x14, Self::BOOM_FOOT_Z + z14);
-            /// θ_O4 = α₂ + α₃ + α₄.
-            let theta_o4 = q[0] + q[1] + q[2];
-            Vector3::new(x4, z4, theta_o4)
+            Self::tip_of(q, &Self::links_at(q))
         }
         /// J(θ) of eq. 4: column k is sign_k·perp(O₄ − O_k) over the bucket's angular rate sign_k.
         #[inline]
         fn jacobian(&self, q: &Vector3<f64>) -> Matrix3<f64> {
-            /// α₂ = θ₂, the boom frame's angle to the base frame.
-            let (s2, c2) = sin_cos(q[0]);
-            /// α₃ = θ₃, the arm frame's angle to the boom frame.
-            let (s3, c3) = sin_cos(q[1]);
-            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
-            let (s4, c4) = sin_cos(q[2]);
-            /// φ₂₃ = α₂ + α₃, the arm's absolute angle (angle addition).
-            let s23 = s2 * c3 + c2 * s3;
-            let c23 = c2 * c3 - s2 * s3;
-            /// φ₂₃₄ = φ₂₃ + α₄, the bucket's absolute angle (= θ_O4).
-            let s234 = s23 * c4 + c23 * s4;
-            let c234 = c23 * c4 - s23 * s4;
-            /// O₂ − O₁ = R(φ₂)·ARM_PIN.
-            let (x12, z12) = (Self::ARM_PIN_X * c2, Self::ARM_PIN_X * s2);
-            /// O₃ − O₂ = R(φ₂₃)·BUCKET_PIN.
-            let (x23, z23) = (Self::BUCKET_PIN_X * c23, Self::BUCKET_PIN_X * s23);
-            /// O₄ − O₃ = R(φ₂₃₄)·TIP.
-            let (x34, z34) = (Self::TIP_X * c234, Self::TIP_X * s234);
-            /// O₄ − O₂.
-            let (x24, z24) = (x23 + x34, z23 + z34);
-            /// O₄ − O₁.
-            let (x14, z14) = (x12 + x24, z12 + z24);
-            Matrix3::new(-z14, -z24, -z34, x14, x24, x34, 1.0, 1.0, 1.0)
+            Self::jacobian_of(&Self::links_at(q))
         }
         /// J̇(θ, θ̇): column k is −sign_k Σ_{i≥k} ω_i (O_{i+1} − O_i).
         #[inline]
@@ -542,40 +597,7 @@ pub mod machine {
             q: &Vector3<f64>,
             qd: &Vector3<f64>,
         ) -> Matrix3<f64> {
-            /// α₂ = θ₂, the boom frame's angle to the base frame.
-            let (s2, c2) = sin_cos(q[0]);
-            /// α₃ = θ₃, the arm frame's angle to the boom frame.
-            let (s3, c3) = sin_cos(q[1]);
-            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
-            let (s4, c4) = sin_cos(q[2]);
-            /// φ₂₃ = α₂ + α₃, the arm's absolute angle (angle addition).
-            let s23 = s2 * c3 + c2 * s3;
-            let c23 = c2 * c3 - s2 * s3;
-            /// φ₂₃₄ = φ₂₃ + α₄, the bucket's absolute angle (= θ_O4).
-            let s234 = s23 * c4 + c23 * s4;
-            let c234 = c23 * c4 - s23 * s4;
-            /// O₂ − O₁ = R(φ₂)·ARM_PIN.
-            let (x12, z12) = (Self::ARM_PIN_X * c2, Self::ARM_PIN_X * s2);
-            /// O₃ − O₂ = R(φ₂₃)·BUCKET_PIN.
-            let (x23, z23) = (Self::BUCKET_PIN_X * c23, Self::BUCKET_PIN_X * s23);
-            /// O₄ − O₃ = R(φ₂₃₄)·TIP.
-            let (x34, z34) = (Self::TIP_X * c234, Self::TIP_X * s234);
-            let (qd2, qd3, qd4) = (qd[0], qd[1], qd[2]);
-            /// ω₂ = φ̇₂, rad/s.
-            let w2 = qd2;
-            /// ω₃ = φ̇₂₃.
-            let w3 = w2 + qd3;
-            /// ω₄ = φ̇₂₃₄.
-            let w4 = w3 + qd4;
-            /// ω₂·(O₂ − O₁).
-            let (wx12, wz12) = (w2 * x12, w2 * z12);
-            /// ω₃·(O₃ − O₂).
-            let (wx23, wz23) = (w3 * x23, w3 * z23);
-            /// ω₄·(O₄ − O₃).
-            let (wx34, wz34) = (w4 * x34, w4 * z34);
-            let (wx24, wz24) = (wx23 + wx34, wz23 + wz34);
-            let (wx14, wz14) = (wx12 + wx24, wz12 + wz24);
-            Matrix3::new(-wx14, -wx24, -wx34, -wz14, -wz24, -wz34, 0.0, 0.0, 0.0)
+            Self::jacobian_derivative_of(&Self::rates(&Self::links_at(q), qd))
         }
         /// J̇θ̇ = −Σ ω_i² (O_{i+1} − O_i), the drift of ẍ = Jθ̈ + J̇θ̇.
         #[inline]
@@ -584,43 +606,12 @@ pub mod machine {
             q: &Vector3<f64>,
             qd: &Vector3<f64>,
         ) -> Vector3<f64> {
-            /// α₂ = θ₂, the boom frame's angle to the base frame.
-            let (s2, c2) = sin_cos(q[0]);
-            /// α₃ = θ₃, the arm frame's angle to the boom frame.
-            let (s3, c3) = sin_cos(q[1]);
-            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
-            let (s4, c4) = sin_cos(q[2]);
-            /// φ₂₃ = α₂ + α₃, the arm's absolute angle (angle addition).
-            let s23 = s2 * c3 + c2 * s3;
-            let c23 = c2 * c3 - s2 * s3;
-            /// φ₂₃₄ = φ₂₃ + α₄, the bucket's absolute angle (= θ_O4).
-            let s234 = s23 * c4 + c23 * s4;
-            let c234 = c23 * c4 - s23 * s4;
-            /// O₂ − O₁ = R(φ₂)·ARM_PIN.
-            let (x12, z12) = (Self::ARM_PIN_X * c2, Self::ARM_PIN_X * s2);
-            /// O₃ − O₂ = R(φ₂₃)·BUCKET_PIN.
-            let (x23, z23) = (Self::BUCKET_PIN_X * c23, Self::BUCKET_PIN_X * s23);
-            /// O₄ − O₃ = R(φ₂₃₄)·TIP.
-            let (x34, z34) = (Self::TIP_X * c234, Self::TIP_X * s234);
-            let (qd2, qd3, qd4) = (qd[0], qd[1], qd[2]);
-            /// ω₂ = φ̇₂, rad/s.
-            let w2 = qd2;
-            /// ω₃ = φ̇₂₃.
-            let w3 = w2 + qd3;
-            /// ω₄ = φ̇₂₃₄.
-            let w4 = w3 + qd4;
-            /// ω₂·(O₂ − O₁).
-            let (wx12, wz12) = (w2 * x12, w2 * z12);
-            /// ω₃·(O₃ − O₂).
-            let (wx23, wz23) = (w3 * x23, w3 * z23);
-            /// ω₄·(O₄ − O₃).
-            let (wx34, wz34) = (w4 * x34, w4 * z34);
-            Vector3::new(
-                -(w2 * wx12 + w3 * wx23 + w4 * wx34),
-                -(w2 * wz12 + w3 * wz23 + w4 * wz34),
-                0.0,
-            )
+            Self::drift_of(&Self::rates(&Self::links_at(q), qd))
         }
+        /// θ = L⁻¹(x): the wrist (bucket pin O₃) = O₄ − R(θ_O4)·TIP, relative to the boom foot O₁,
+        /// is (wx, wz); c = cos(β + γ₂ − γ₁) by the law of cosines in the boom–arm triangle; the
+        /// arm angle β = γ₁ − γ₂ ± elbow, on the machine's own side first. Outside the joint
+        /// limits on both sides, the error names the joint farthest outside (the last of equals).
         fn inverse_kinematics(
             &self,
             x: &Vector3<f64>,
@@ -631,11 +622,9 @@ pub mod machine {
             let psi = x[2];
             let (s_psi, c_psi) = sin_cos(psi);
             let (tip_x, tip_z) = (Self::TIP_X * c_psi, Self::TIP_X * s_psi);
-            /// The wrist (bucket pin O₃) = O₄ − R(θ_O4)·TIP, relative to the boom foot O₁.
             let wx = x[0] - tip_x - 0.25;
             let wz = x[1] - tip_z - 0.8616;
             let r = sqrt(wx * wx + wz * wz);
-            /// cos(β + γ₂ − γ₁) by the law of cosines in the boom–arm triangle.
             let c = (r * r - 3.404025 - 0.893025) / 3.48705;
             if !(-1.0..=1.0).contains(&c) {
                 return Err(KinematicsError::OutOfReach {
@@ -647,7 +636,6 @@ pub mod machine {
             let elbow = acos(c);
             let sin_elbow = sqrt((1.0 - c) * (1.0 + c));
             let heading = atan2(wz, wx);
-            /// The arm angle β = γ₁ − γ₂ ± elbow, on the machine's own side first.
             let preferred = Self::elbow_solution(-elbow, -sin_elbow, c, heading, psi);
             if preferred.1 == 0.0 {
                 return Ok(preferred.0);
@@ -657,7 +645,6 @@ pub mod machine {
                 return Ok(other.0);
             }
             let q = if other.1 < preferred.1 { other.0 } else { preferred.0 };
-            /// Report the joint farthest outside its range (the last of equals).
             let (d2, d3, d4) = (
                 distance_to_range(q[0], -0.4520402762665313, 1.0559241974565694),
                 distance_to_range(q[1], -2.5534166956677042, -0.5427973973702365),
@@ -680,114 +667,29 @@ pub mod machine {
         /// D(θ) of eq. 1, kg·m².
         #[inline]
         fn inertia_matrix(&self, q: &Vector3<f64>) -> Matrix3<f64> {
-            /// α₃ = θ₃, the arm frame's angle to the boom frame.
-            let (s3, c3) = sin_cos(q[1]);
-            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
-            let (s4, c4) = sin_cos(q[2]);
-            /// α₃ + α₄, the bucket's angle to the boom (D depends on it).
-            let s34 = s3 * c4 + c3 * s4;
-            let c34 = c3 * c4 - s3 * s4;
-            /// eq. 1: D = Σ mᵢ J_vᵢᵀ J_vᵢ + Iᵢ J_ωᵢᵀ J_ωᵢ, expanded in the relative angles.
-            let d22 = 720.9160901 + 205.686873 * c3 - 71.436924 * s3
-                + 18.968040000000002 * c4 - 10.870146 * s4 + 37.03284 * c34
-                - 21.222666 * s34;
-            let d23 = 65.4771761 + 102.8434365 * c3 - 35.718462 * s3
-                + 18.968040000000002 * c4 - 10.870146 * s4 + 18.51642 * c34
-                - 10.611333 * s34;
-            let d24 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4 + 18.51642 * c34
-                - 10.611333 * s34;
-            let d33 = 65.4771761 + 18.968040000000002 * c4 - 10.870146 * s4;
-            let d34 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4;
-            let d44 = 5.2463186;
-            Matrix3::new(d22, d23, d24, d23, d33, d34, d24, d34, d44)
+            Self::inertia_of(&Self::relative_angles(q))
         }
         /// C(θ, θ̇) from the Christoffel symbols of D (eq. 11: Ḋ − 2C is skew-symmetric).
         #[inline]
         fn coriolis_matrix(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Matrix3<f64> {
-            /// α₃ = θ₃, the arm frame's angle to the boom frame.
-            let (s3, c3) = sin_cos(q[1]);
-            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
-            let (s4, c4) = sin_cos(q[2]);
-            /// α₃ + α₄, the bucket's angle to the boom (D depends on it).
-            let s34 = s3 * c4 + c3 * s4;
-            let c34 = c3 * c4 - s3 * s4;
-            let (qd2, qd3, qd4) = (qd[0], qd[1], qd[2]);
-            /// c_kjm = ½(∂D_kj/∂θ_m + ∂D_km/∂θ_j − ∂D_jm/∂θ_k), each distinct one once; the others are 0 or ±these.
-            let christoffel_2_23 = -35.718462 * c3 - 102.8434365 * s3 - 10.611333 * c34
-                - 18.51642 * s34;
-            let christoffel_2_24 = -5.435073 * c4 - 9.484020000000001 * s4
-                - 10.611333 * c34 - 18.51642 * s34;
-            let christoffel_3_24 = -5.435073 * c4 - 9.484020000000001 * s4;
-            Matrix3::new(
-                christoffel_2_23 * qd3 + christoffel_2_24 * qd4,
-                christoffel_2_23 * qd2 + christoffel_2_23 * qd3 + christoffel_2_24 * qd4,
-                christoffel_2_24 * qd2 + christoffel_2_24 * qd3 + christoffel_2_24 * qd4,
-                -christoffel_2_23 * qd2 + christoffel_3_24 * qd4,
-                christoffel_3_24 * qd4,
-                christoffel_3_24 * qd2 + christoffel_3_24 * qd3 + christoffel_3_24 * qd4,
-                -christoffel_2_24 * qd2 - christoffel_3_24 * qd3,
-                -christoffel_3_24 * qd2 - christoffel_3_24 * qd3,
-                0.0,
+            Self::coriolis_matrix_of(
+                &Self::christoffel_symbols(&Self::relative_angles(q)),
+                qd,
             )
         }
         /// C(θ, θ̇)θ̇, N·m.
         #[inline]
         fn coriolis_vector(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Vector3<f64> {
-            /// α₃ = θ₃, the arm frame's angle to the boom frame.
-            let (s3, c3) = sin_cos(q[1]);
-            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
-            let (s4, c4) = sin_cos(q[2]);
-            /// α₃ + α₄, the bucket's angle to the boom (D depends on it).
-            let s34 = s3 * c4 + c3 * s4;
-            let c34 = c3 * c4 - s3 * s4;
-            let (qd2, qd3, qd4) = (qd[0], qd[1], qd[2]);
-            /// c_kjm = ½(∂D_kj/∂θ_m + ∂D_km/∂θ_j − ∂D_jm/∂θ_k), each distinct one once; the others are 0 or ±these.
-            let christoffel_2_23 = -35.718462 * c3 - 102.8434365 * s3 - 10.611333 * c34
-                - 18.51642 * s34;
-            let christoffel_2_24 = -5.435073 * c4 - 9.484020000000001 * s4
-                - 10.611333 * c34 - 18.51642 * s34;
-            let christoffel_3_24 = -5.435073 * c4 - 9.484020000000001 * s4;
-            /// (Cθ̇)_k = Σ_jm c_kjm θ̇_j θ̇_m.
-            let coriolis2 = 2.0 * christoffel_2_23 * qd2 * qd3
-                + 2.0 * christoffel_2_24 * qd2 * qd4 + christoffel_2_23 * qd3 * qd3
-                + 2.0 * christoffel_2_24 * qd3 * qd4 + christoffel_2_24 * qd4 * qd4;
-            let coriolis3 = -christoffel_2_23 * qd2 * qd2
-                + 2.0 * christoffel_3_24 * qd2 * qd4 + 2.0 * christoffel_3_24 * qd3 * qd4
-                + christoffel_3_24 * qd4 * qd4;
-            let coriolis4 = -christoffel_2_24 * qd2 * qd2
-                - 2.0 * christoffel_3_24 * qd2 * qd3 - christoffel_3_24 * qd3 * qd3;
-            Vector3::new(coriolis2, coriolis3, coriolis4)
+            Self::coriolis_of(&Self::christoffel_symbols(&Self::relative_angles(q)), qd)
         }
         /// G(θ), N·m.
         #[inline]
         fn gravity_vector(&self, q: &Vector3<f64>) -> Vector3<f64> {
-            /// α₂ = θ₂, the boom frame's angle to the base frame.
-            let (s2, c2) = sin_cos(q[0]);
-            /// α₃ = θ₃, the arm frame's angle to the boom frame.
-            let (s3, c3) = sin_cos(q[1]);
-            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
-            let (s4, c4) = sin_cos(q[2]);
-            /// φ₂₃ = α₂ + α₃, the arm's absolute angle (angle addition).
-            let s23 = s2 * c3 + c2 * s3;
-            let c23 = c2 * c3 - s2 * s3;
-            /// φ₂₃₄ = φ₂₃ + α₄, the bucket's absolute angle (= θ_O4).
-            let s234 = s23 * c4 + c23 * s4;
-            let c234 = c23 * c4 - s23 * s4;
-            /// G = ∂V/∂θ with V = −Σ mᵢ g·cᵢ, expanded in the absolute angles.
-            let g2 = 3916.6287660000003 * c2 - 562.4288819999999 * s2 + 546.826077 * c23
-                - 189.91767600000003 * s23 + 98.45316000000001 * c234 - 56.421234 * s234;
-            let g3 = 546.826077 * c23 - 189.91767600000003 * s23
-                + 98.45316000000001 * c234 - 56.421234 * s234;
-            let g4 = 98.45316000000001 * c234 - 56.421234 * s234;
-            Vector3::new(g2, g3, g4)
+            Self::gravity_of(&Self::absolute_angles(q, &Self::relative_angles(q)))
         }
         #[inline]
         fn cylinder_positions(&self, q: &Vector3<f64>) -> Vector3<f64> {
-            Vector3::new(
-                Self::boom_cylinder_position(q[0]),
-                Self::arm_cylinder_position(q[1]),
-                Self::bucket_cylinder_position(q[2]),
-            )
+            self.cylinder_kinematics(q).0
         }
         #[inline]
         fn joint_angles(
@@ -804,11 +706,7 @@ pub mod machine {
         }
         #[inline]
         fn moment_arms(&self, q: &Vector3<f64>) -> Vector3<f64> {
-            Vector3::new(
-                Self::boom_moment_arm(q[0]),
-                Self::arm_moment_arm(q[1]),
-                Self::bucket_moment_arm(q[2]),
-            )
+            self.cylinder_kinematics(q).1
         }
         /// y = f(θ) and dy/dθ, each cylinder's trigonometry and pins evaluated once.
         #[inline]
@@ -824,35 +722,9 @@ pub mod machine {
             &self,
             q: &Vector3<f64>,
         ) -> (Vector3<f64>, Vector3<f64>, Matrix3<f64>) {
-            /// α₂ = θ₂, the boom frame's angle to the base frame.
-            let (s2, c2) = sin_cos(q[0]);
-            /// α₃ = θ₃, the arm frame's angle to the boom frame.
-            let (s3, c3) = sin_cos(q[1]);
-            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
-            let (s4, c4) = sin_cos(q[2]);
-            /// α₃ + α₄, the bucket's angle to the boom (D depends on it).
-            let s34 = s3 * c4 + c3 * s4;
-            let c34 = c3 * c4 - s3 * s4;
-            /// eq. 1: D = Σ mᵢ J_vᵢᵀ J_vᵢ + Iᵢ J_ωᵢᵀ J_ωᵢ, expanded in the relative angles.
-            let d22 = 720.9160901 + 205.686873 * c3 - 71.436924 * s3
-                + 18.968040000000002 * c4 - 10.870146 * s4 + 37.03284 * c34
-                - 21.222666 * s34;
-            let d23 = 65.4771761 + 102.8434365 * c3 - 35.718462 * s3
-                + 18.968040000000002 * c4 - 10.870146 * s4 + 18.51642 * c34
-                - 10.611333 * s34;
-            let d24 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4 + 18.51642 * c34
-                - 10.611333 * s34;
-            let d33 = 65.4771761 + 18.968040000000002 * c4 - 10.870146 * s4;
-            let d34 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4;
-            let d44 = 5.2463186;
-            let (boom_y, boom_arm) = Self::boom_cylinder_kinematics_of(s2, c2);
-            let (arm_y, arm_arm) = Self::arm_cylinder_kinematics_of(s3, c3);
-            let (bucket_y, bucket_arm) = Self::bucket_cylinder_kinematics_of(s4, c4);
-            (
-                Vector3::new(boom_y, arm_y, bucket_y),
-                Vector3::new(boom_arm, arm_arm, bucket_arm),
-                Matrix3::new(d22, d23, d24, d23, d33, d34, d24, d34, d44),
-            )
+            let r = Self::relative_angles(q);
+            let (y, arms) = Self::cylinders_of(&r, &Self::absolute_angles(q, &r));
+            (y, arms, Self::inertia_of(&r))
         }
         /// τ = Dθ̈ + Cθ̇ + G (eq. 1), sharing the trigonometry.
         #[inline]
@@ -862,58 +734,10 @@ pub mod machine {
             qd: &Vector3<f64>,
             qdd: &Vector3<f64>,
         ) -> Vector3<f64> {
-            /// α₂ = θ₂, the boom frame's angle to the base frame.
-            let (s2, c2) = sin_cos(q[0]);
-            /// α₃ = θ₃, the arm frame's angle to the boom frame.
-            let (s3, c3) = sin_cos(q[1]);
-            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
-            let (s4, c4) = sin_cos(q[2]);
-            /// φ₂₃ = α₂ + α₃, the arm's absolute angle (angle addition).
-            let s23 = s2 * c3 + c2 * s3;
-            let c23 = c2 * c3 - s2 * s3;
-            /// φ₂₃₄ = φ₂₃ + α₄, the bucket's absolute angle (= θ_O4).
-            let s234 = s23 * c4 + c23 * s4;
-            let c234 = c23 * c4 - s23 * s4;
-            /// α₃ + α₄, the bucket's angle to the boom (D depends on it).
-            let s34 = s3 * c4 + c3 * s4;
-            let c34 = c3 * c4 - s3 * s4;
-            let (qd2, qd3, qd4) = (qd[0], qd[1], qd[2]);
-            /// eq. 1: D = Σ mᵢ J_vᵢᵀ J_vᵢ + Iᵢ J_ωᵢᵀ J_ωᵢ, expanded in the relative angles.
-            let d22 = 720.9160901 + 205.686873 * c3 - 71.436924 * s3
-                + 18.968040000000002 * c4 - 10.870146 * s4 + 37.03284 * c34
-                - 21.222666 * s34;
-            let d23 = 65.4771761 + 102.8434365 * c3 - 35.718462 * s3
-                + 18.968040000000002 * c4 - 10.870146 * s4 + 18.51642 * c34
-                - 10.611333 * s34;
-            let d24 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4 + 18.51642 * c34
-                - 10.611333 * s34;
-            let d33 = 65.4771761 + 18.968040000000002 * c4 - 10.870146 * s4;
-            let d34 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4;
-            let d44 = 5.2463186;
-            /// c_kjm = ½(∂D_kj/∂θ_m + ∂D_km/∂θ_j − ∂D_jm/∂θ_k), each distinct one once; the others are 0 or ±these.
-            let christoffel_2_23 = -35.718462 * c3 - 102.8434365 * s3 - 10.611333 * c34
-                - 18.51642 * s34;
-            let christoffel_2_24 = -5.435073 * c4 - 9.484020000000001 * s4
-                - 10.611333 * c34 - 18.51642 * s34;
-            let christoffel_3_24 = -5.435073 * c4 - 9.484020000000001 * s4;
-            /// (Cθ̇)_k = Σ_jm c_kjm θ̇_j θ̇_m.
-            let coriolis2 = 2.0 * christoffel_2_23 * qd2 * qd3
-                + 2.0 * christoffel_2_24 * qd2 * qd4 + christoffel_2_23 * qd3 * qd3
-                + 2.0 * christoffel_2_24 * qd3 * qd4 + christoffel_2_24 * qd4 * qd4;
-            let coriolis3 = -christoffel_2_23 * qd2 * qd2
-                + 2.0 * christoffel_3_24 * qd2 * qd4 + 2.0 * christoffel_3_24 * qd3 * qd4
-                + christoffel_3_24 * qd4 * qd4;
-            let coriolis4 = -christoffel_2_24 * qd2 * qd2
-                - 2.0 * christoffel_3_24 * qd2 * qd3 - christoffel_3_24 * qd3 * qd3;
-            /// G = ∂V/∂θ with V = −Σ mᵢ g·cᵢ, expanded in the absolute angles.
-            let g2 = 3916.6287660000003 * c2 - 562.4288819999999 * s2 + 546.826077 * c23
-                - 189.91767600000003 * s23 + 98.45316000000001 * c234 - 56.421234 * s234;
-            let g3 = 546.826077 * c23 - 189.91767600000003 * s23
-                + 98.45316000000001 * c234 - 56.421234 * s234;
-            let g4 = 98.45316000000001 * c234 - 56.421234 * s234;
-            Matrix3::new(d22, d23, d24, d23, d33, d34, d24, d34, d44) * qdd
-                + Vector3::new(coriolis2, coriolis3, coriolis4)
-                + Vector3::new(g2, g3, g4)
+            let r = Self::relative_angles(q);
+            let coriolis = Self::coriolis_of(&Self::christoffel_symbols(&r), qd);
+            Self::inertia_of(&r) * qdd + coriolis
+                + Self::gravity_of(&Self::absolute_angles(q, &r))
         }
         /// D, Cθ̇, G, J, x and J̇θ̇ from one set of sines and cosines (the matrices
         /// beside them, unused, compile away).
@@ -928,126 +752,25 @@ pub mod machine {
             q: &Vector3<f64>,
             qd: &Vector3<f64>,
         ) -> (DynamicsTerms, Matrix3<f64>, Matrix3<f64>) {
-            /// α₂ = θ₂, the boom frame's angle to the base frame.
-            let (s2, c2) = sin_cos(q[0]);
-            /// α₃ = θ₃, the arm frame's angle to the boom frame.
-            let (s3, c3) = sin_cos(q[1]);
-            /// α₄ = θ₄, the bucket frame's angle to the arm frame.
-            let (s4, c4) = sin_cos(q[2]);
-            /// φ₂₃ = α₂ + α₃, the arm's absolute angle (angle addition).
-            let s23 = s2 * c3 + c2 * s3;
-            let c23 = c2 * c3 - s2 * s3;
-            /// φ₂₃₄ = φ₂₃ + α₄, the bucket's absolute angle (= θ_O4).
-            let s234 = s23 * c4 + c23 * s4;
-            let c234 = c23 * c4 - s23 * s4;
-            /// α₃ + α₄, the bucket's angle to the boom (D depends on it).
-            let s34 = s3 * c4 + c3 * s4;
-            let c34 = c3 * c4 - s3 * s4;
-            /// O₂ − O₁ = R(φ₂)·ARM_PIN.
-            let (x12, z12) = (Self::ARM_PIN_X * c2, Self::ARM_PIN_X * s2);
-            /// O₃ − O₂ = R(φ₂₃)·BUCKET_PIN.
-            let (x23, z23) = (Self::BUCKET_PIN_X * c23, Self::BUCKET_PIN_X * s23);
-            /// O₄ − O₃ = R(φ₂₃₄)·TIP.
-            let (x34, z34) = (Self::TIP_X * c234, Self::TIP_X * s234);
-            /// O₄ − O₂.
-            let (x24, z24) = (x23 + x34, z23 + z34);
-            /// O₄ − O₁.
-            let (x14, z14) = (x12 + x24, z12 + z24);
-            /// The tip O₄ in the base frame.
-            let (x4, z4) = (Self::BOOM_FOOT_X + x14, Self::BOOM_FOOT_Z + z14);
-            /// θ_O4 = α₂ + α₃ + α₄.
-            let theta_o4 = q[0] + q[1] + q[2];
-            let (qd2, qd3, qd4) = (qd[0], qd[1], qd[2]);
-            /// ω₂ = φ̇₂, rad/s.
-            let w2 = qd2;
-            /// ω₃ = φ̇₂₃.
-            let w3 = w2 + qd3;
-            /// ω₄ = φ̇₂₃₄.
-            let w4 = w3 + qd4;
-            /// ω₂·(O₂ − O₁).
-            let (wx12, wz12) = (w2 * x12, w2 * z12);
-            /// ω₃·(O₃ − O₂).
-            let (wx23, wz23) = (w3 * x23, w3 * z23);
-            /// ω₄·(O₄ − O₃).
-            let (wx34, wz34) = (w4 * x34, w4 * z34);
-            let (wx24, wz24) = (wx23 + wx34, wz23 + wz34);
-            let (wx14, wz14) = (wx12 + wx24, wz12 + wz24);
-            /// eq. 1: D = Σ mᵢ J_vᵢᵀ J_vᵢ + Iᵢ J_ωᵢᵀ J_ωᵢ, expanded in the relative angles.
-            let d22 = 720.9160901 + 205.686873 * c3 - 71.436924 * s3
-                + 18.968040000000002 * c4 - 10.870146 * s4 + 37.03284 * c34
-                - 21.222666 * s34;
-            let d23 = 65.4771761 + 102.8434365 * c3 - 35.718462 * s3
-                + 18.968040000000002 * c4 - 10.870146 * s4 + 18.51642 * c34
-                - 10.611333 * s34;
-            let d24 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4 + 18.51642 * c34
-                - 10.611333 * s34;
-            let d33 = 65.4771761 + 18.968040000000002 * c4 - 10.870146 * s4;
-            let d34 = 5.2463186 + 9.484020000000001 * c4 - 5.435073 * s4;
-            let d44 = 5.2463186;
-            /// c_kjm = ½(∂D_kj/∂θ_m + ∂D_km/∂θ_j − ∂D_jm/∂θ_k), each distinct one once; the others are 0 or ±these.
-            let christoffel_2_23 = -35.718462 * c3 - 102.8434365 * s3 - 10.611333 * c34
-                - 18.51642 * s34;
-            let christoffel_2_24 = -5.435073 * c4 - 9.484020000000001 * s4
-                - 10.611333 * c34 - 18.51642 * s34;
-            let christoffel_3_24 = -5.435073 * c4 - 9.484020000000001 * s4;
-            /// (Cθ̇)_k = Σ_jm c_kjm θ̇_j θ̇_m.
-            let coriolis2 = 2.0 * christoffel_2_23 * qd2 * qd3
-                + 2.0 * christoffel_2_24 * qd2 * qd4 + christoffel_2_23 * qd3 * qd3
-                + 2.0 * christoffel_2_24 * qd3 * qd4 + christoffel_2_24 * qd4 * qd4;
-            let coriolis3 = -christoffel_2_23 * qd2 * qd2
-                + 2.0 * christoffel_3_24 * qd2 * qd4 + 2.0 * christoffel_3_24 * qd3 * qd4
-                + christoffel_3_24 * qd4 * qd4;
-            let coriolis4 = -christoffel_2_24 * qd2 * qd2
-                - 2.0 * christoffel_3_24 * qd2 * qd3 - christoffel_3_24 * qd3 * qd3;
-            /// G = ∂V/∂θ with V = −Σ mᵢ g·cᵢ, expanded in the absolute angles.
-            let g2 = 3916.6287660000003 * c2 - 562.4288819999999 * s2 + 546.826077 * c23
-                - 189.91767600000003 * s23 + 98.45316000000001 * c234 - 56.421234 * s234;
-            let g3 = 546.826077 * c23 - 189.91767600000003 * s23
-                + 98.45316000000001 * c234 - 56.421234 * s234;
-            let g4 = 98.45316000000001 * c234 - 56.421234 * s234;
-            let (boom_y, boom_arm) = Self::boom_cylinder_kinematics_of(s2, c2);
-            let (arm_y, arm_arm) = Self::arm_cylinder_kinematics_of(s3, c3);
-            let (bucket_y, bucket_arm) = Self::bucket_cylinder_kinematics_of(s4, c4);
+            let r = Self::relative_angles(q);
+            let a = Self::absolute_angles(q, &r);
+            let (l, symbols) = (Self::links(&a), Self::christoffel_symbols(&r));
+            let w = Self::rates(&l, qd);
+            let (cylinder_positions, moment_arms) = Self::cylinders_of(&r, &a);
+            let terms = DynamicsTerms {
+                cylinder_positions,
+                moment_arms,
+                inertia: Self::inertia_of(&r),
+                coriolis: Self::coriolis_of(&symbols, qd),
+                gravity: Self::gravity_of(&a),
+                jacobian: Self::jacobian_of(&l),
+                tip: Self::tip_of(q, &l),
+                jacobian_derivative_times_velocity: Self::drift_of(&w),
+            };
             (
-                DynamicsTerms {
-                    cylinder_positions: Vector3::new(boom_y, arm_y, bucket_y),
-                    moment_arms: Vector3::new(boom_arm, arm_arm, bucket_arm),
-                    inertia: Matrix3::new(d22, d23, d24, d23, d33, d34, d24, d34, d44),
-                    coriolis: Vector3::new(coriolis2, coriolis3, coriolis4),
-                    gravity: Vector3::new(g2, g3, g4),
-                    jacobian: Matrix3::new(
-                        -z14,
-                        -z24,
-                        -z34,
-                        x14,
-                        x24,
-                        x34,
-                        1.0,
-                        1.0,
-                        1.0,
-                    ),
-                    tip: Vector3::new(x4, z4, theta_o4),
-                    jacobian_derivative_times_velocity: Vector3::new(
-                        -(w2 * wx12 + w3 * wx23 + w4 * wx34),
-                        -(w2 * wz12 + w3 * wz23 + w4 * wz34),
-                        0.0,
-                    ),
-                },
-                Matrix3::new(-wx14, -wx24, -wx34, -wz14, -wz24, -wz34, 0.0, 0.0, 0.0),
-                Matrix3::new(
-                    christoffel_2_23 * qd3 + christoffel_2_24 * qd4,
-                    christoffel_2_23 * qd2 + christoffel_2_23 * qd3
-                        + christoffel_2_24 * qd4,
-                    christoffel_2_24 * qd2 + christoffel_2_24 * qd3
-                        + christoffel_2_24 * qd4,
-                    -christoffel_2_23 * qd2 + christoffel_3_24 * qd4,
-                    christoffel_3_24 * qd4,
-                    christoffel_3_24 * qd2 + christoffel_3_24 * qd3
-                        + christoffel_3_24 * qd4,
-                    -christoffel_2_24 * qd2 - christoffel_3_24 * qd3,
-                    -christoffel_3_24 * qd2 - christoffel_3_24 * qd3,
-                    0.0,
-                ),
+                terms,
+                Self::jacobian_derivative_of(&w),
+                Self::coriolis_matrix_of(&symbols, qd),
             )
         }
     }
@@ -1056,7 +779,7 @@ pub mod machine {
 /// scaling of every signal folded in.
 pub mod can {
     pub use ::excavator::can::CanError;
-    use ::excavator::support::round;
+    use ::excavator::__private::{frame, round};
     /// `boom_status`: ID 0x181, 8 bytes, every 0.01 s, from the machine to the controller.
     #[derive(Clone, Copy, Debug, Default, PartialEq)]
     pub struct BoomStatus {
@@ -2277,55 +2000,37 @@ pub mod can {
     impl Message {
         /// The identifier and data bytes of the message.
         pub fn encode(&self) -> Result<(u32, bool, [u8; 8], usize), CanError> {
-            let mut frame = [0u8; 8];
-            let (id, extended, n) = match self {
-                Message::BoomStatus(m) => {
-                    let data = m.encode()?;
-                    frame[..data.len()].copy_from_slice(&data);
-                    (BoomStatus::ID, BoomStatus::EXTENDED, data.len())
-                }
-                Message::ArmStatus(m) => {
-                    let data = m.encode()?;
-                    frame[..data.len()].copy_from_slice(&data);
-                    (ArmStatus::ID, ArmStatus::EXTENDED, data.len())
-                }
-                Message::BucketStatus(m) => {
-                    let data = m.encode()?;
-                    frame[..data.len()].copy_from_slice(&data);
-                    (BucketStatus::ID, BucketStatus::EXTENDED, data.len())
-                }
-                Message::RodPressures(m) => {
-                    let data = m.encode()?;
-                    frame[..data.len()].copy_from_slice(&data);
-                    (RodPressures::ID, RodPressures::EXTENDED, data.len())
-                }
-                Message::AxisCommand(m) => {
-                    let data = m.encode()?;
-                    frame[..data.len()].copy_from_slice(&data);
-                    (AxisCommand::ID, AxisCommand::EXTENDED, data.len())
-                }
-                Message::BoomSetpoint(m) => {
-                    let data = m.encode()?;
-                    frame[..data.len()].copy_from_slice(&data);
-                    (BoomSetpoint::ID, BoomSetpoint::EXTENDED, data.len())
-                }
-                Message::ArmSetpoint(m) => {
-                    let data = m.encode()?;
-                    frame[..data.len()].copy_from_slice(&data);
-                    (ArmSetpoint::ID, ArmSetpoint::EXTENDED, data.len())
-                }
-                Message::BucketSetpoint(m) => {
-                    let data = m.encode()?;
-                    frame[..data.len()].copy_from_slice(&data);
-                    (BucketSetpoint::ID, BucketSetpoint::EXTENDED, data.len())
-                }
-                Message::EmergencyStop(m) => {
-                    let data = m.encode()?;
-                    frame[..data.len()].copy_from_slice(&data);
-                    (EmergencyStop::ID, EmergencyStop::EXTENDED, data.len())
-                }
-            };
-            Ok((id, extended, frame, n))
+            Ok(
+                match self {
+                    Message::BoomStatus(m) => {
+                        frame(BoomStatus::ID, BoomStatus::EXTENDED, &m.encode()?)
+                    }
+                    Message::ArmStatus(m) => {
+                        frame(ArmStatus::ID, ArmStatus::EXTENDED, &m.encode()?)
+                    }
+                    Message::BucketStatus(m) => {
+                        frame(BucketStatus::ID, BucketStatus::EXTENDED, &m.encode()?)
+                    }
+                    Message::RodPressures(m) => {
+                        frame(RodPressures::ID, RodPressures::EXTENDED, &m.encode()?)
+                    }
+                    Message::AxisCommand(m) => {
+                        frame(AxisCommand::ID, AxisCommand::EXTENDED, &m.encode()?)
+                    }
+                    Message::BoomSetpoint(m) => {
+                        frame(BoomSetpoint::ID, BoomSetpoint::EXTENDED, &m.encode()?)
+                    }
+                    Message::ArmSetpoint(m) => {
+                        frame(ArmSetpoint::ID, ArmSetpoint::EXTENDED, &m.encode()?)
+                    }
+                    Message::BucketSetpoint(m) => {
+                        frame(BucketSetpoint::ID, BucketSetpoint::EXTENDED, &m.encode()?)
+                    }
+                    Message::EmergencyStop(m) => {
+                        frame(EmergencyStop::ID, EmergencyStop::EXTENDED, &m.encode()?)
+                    }
+                },
+            )
         }
     }
 }
@@ -2424,1338 +2129,122 @@ pub mod controller {
         0.0,
         0.006622516556291391,
     );
+    impl ::excavator::CompiledGains for Pc05 {
+        const GAINS: ::excavator::ControllerGains = GAINS;
+        const M_T_INVERSE: ::excavator::Matrix3<f64> = M_T_INVERSE;
+        const IMPLICIT_STEP_INVERSE: ::excavator::Matrix3<f64> = IMPLICIT_STEP_INVERSE;
+    }
     /// The paper's controller for this machine: sliding-mode impedance control of the bucket tip (eqs. 12–23) over one sliding-mode cylinder controller (eqs. 32–41) and one discontinuous observer (eqs. 29–31) per cylinder, with the spec's gains.
-    ///
-    /// Call [`Self::step`] every axis sample (`GAINS.axis_sample_time`); the outer law runs
-    /// inside it every `GAINS.sample_time`.
-    #[derive(Clone, Debug)]
-    pub struct Controller {
-        cascade: ::excavator::ImpedanceCascade,
-    }
-    impl Controller {
-        pub fn new() -> Self {
-            Self {
-                cascade: ::excavator::Cascade::with_law(
-                    &Pc05,
-                    &GAINS,
-                    ::excavator::impedance::ImpedanceLaw::with_inverses(
-                        GAINS.impedance,
-                        GAINS.sample_time,
-                        M_T_INVERSE,
-                        IMPLICIT_STEP_INVERSE,
-                    ),
-                ),
-            }
-        }
-        /// One axis sample: sensor readings and the tip reference in, three valve
-        /// voltages and the diagnostics out.
-        pub fn step(
-            &mut self,
-            reference: &::excavator::TipReference,
-            sensors: &::excavator::Sensors,
-        ) -> ::excavator::Output {
-            self.cascade.step(&Pc05, reference, sensors)
-        }
-        /// Forgets all state (integrals, observers, set-points).
-        pub fn reset(&mut self) {
-            self.cascade.reset();
-        }
-        /// The cascade, for its state (sliding variables, observer estimates).
-        pub fn cascade(&self) -> &::excavator::ImpedanceCascade {
-            &self.cascade
-        }
-    }
-    impl Default for Controller {
-        fn default() -> Self {
-            Self::new()
-        }
-    }
+    pub type Controller = ::excavator::GeneratedController<
+        Pc05,
+        ::excavator::impedance::ImpedanceLaw,
+    >;
     /// Baseline (a): the pure position controller the paper compares against, over the same cylinder controllers and observers.
-    ///
-    /// Call [`Self::step`] every axis sample (`GAINS.axis_sample_time`); the outer law runs
-    /// inside it every `GAINS.sample_time`.
-    #[derive(Clone, Debug)]
-    pub struct PositionController {
-        cascade: ::excavator::PositionCascade,
-    }
-    impl PositionController {
-        pub fn new() -> Self {
-            Self {
-                cascade: ::excavator::Cascade::with_law(
-                    &Pc05,
-                    &GAINS,
-                    ::excavator::position::PositionLaw::new(GAINS.position),
-                ),
-            }
-        }
-        /// One axis sample: sensor readings and the tip reference in, three valve
-        /// voltages and the diagnostics out.
-        pub fn step(
-            &mut self,
-            reference: &::excavator::TipReference,
-            sensors: &::excavator::Sensors,
-        ) -> ::excavator::Output {
-            self.cascade.step(&Pc05, reference, sensors)
-        }
-        /// Forgets all state (integrals, observers, set-points).
-        pub fn reset(&mut self) {
-            self.cascade.reset();
-        }
-        /// The cascade, for its state (sliding variables, observer estimates).
-        pub fn cascade(&self) -> &::excavator::PositionCascade {
-            &self.cascade
-        }
-    }
-    impl Default for PositionController {
-        fn default() -> Self {
-            Self::new()
-        }
-    }
+    pub type PositionController = ::excavator::GeneratedController<
+        Pc05,
+        ::excavator::position::PositionLaw,
+    >;
     /// Baseline (b): hybrid position/force control that switches to force control on contact, over the same cylinder controllers and observers.
-    ///
-    /// Call [`Self::step`] every axis sample (`GAINS.axis_sample_time`); the outer law runs
-    /// inside it every `GAINS.sample_time`.
-    #[derive(Clone, Debug)]
-    pub struct HybridController {
-        cascade: ::excavator::HybridCascade,
-    }
-    impl HybridController {
-        pub fn new() -> Self {
-            Self {
-                cascade: ::excavator::Cascade::with_law(
-                    &Pc05,
-                    &GAINS,
-                    ::excavator::hybrid::HybridLaw::new(
-                        GAINS.hybrid,
-                        GAINS.position,
-                        GAINS.sample_time,
-                    ),
-                ),
-            }
-        }
-        /// One axis sample: sensor readings and the tip reference in, three valve
-        /// voltages and the diagnostics out.
-        pub fn step(
-            &mut self,
-            reference: &::excavator::TipReference,
-            sensors: &::excavator::Sensors,
-        ) -> ::excavator::Output {
-            self.cascade.step(&Pc05, reference, sensors)
-        }
-        /// Forgets all state (integrals, observers, set-points).
-        pub fn reset(&mut self) {
-            self.cascade.reset();
-        }
-        /// The cascade, for its state (sliding variables, observer estimates).
-        pub fn cascade(&self) -> &::excavator::HybridCascade {
-            &self.cascade
-        }
-    }
-    impl Default for HybridController {
-        fn default() -> Self {
-            Self::new()
-        }
-    }
+    pub type HybridController = ::excavator::GeneratedController<
+        Pc05,
+        ::excavator::hybrid::HybridLaw,
+    >;
 }
 pub use machine::Pc05;
 pub use controller::{Controller, GAINS, HybridController, PositionController};
-/// The generated code checked against its mathematics, the reference model and the spec.
+/// The generated code checked against its mathematics, the reference model and the
+/// spec: each test is the check of its name in `excavator_tests::self_tests`.
 #[cfg(test)]
 mod generated_tests {
-    extern crate std;
-    use ::excavator::can::CanError;
-    use ::excavator::{hydraulics, KinematicsError, Machine, Matrix3, Vector3};
-    use excavator_model::ReferenceModel;
-    use excavator_spec::ir::Signal;
-    use excavator_spec::LoadedSpec;
-    use super::can::{self, *};
-    use super::Pc05;
-    /// Poses per property.
-    const SAMPLES: u64 = 300;
-    /// Relative agreement with the reference model.
-    const RELATIVE: f64 = 1e-10;
-    /// Central-difference step, rad.
-    const H: f64 = 1e-6;
-    fn spec() -> LoadedSpec {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"), "/", "../../machine-specs/pc05.yaml"
-        );
-        excavator_spec::load(std::path::Path::new(path), "../../machine-specs/pc05.yaml")
-            .unwrap_or_else(|d| panic!("{d}"))
-    }
-    fn reference() -> ReferenceModel {
-        ReferenceModel::new(&spec().spec)
-    }
-    /// The radical inverse of i in `base` (a Halton sequence): well-spread points in [0, 1).
-    fn halton(mut i: u64, base: u64) -> f64 {
-        let (mut f, mut r) = (1.0, 0.0);
-        while i > 0 {
-            f /= base as f64;
-            r += f * (i % base) as f64;
-            i /= base;
-        }
-        r
-    }
-    /// The i-th pose in the joint-limit box.
-    fn pose(i: u64) -> Vector3<f64> {
-        let p = Pc05::PARAMETERS;
-        let t = [halton(i, 2), halton(i, 3), halton(i, 5)];
-        Vector3::from_fn(|k, _| {
-            p.joint_lower[k] + t[k] * (p.joint_upper[k] - p.joint_lower[k])
-        })
-    }
-    /// The i-th velocity (or acceleration) in [−1, 1]³.
-    fn rate(i: u64, bases: [u64; 3]) -> Vector3<f64> {
-        Vector3::from_fn(|k, _| 2.0 * halton(i, bases[k]) - 1.0)
-    }
-    fn samples() -> impl Iterator<Item = (Vector3<f64>, Vector3<f64>, Vector3<f64>)> {
-        (1..=SAMPLES).map(|i| (pose(i), rate(i, [7, 11, 13]), rate(i, [17, 19, 23])))
-    }
-    /// |a − b| ≤ tolerance·(largest entry of a or b), entrywise on matrices.
-    fn close<const R: usize, const C: usize>(
-        a: &nalgebra::SMatrix<f64, R, C>,
-        b: &nalgebra::SMatrix<f64, R, C>,
-        tolerance: f64,
-    ) -> bool {
-        let scale = a.amax().max(b.amax()).max(1e-300);
-        (a - b).amax() <= tolerance * scale
+    use excavator_tests::self_tests::{HydraulicsFunctions, SelfTests};
+    use super::{can, Pc05};
+    fn checks() -> SelfTests<Pc05> {
+        SelfTests::new(Pc05, env!("CARGO_MANIFEST_DIR"), "../../machine-specs/pc05.yaml")
     }
     #[test]
     fn every_function_agrees_with_the_reference_model() {
-        let (m, r) = (Pc05, reference());
-        for (q, qd, qdd) in samples() {
-            let at = |what: &str| std::format!("{what} at q = {q:?}, qd = {qd:?}");
-            assert!(
-                close(& m.tip_pose(& q), & r.tip_pose(& q), RELATIVE), "{}", at("L")
-            );
-            assert!(
-                close(& m.jacobian(& q), & r.jacobian(& q), RELATIVE), "{}", at("J")
-            );
-            assert!(
-                close(& m.jacobian_derivative(& q, & qd), & r.jacobian_derivative(& q, &
-                qd), RELATIVE), "{}", at("J̇")
-            );
-            assert!(
-                close(& m.jacobian_derivative_times_velocity(& q, & qd), & r
-                .jacobian_derivative_times_velocity(& q, & qd), RELATIVE), "{}",
-                at("J̇θ̇")
-            );
-            assert!(
-                close(& m.inertia_matrix(& q), & r.inertia_matrix(& q), RELATIVE), "{}",
-                at("D")
-            );
-            assert!(
-                close(& m.coriolis_matrix(& q, & qd), & r.coriolis_matrix(& q, & qd),
-                RELATIVE), "{}", at("C")
-            );
-            assert!(
-                close(& m.coriolis_vector(& q, & qd), & r.coriolis_vector(& q, & qd),
-                RELATIVE), "{}", at("Cθ̇")
-            );
-            assert!(
-                close(& m.gravity_vector(& q), & r.gravity_vector(& q), RELATIVE), "{}",
-                at("G")
-            );
-            assert!(
-                close(& m.cylinder_positions(& q), & r.cylinder_positions(& q),
-                RELATIVE), "{}", at("y")
-            );
-            assert!(
-                close(& m.moment_arms(& q), & r.moment_arms(& q), RELATIVE), "{}",
-                at("dy/dθ")
-            );
-            assert_eq!(
-                m.cylinder_kinematics(& q), (m.cylinder_positions(& q), m.moment_arms(&
-                q)), "{}", at("y, dy/dθ")
-            );
-            let (y, arms, d) = m.cylinder_kinematics_and_inertia(&q);
-            assert_eq!(
-                (y, arms), m.cylinder_kinematics(& q), "{}", at("y, dy/dθ with D")
-            );
-            assert!(
-                close(& d, & r.inertia_matrix(& q), RELATIVE), "{}",
-                at("D with y, dy/dθ")
-            );
-            assert!(
-                close(& m.actuation_matrix(& q), & r.actuation_matrix(& q), RELATIVE),
-                "{}", at("Ã")
-            );
-            assert!(
-                close(& m.inverse_dynamics(& q, & qd, & qdd), & r.inverse_dynamics(& q, &
-                qd, & qdd), RELATIVE), "{}", at("τ")
-            );
-            let (a, b) = (m.dynamics_terms(&q, &qd), r.dynamics_terms(&q, &qd));
-            assert!(
-                close(& a.inertia, & b.inertia, RELATIVE) && close(& a.coriolis, & b
-                .coriolis, RELATIVE), "{}", at("terms")
-            );
-            assert!(
-                close(& a.gravity, & b.gravity, RELATIVE) && close(& a.jacobian, & b
-                .jacobian, RELATIVE), "{}", at("terms")
-            );
-            assert!(close(& a.tip, & b.tip, RELATIVE), "{}", at("terms"));
-            assert_eq!(
-                (a.cylinder_positions, a.moment_arms), m.cylinder_kinematics(& q), "{}",
-                at("terms: y, dy/dθ")
-            );
-            assert!(
-                close(& a.jacobian_derivative_times_velocity, & b
-                .jacobian_derivative_times_velocity, RELATIVE), "{}", at("terms")
-            );
-            let (t, jdot, c) = m.dynamics_terms_and_matrices(&q, &qd);
-            assert_eq!(
-                (t, jdot, c), (a, m.jacobian_derivative(& q, & qd), m.coriolis_matrix(&
-                q, & qd)), "{}", at("terms, J̇, C")
-            );
-            let (a, b) = (m.cartesian_dynamics(&q, &qd), r.cartesian_dynamics(&q, &qd));
-            let (Some(a), Some(b)) = (a, b) else { panic!("{}", at("a singular J")) };
-            assert!(
-                close(& a.inertia, & b.inertia, RELATIVE) && close(& a.coriolis, & b
-                .coriolis, RELATIVE), "{}", at("H, C_x")
-            );
-            assert!(close(& a.gravity, & b.gravity, RELATIVE), "{}", at("G_x"));
-            let y = r.cylinder_positions(&q);
-            let (a, b) = (m.joint_angles(&y), r.joint_angles(&y));
-            assert!(
-                matches!((a, b), (Ok(a), Ok(b)) if close(& a, & b, RELATIVE)),
-                "{}: {a:?} vs {b:?}", at("f⁻¹")
-            );
-            let x = r.tip_pose(&q);
-            let (a, b) = (m.inverse_kinematics(&x), r.inverse_kinematics(&x));
-            assert!(
-                matches!((a, b), (Ok(a), Ok(b)) if close(& a, & b, RELATIVE)),
-                "{}: {a:?} vs {b:?}", at("L⁻¹")
-            );
-        }
+        checks().every_function_agrees_with_the_reference_model()
     }
     #[test]
     fn inertia_matrix_is_symmetric_positive_definite() {
-        for (q, _, _) in samples() {
-            let d = Pc05.inertia_matrix(&q);
-            assert_eq!(d, d.transpose());
-            assert!(d.symmetric_eigenvalues().min() > 0.0, "D = {d} at {q:?}");
-        }
+        checks().inertia_matrix_is_symmetric_positive_definite()
     }
     #[test]
     fn d_dot_minus_two_c_is_skew_symmetric() {
-        let m = Pc05;
-        for (q, qd, _) in samples() {
-            let d_dot = (m.inertia_matrix(&(q + qd * H))
-                - m.inertia_matrix(&(q - qd * H))) / (2.0 * H);
-            let n = d_dot - m.coriolis_matrix(&q, &qd) * 2.0;
-            assert!(
-                (n + n.transpose()).amax() <= 1e-6 * d_dot.amax().max(1.0),
-                "Ḋ − 2C = {n} at {q:?}"
-            );
-            assert!(
-                close(& m.coriolis_vector(& q, & qd), & (m.coriolis_matrix(& q, & qd) *
-                qd), 1e-12)
-            );
-        }
+        checks().d_dot_minus_two_c_is_skew_symmetric()
     }
     #[test]
     fn jacobians_match_finite_differences() {
-        let m = Pc05;
-        for (q, qd, _) in samples() {
-            let j = m.jacobian(&q);
-            let numeric = Matrix3::from_fn(|r, c| {
-                let e = Vector3::from_fn(|i, _| if i == c { H } else { 0.0 });
-                (m.tip_pose(&(q + e))[r] - m.tip_pose(&(q - e))[r]) / (2.0 * H)
-            });
-            assert!(close(& j, & numeric, 1e-7), "J = {j} vs {numeric} at {q:?}");
-            let j_dot = (m.jacobian(&(q + qd * H)) - m.jacobian(&(q - qd * H)))
-                / (2.0 * H);
-            assert!(
-                close(& m.jacobian_derivative(& q, & qd), & j_dot, 1e-6), "J̇ at {q:?}"
-            );
-            let drift = m.jacobian_derivative(&q, &qd) * qd;
-            assert!(
-                close(& m.jacobian_derivative_times_velocity(& q, & qd), & drift, 1e-12),
-                "J̇θ̇ at {q:?}"
-            );
-        }
+        checks().jacobians_match_finite_differences()
     }
     #[test]
     fn inverse_maps_invert_the_forward_maps() {
-        let m = Pc05;
-        for (q, _, _) in samples() {
-            let back = m
-                .inverse_kinematics(&m.tip_pose(&q))
-                .unwrap_or_else(|e| panic!("{e} at {q:?}"));
-            assert!((back - q).amax() <= 1e-9, "L⁻¹(L({q:?})) = {back:?}");
-            let back = m
-                .joint_angles(&m.cylinder_positions(&q))
-                .unwrap_or_else(|e| panic!("{e} at {q:?}"));
-            assert!((back - q).amax() <= 1e-9, "f⁻¹(f({q:?})) = {back:?}");
-            let numeric = (m.cylinder_positions(&q.add_scalar(H))
-                - m.cylinder_positions(&q.add_scalar(-H))) / (2.0 * H);
-            assert!(close(& m.moment_arms(& q), & numeric, 1e-7), "dy/dθ at {q:?}");
-        }
+        checks().inverse_maps_invert_the_forward_maps()
     }
     #[test]
     fn bad_input_gets_the_reference_models_error() {
-        let (m, r) = (Pc05, reference());
-        let p = Pc05::PARAMETERS;
-        let beyond = Vector3::new(
-            p.joint_upper[0],
-            p.joint_lower[1],
-            p.joint_upper[2] + 0.3,
-        );
-        let tip = r.tip_pose(&beyond);
-        let far = Vector3::new(100.0, 0.0, 0.0);
-        for x in [far, Vector3::new(f64::NAN, 0.0, 0.0), tip] {
-            let (a, b) = (m.inverse_kinematics(&x), r.inverse_kinematics(&x));
-            assert!(a.is_err() && same_error(& a, & b), "L⁻¹({x:?}): {a:?} vs {b:?}");
-        }
-        for k in 0..3 {
-            let stroke = p.cylinders[k].stroke;
-            for bad in [-1e-3, stroke + 1e-3, f64::INFINITY] {
-                let mut y = r.cylinder_positions(&pose(1));
-                y[k] = bad;
-                let (a, b) = (m.joint_angles(&y), r.joint_angles(&y));
-                assert!(
-                    a.is_err() && same_error(& a, & b), "f⁻¹({y:?}): {a:?} vs {b:?}"
-                );
-            }
-        }
-    }
-    /// The same error, with its numbers equal to rounding.
-    fn same_error(
-        a: &Result<Vector3<f64>, KinematicsError>,
-        b: &Result<Vector3<f64>, KinematicsError>,
-    ) -> bool {
-        let near = |x: f64, y: f64| {
-            (x - y).abs() <= 1e-9 * x.abs().max(1.0) || (x.is_nan() && y.is_nan())
-        };
-        match (a, b) {
-            (
-                Err(KinematicsError::OutOfReach { distance: d1, min: a1, max: b1 }),
-                Err(KinematicsError::OutOfReach { distance: d2, min: a2, max: b2 }),
-            ) => near(*d1, *d2) && near(*a1, *a2) && near(*b1, *b2),
-            (
-                Err(
-                    KinematicsError::OutsideJointLimits {
-                        joint: j1,
-                        angle: a1,
-                        lower: l1,
-                        upper: u1,
-                    },
-                ),
-                Err(
-                    KinematicsError::OutsideJointLimits {
-                        joint: j2,
-                        angle: a2,
-                        lower: l2,
-                        upper: u2,
-                    },
-                ),
-            ) => j1 == j2 && near(*a1, *a2) && l1 == l2 && u1 == u2,
-            (Err(e1), Err(e2)) => e1 == e2,
-            _ => false,
-        }
+        checks().bad_input_gets_the_reference_models_error()
     }
     #[test]
     fn constants_and_hydraulics_are_the_specs() {
-        let spec = spec();
-        let p = excavator_model::parameters(&spec.spec);
-        assert_eq!(Pc05::PARAMETERS, p);
-        assert_eq!(Pc05.parameters(), & p);
-        /// (y as a fraction of the stroke, v, P₁, P₂, u) on both flow directions.
-        const STATES: [(f64, f64, f64, f64, f64); 3] = [
-            (0.2, 0.05, 6e6, 3e6, 2.0),
-            (0.7, -0.1, 2e6, 9e6, -4.0),
-            (0.5, 0.0, 1.7e7, 1e6, 0.0),
-        ];
-        let c = &p.cylinders[0];
-        for (y, v, p1, p2, u) in STATES {
-            let y = y * c.stroke;
-            assert_eq!(
-                Pc05::boom_force_model(y, p1, p2, u), hydraulics::force_model(c, & p
-                .hydraulics, y, p1, p2, u)
-            );
-            assert_eq!(
-                Pc05::boom_pressure_rates(y, v, p1, p2, u), hydraulics::pressure_rates(c,
-                & p.hydraulics, y, v, p1, p2, u)
-            );
-            assert_eq!(Pc05::boom_ram_force(p1, p2), hydraulics::ram_force(c, p1, p2));
-        }
-        let c = &p.cylinders[1];
-        for (y, v, p1, p2, u) in STATES {
-            let y = y * c.stroke;
-            assert_eq!(
-                Pc05::arm_force_model(y, p1, p2, u), hydraulics::force_model(c, & p
-                .hydraulics, y, p1, p2, u)
-            );
-            assert_eq!(
-                Pc05::arm_pressure_rates(y, v, p1, p2, u), hydraulics::pressure_rates(c,
-                & p.hydraulics, y, v, p1, p2, u)
-            );
-            assert_eq!(Pc05::arm_ram_force(p1, p2), hydraulics::ram_force(c, p1, p2));
-        }
-        let c = &p.cylinders[2];
-        for (y, v, p1, p2, u) in STATES {
-            let y = y * c.stroke;
-            assert_eq!(
-                Pc05::bucket_force_model(y, p1, p2, u), hydraulics::force_model(c, & p
-                .hydraulics, y, p1, p2, u)
-            );
-            assert_eq!(
-                Pc05::bucket_pressure_rates(y, v, p1, p2, u),
-                hydraulics::pressure_rates(c, & p.hydraulics, y, v, p1, p2, u)
-            );
-            assert_eq!(Pc05::bucket_ram_force(p1, p2), hydraulics::ram_force(c, p1, p2));
-        }
-    }
-    /// The raw value of a signal read bit by bit from the spec's layout.
-    fn read_raw(data: &[u8], s: &Signal, frame: u8) -> i64 {
-        let bits = excavator_spec::can::signal_bits(
-                s.start_bit,
-                s.length,
-                s.byte_order,
-                frame,
-            )
-            .unwrap_or_default();
-        let raw = bits
-            .iter()
-            .enumerate()
-            .fold(
-                0u64,
-                |raw, (i, b)| {
-                    raw | (u64::from((data[usize::from(*b / 8)] >> (*b % 8)) & 1) << i)
-                },
-            );
-        let unused = 64 - u32::from(s.length);
-        if s.signed { ((raw << unused) as i64) >> unused } else { raw as i64 }
-    }
-    fn write_raw(data: &mut [u8], s: &Signal, frame: u8, raw: i64) {
-        let bits = excavator_spec::can::signal_bits(
-                s.start_bit,
-                s.length,
-                s.byte_order,
-                frame,
-            )
-            .unwrap_or_default();
-        for (i, b) in bits.iter().enumerate() {
-            let (byte, bit) = (usize::from(*b / 8), *b % 8);
-            data[byte] = (data[byte] & !(1 << bit)) | ((((raw >> i) & 1) as u8) << bit);
-        }
-    }
-    /// The raw integers of the declared range.
-    fn raw_range(s: &Signal) -> (i64, i64) {
-        let (a, b) = (
-            ((s.min - s.offset) / s.scale).round(),
-            ((s.max - s.offset) / s.scale).round(),
-        );
-        (a.min(b) as i64, a.max(b) as i64)
+        let hydraulics = HydraulicsFunctions {
+            force_model: Pc05::force_model,
+            pressure_rates: Pc05::pressure_rates,
+            ram_force: Pc05::ram_force,
+        };
+        checks().constants_and_hydraulics_are_the_specs(&Pc05::PARAMETERS, hydraulics)
     }
     #[test]
     fn can_messages_round_trip_in_the_specs_bit_layout() {
-        let spec = spec().spec;
-        {
-            let m = &spec.can.messages[0];
-            let build = |values: &[f64]| BoomStatus {
-                boom_angle: values[0],
-                boom_ram_force: values[1],
-                boom_piston_velocity: values[2],
-                boom_head_pressure: values[3],
-            };
-            for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
-                let values: std::vec::Vec<f64> = m
-                    .signals
-                    .iter()
-                    .map(|s| s.min + t * (s.max - s.min))
-                    .collect();
-                let message = build(&values);
-                let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
-                assert_eq!(data.len(), usize::from(m.length));
-                let decoded = BoomStatus::decode(&data)
-                    .unwrap_or_else(|e| panic!("{e}"));
-                let back = [
-                    decoded.boom_angle,
-                    decoded.boom_ram_force,
-                    decoded.boom_piston_velocity,
-                    decoded.boom_head_pressure,
-                ];
-                for (k, s) in m.signals.iter().enumerate() {
-                    let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
-                    let on_the_wire = s.offset
-                        + s.scale * read_raw(&data, s, m.length) as f64;
-                    assert!(
-                        (on_the_wire - values[k]).abs() <= half_count,
-                        "{}: {on_the_wire} on the wire for {}", s.name, values[k]
-                    );
-                    assert!(
-                        (back[k] - values[k]).abs() <= half_count,
-                        "{}: decoded {} for {}", s.name, back[k], values[k]
-                    );
-                }
-                assert_eq!(
-                    can::decode(BoomStatus::ID, BoomStatus::EXTENDED, & data),
-                    Ok(can::Message::BoomStatus(decoded))
-                );
+        let checks = checks();
+        excavator_tests::check_can_message!(
+            checks, 0, can::BoomStatus { boom_angle, boom_ram_force,
+            boom_piston_velocity, boom_head_pressure }
+        );
+        excavator_tests::check_can_message!(
+            checks, 1, can::ArmStatus { arm_angle, arm_ram_force, arm_piston_velocity,
+            arm_head_pressure }
+        );
+        excavator_tests::check_can_message!(
+            checks, 2, can::BucketStatus { bucket_angle, bucket_ram_force,
+            bucket_piston_velocity, bucket_head_pressure }
+        );
+        excavator_tests::check_can_message!(
+            checks, 3, can::RodPressures { boom_rod_pressure, arm_rod_pressure,
+            bucket_rod_pressure, supply }
+        );
+        excavator_tests::check_can_message!(checks, 4, can::AxisCommand { enable });
+        excavator_tests::check_can_message!(
+            checks, 5, can::BoomSetpoint { boom_position_setpoint,
+            boom_velocity_setpoint, boom_acceleration_setpoint, boom_force_setpoint }
+        );
+        excavator_tests::check_can_message!(
+            checks, 6, can::ArmSetpoint { arm_position_setpoint, arm_velocity_setpoint,
+            arm_acceleration_setpoint, arm_force_setpoint }
+        );
+        excavator_tests::check_can_message!(
+            checks, 7, can::BucketSetpoint { bucket_position_setpoint,
+            bucket_velocity_setpoint, bucket_acceleration_setpoint, bucket_force_setpoint
             }
-            let wrong = [0u8; 8 + 1];
-            assert_eq!(
-                BoomStatus::decode(& wrong), Err(CanError::WrongLength { message :
-                BoomStatus::NAME, expected : 8, got : 8 + 1 })
-            );
-            let middle: std::vec::Vec<f64> = m
-                .signals
-                .iter()
-                .map(|s| 0.5 * (s.min + s.max))
-                .collect();
-            for (k, s) in m.signals.iter().enumerate() {
-                for bad in [s.max + (s.max - s.min) + 1.0, f64::NAN] {
-                    let mut values = middle.clone();
-                    values[k] = bad;
-                    match build(&values).encode() {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => panic!("{}: encoding {bad} gave {other:?}", s.name),
-                    }
-                }
-                let (lo, hi) = raw_range(s);
-                let (_, max_raw) = excavator_spec::can::raw_range(s.length, s.signed);
-                if (hi as f64) < max_raw {
-                    let mut data = build(&middle)
-                        .encode()
-                        .unwrap_or_else(|e| panic!("{e}"));
-                    write_raw(
-                        &mut data,
-                        s,
-                        m.length,
-                        if s.scale > 0.0 { hi + 1 } else { lo - 1 },
-                    );
-                    match BoomStatus::decode(&data) {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => {
-                            panic!("{}: decoding past the range gave {other:?}", s.name)
-                        }
-                    }
-                }
-            }
-        }
-        {
-            let m = &spec.can.messages[1];
-            let build = |values: &[f64]| ArmStatus {
-                arm_angle: values[0],
-                arm_ram_force: values[1],
-                arm_piston_velocity: values[2],
-                arm_head_pressure: values[3],
-            };
-            for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
-                let values: std::vec::Vec<f64> = m
-                    .signals
-                    .iter()
-                    .map(|s| s.min + t * (s.max - s.min))
-                    .collect();
-                let message = build(&values);
-                let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
-                assert_eq!(data.len(), usize::from(m.length));
-                let decoded = ArmStatus::decode(&data).unwrap_or_else(|e| panic!("{e}"));
-                let back = [
-                    decoded.arm_angle,
-                    decoded.arm_ram_force,
-                    decoded.arm_piston_velocity,
-                    decoded.arm_head_pressure,
-                ];
-                for (k, s) in m.signals.iter().enumerate() {
-                    let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
-                    let on_the_wire = s.offset
-                        + s.scale * read_raw(&data, s, m.length) as f64;
-                    assert!(
-                        (on_the_wire - values[k]).abs() <= half_count,
-                        "{}: {on_the_wire} on the wire for {}", s.name, values[k]
-                    );
-                    assert!(
-                        (back[k] - values[k]).abs() <= half_count,
-                        "{}: decoded {} for {}", s.name, back[k], values[k]
-                    );
-                }
-                assert_eq!(
-                    can::decode(ArmStatus::ID, ArmStatus::EXTENDED, & data),
-                    Ok(can::Message::ArmStatus(decoded))
-                );
-            }
-            let wrong = [0u8; 8 + 1];
-            assert_eq!(
-                ArmStatus::decode(& wrong), Err(CanError::WrongLength { message :
-                ArmStatus::NAME, expected : 8, got : 8 + 1 })
-            );
-            let middle: std::vec::Vec<f64> = m
-                .signals
-                .iter()
-                .map(|s| 0.5 * (s.min + s.max))
-                .collect();
-            for (k, s) in m.signals.iter().enumerate() {
-                for bad in [s.max + (s.max - s.min) + 1.0, f64::NAN] {
-                    let mut values = middle.clone();
-                    values[k] = bad;
-                    match build(&values).encode() {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => panic!("{}: encoding {bad} gave {other:?}", s.name),
-                    }
-                }
-                let (lo, hi) = raw_range(s);
-                let (_, max_raw) = excavator_spec::can::raw_range(s.length, s.signed);
-                if (hi as f64) < max_raw {
-                    let mut data = build(&middle)
-                        .encode()
-                        .unwrap_or_else(|e| panic!("{e}"));
-                    write_raw(
-                        &mut data,
-                        s,
-                        m.length,
-                        if s.scale > 0.0 { hi + 1 } else { lo - 1 },
-                    );
-                    match ArmStatus::decode(&data) {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => {
-                            panic!("{}: decoding past the range gave {other:?}", s.name)
-                        }
-                    }
-                }
-            }
-        }
-        {
-            let m = &spec.can.messages[2];
-            let build = |values: &[f64]| BucketStatus {
-                bucket_angle: values[0],
-                bucket_ram_force: values[1],
-                bucket_piston_velocity: values[2],
-                bucket_head_pressure: values[3],
-            };
-            for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
-                let values: std::vec::Vec<f64> = m
-                    .signals
-                    .iter()
-                    .map(|s| s.min + t * (s.max - s.min))
-                    .collect();
-                let message = build(&values);
-                let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
-                assert_eq!(data.len(), usize::from(m.length));
-                let decoded = BucketStatus::decode(&data)
-                    .unwrap_or_else(|e| panic!("{e}"));
-                let back = [
-                    decoded.bucket_angle,
-                    decoded.bucket_ram_force,
-                    decoded.bucket_piston_velocity,
-                    decoded.bucket_head_pressure,
-                ];
-                for (k, s) in m.signals.iter().enumerate() {
-                    let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
-                    let on_the_wire = s.offset
-                        + s.scale * read_raw(&data, s, m.length) as f64;
-                    assert!(
-                        (on_the_wire - values[k]).abs() <= half_count,
-                        "{}: {on_the_wire} on the wire for {}", s.name, values[k]
-                    );
-                    assert!(
-                        (back[k] - values[k]).abs() <= half_count,
-                        "{}: decoded {} for {}", s.name, back[k], values[k]
-                    );
-                }
-                assert_eq!(
-                    can::decode(BucketStatus::ID, BucketStatus::EXTENDED, & data),
-                    Ok(can::Message::BucketStatus(decoded))
-                );
-            }
-            let wrong = [0u8; 8 + 1];
-            assert_eq!(
-                BucketStatus::decode(& wrong), Err(CanError::WrongLength { message :
-                BucketStatus::NAME, expected : 8, got : 8 + 1 })
-            );
-            let middle: std::vec::Vec<f64> = m
-                .signals
-                .iter()
-                .map(|s| 0.5 * (s.min + s.max))
-                .collect();
-            for (k, s) in m.signals.iter().enumerate() {
-                for bad in [s.max + (s.max - s.min) + 1.0, f64::NAN] {
-                    let mut values = middle.clone();
-                    values[k] = bad;
-                    match build(&values).encode() {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => panic!("{}: encoding {bad} gave {other:?}", s.name),
-                    }
-                }
-                let (lo, hi) = raw_range(s);
-                let (_, max_raw) = excavator_spec::can::raw_range(s.length, s.signed);
-                if (hi as f64) < max_raw {
-                    let mut data = build(&middle)
-                        .encode()
-                        .unwrap_or_else(|e| panic!("{e}"));
-                    write_raw(
-                        &mut data,
-                        s,
-                        m.length,
-                        if s.scale > 0.0 { hi + 1 } else { lo - 1 },
-                    );
-                    match BucketStatus::decode(&data) {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => {
-                            panic!("{}: decoding past the range gave {other:?}", s.name)
-                        }
-                    }
-                }
-            }
-        }
-        {
-            let m = &spec.can.messages[3];
-            let build = |values: &[f64]| RodPressures {
-                boom_rod_pressure: values[0],
-                arm_rod_pressure: values[1],
-                bucket_rod_pressure: values[2],
-                supply: values[3],
-            };
-            for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
-                let values: std::vec::Vec<f64> = m
-                    .signals
-                    .iter()
-                    .map(|s| s.min + t * (s.max - s.min))
-                    .collect();
-                let message = build(&values);
-                let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
-                assert_eq!(data.len(), usize::from(m.length));
-                let decoded = RodPressures::decode(&data)
-                    .unwrap_or_else(|e| panic!("{e}"));
-                let back = [
-                    decoded.boom_rod_pressure,
-                    decoded.arm_rod_pressure,
-                    decoded.bucket_rod_pressure,
-                    decoded.supply,
-                ];
-                for (k, s) in m.signals.iter().enumerate() {
-                    let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
-                    let on_the_wire = s.offset
-                        + s.scale * read_raw(&data, s, m.length) as f64;
-                    assert!(
-                        (on_the_wire - values[k]).abs() <= half_count,
-                        "{}: {on_the_wire} on the wire for {}", s.name, values[k]
-                    );
-                    assert!(
-                        (back[k] - values[k]).abs() <= half_count,
-                        "{}: decoded {} for {}", s.name, back[k], values[k]
-                    );
-                }
-                assert_eq!(
-                    can::decode(RodPressures::ID, RodPressures::EXTENDED, & data),
-                    Ok(can::Message::RodPressures(decoded))
-                );
-            }
-            let wrong = [0u8; 8 + 1];
-            assert_eq!(
-                RodPressures::decode(& wrong), Err(CanError::WrongLength { message :
-                RodPressures::NAME, expected : 8, got : 8 + 1 })
-            );
-            let middle: std::vec::Vec<f64> = m
-                .signals
-                .iter()
-                .map(|s| 0.5 * (s.min + s.max))
-                .collect();
-            for (k, s) in m.signals.iter().enumerate() {
-                for bad in [s.max + (s.max - s.min) + 1.0, f64::NAN] {
-                    let mut values = middle.clone();
-                    values[k] = bad;
-                    match build(&values).encode() {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => panic!("{}: encoding {bad} gave {other:?}", s.name),
-                    }
-                }
-                let (lo, hi) = raw_range(s);
-                let (_, max_raw) = excavator_spec::can::raw_range(s.length, s.signed);
-                if (hi as f64) < max_raw {
-                    let mut data = build(&middle)
-                        .encode()
-                        .unwrap_or_else(|e| panic!("{e}"));
-                    write_raw(
-                        &mut data,
-                        s,
-                        m.length,
-                        if s.scale > 0.0 { hi + 1 } else { lo - 1 },
-                    );
-                    match RodPressures::decode(&data) {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => {
-                            panic!("{}: decoding past the range gave {other:?}", s.name)
-                        }
-                    }
-                }
-            }
-        }
-        {
-            let m = &spec.can.messages[4];
-            let build = |values: &[f64]| AxisCommand { enable: values[0] };
-            for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
-                let values: std::vec::Vec<f64> = m
-                    .signals
-                    .iter()
-                    .map(|s| s.min + t * (s.max - s.min))
-                    .collect();
-                let message = build(&values);
-                let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
-                assert_eq!(data.len(), usize::from(m.length));
-                let decoded = AxisCommand::decode(&data)
-                    .unwrap_or_else(|e| panic!("{e}"));
-                let back = [decoded.enable];
-                for (k, s) in m.signals.iter().enumerate() {
-                    let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
-                    let on_the_wire = s.offset
-                        + s.scale * read_raw(&data, s, m.length) as f64;
-                    assert!(
-                        (on_the_wire - values[k]).abs() <= half_count,
-                        "{}: {on_the_wire} on the wire for {}", s.name, values[k]
-                    );
-                    assert!(
-                        (back[k] - values[k]).abs() <= half_count,
-                        "{}: decoded {} for {}", s.name, back[k], values[k]
-                    );
-                }
-                assert_eq!(
-                    can::decode(AxisCommand::ID, AxisCommand::EXTENDED, & data),
-                    Ok(can::Message::AxisCommand(decoded))
-                );
-            }
-            let wrong = [0u8; 1 + 1];
-            assert_eq!(
-                AxisCommand::decode(& wrong), Err(CanError::WrongLength { message :
-                AxisCommand::NAME, expected : 1, got : 1 + 1 })
-            );
-            let middle: std::vec::Vec<f64> = m
-                .signals
-                .iter()
-                .map(|s| 0.5 * (s.min + s.max))
-                .collect();
-            for (k, s) in m.signals.iter().enumerate() {
-                for bad in [s.max + (s.max - s.min) + 1.0, f64::NAN] {
-                    let mut values = middle.clone();
-                    values[k] = bad;
-                    match build(&values).encode() {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => panic!("{}: encoding {bad} gave {other:?}", s.name),
-                    }
-                }
-                let (lo, hi) = raw_range(s);
-                let (_, max_raw) = excavator_spec::can::raw_range(s.length, s.signed);
-                if (hi as f64) < max_raw {
-                    let mut data = build(&middle)
-                        .encode()
-                        .unwrap_or_else(|e| panic!("{e}"));
-                    write_raw(
-                        &mut data,
-                        s,
-                        m.length,
-                        if s.scale > 0.0 { hi + 1 } else { lo - 1 },
-                    );
-                    match AxisCommand::decode(&data) {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => {
-                            panic!("{}: decoding past the range gave {other:?}", s.name)
-                        }
-                    }
-                }
-            }
-        }
-        {
-            let m = &spec.can.messages[5];
-            let build = |values: &[f64]| BoomSetpoint {
-                boom_position_setpoint: values[0],
-                boom_velocity_setpoint: values[1],
-                boom_acceleration_setpoint: values[2],
-                boom_force_setpoint: values[3],
-            };
-            for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
-                let values: std::vec::Vec<f64> = m
-                    .signals
-                    .iter()
-                    .map(|s| s.min + t * (s.max - s.min))
-                    .collect();
-                let message = build(&values);
-                let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
-                assert_eq!(data.len(), usize::from(m.length));
-                let decoded = BoomSetpoint::decode(&data)
-                    .unwrap_or_else(|e| panic!("{e}"));
-                let back = [
-                    decoded.boom_position_setpoint,
-                    decoded.boom_velocity_setpoint,
-                    decoded.boom_acceleration_setpoint,
-                    decoded.boom_force_setpoint,
-                ];
-                for (k, s) in m.signals.iter().enumerate() {
-                    let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
-                    let on_the_wire = s.offset
-                        + s.scale * read_raw(&data, s, m.length) as f64;
-                    assert!(
-                        (on_the_wire - values[k]).abs() <= half_count,
-                        "{}: {on_the_wire} on the wire for {}", s.name, values[k]
-                    );
-                    assert!(
-                        (back[k] - values[k]).abs() <= half_count,
-                        "{}: decoded {} for {}", s.name, back[k], values[k]
-                    );
-                }
-                assert_eq!(
-                    can::decode(BoomSetpoint::ID, BoomSetpoint::EXTENDED, & data),
-                    Ok(can::Message::BoomSetpoint(decoded))
-                );
-            }
-            let wrong = [0u8; 8 + 1];
-            assert_eq!(
-                BoomSetpoint::decode(& wrong), Err(CanError::WrongLength { message :
-                BoomSetpoint::NAME, expected : 8, got : 8 + 1 })
-            );
-            let middle: std::vec::Vec<f64> = m
-                .signals
-                .iter()
-                .map(|s| 0.5 * (s.min + s.max))
-                .collect();
-            for (k, s) in m.signals.iter().enumerate() {
-                for bad in [s.max + (s.max - s.min) + 1.0, f64::NAN] {
-                    let mut values = middle.clone();
-                    values[k] = bad;
-                    match build(&values).encode() {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => panic!("{}: encoding {bad} gave {other:?}", s.name),
-                    }
-                }
-                let (lo, hi) = raw_range(s);
-                let (_, max_raw) = excavator_spec::can::raw_range(s.length, s.signed);
-                if (hi as f64) < max_raw {
-                    let mut data = build(&middle)
-                        .encode()
-                        .unwrap_or_else(|e| panic!("{e}"));
-                    write_raw(
-                        &mut data,
-                        s,
-                        m.length,
-                        if s.scale > 0.0 { hi + 1 } else { lo - 1 },
-                    );
-                    match BoomSetpoint::decode(&data) {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => {
-                            panic!("{}: decoding past the range gave {other:?}", s.name)
-                        }
-                    }
-                }
-            }
-        }
-        {
-            let m = &spec.can.messages[6];
-            let build = |values: &[f64]| ArmSetpoint {
-                arm_position_setpoint: values[0],
-                arm_velocity_setpoint: values[1],
-                arm_acceleration_setpoint: values[2],
-                arm_force_setpoint: values[3],
-            };
-            for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
-                let values: std::vec::Vec<f64> = m
-                    .signals
-                    .iter()
-                    .map(|s| s.min + t * (s.max - s.min))
-                    .collect();
-                let message = build(&values);
-                let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
-                assert_eq!(data.len(), usize::from(m.length));
-                let decoded = ArmSetpoint::decode(&data)
-                    .unwrap_or_else(|e| panic!("{e}"));
-                let back = [
-                    decoded.arm_position_setpoint,
-                    decoded.arm_velocity_setpoint,
-                    decoded.arm_acceleration_setpoint,
-                    decoded.arm_force_setpoint,
-                ];
-                for (k, s) in m.signals.iter().enumerate() {
-                    let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
-                    let on_the_wire = s.offset
-                        + s.scale * read_raw(&data, s, m.length) as f64;
-                    assert!(
-                        (on_the_wire - values[k]).abs() <= half_count,
-                        "{}: {on_the_wire} on the wire for {}", s.name, values[k]
-                    );
-                    assert!(
-                        (back[k] - values[k]).abs() <= half_count,
-                        "{}: decoded {} for {}", s.name, back[k], values[k]
-                    );
-                }
-                assert_eq!(
-                    can::decode(ArmSetpoint::ID, ArmSetpoint::EXTENDED, & data),
-                    Ok(can::Message::ArmSetpoint(decoded))
-                );
-            }
-            let wrong = [0u8; 8 + 1];
-            assert_eq!(
-                ArmSetpoint::decode(& wrong), Err(CanError::WrongLength { message :
-                ArmSetpoint::NAME, expected : 8, got : 8 + 1 })
-            );
-            let middle: std::vec::Vec<f64> = m
-                .signals
-                .iter()
-                .map(|s| 0.5 * (s.min + s.max))
-                .collect();
-            for (k, s) in m.signals.iter().enumerate() {
-                for bad in [s.max + (s.max - s.min) + 1.0, f64::NAN] {
-                    let mut values = middle.clone();
-                    values[k] = bad;
-                    match build(&values).encode() {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => panic!("{}: encoding {bad} gave {other:?}", s.name),
-                    }
-                }
-                let (lo, hi) = raw_range(s);
-                let (_, max_raw) = excavator_spec::can::raw_range(s.length, s.signed);
-                if (hi as f64) < max_raw {
-                    let mut data = build(&middle)
-                        .encode()
-                        .unwrap_or_else(|e| panic!("{e}"));
-                    write_raw(
-                        &mut data,
-                        s,
-                        m.length,
-                        if s.scale > 0.0 { hi + 1 } else { lo - 1 },
-                    );
-                    match ArmSetpoint::decode(&data) {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => {
-                            panic!("{}: decoding past the range gave {other:?}", s.name)
-                        }
-                    }
-                }
-            }
-        }
-        {
-            let m = &spec.can.messages[7];
-            let build = |values: &[f64]| BucketSetpoint {
-                bucket_position_setpoint: values[0],
-                bucket_velocity_setpoint: values[1],
-                bucket_acceleration_setpoint: values[2],
-                bucket_force_setpoint: values[3],
-            };
-            for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
-                let values: std::vec::Vec<f64> = m
-                    .signals
-                    .iter()
-                    .map(|s| s.min + t * (s.max - s.min))
-                    .collect();
-                let message = build(&values);
-                let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
-                assert_eq!(data.len(), usize::from(m.length));
-                let decoded = BucketSetpoint::decode(&data)
-                    .unwrap_or_else(|e| panic!("{e}"));
-                let back = [
-                    decoded.bucket_position_setpoint,
-                    decoded.bucket_velocity_setpoint,
-                    decoded.bucket_acceleration_setpoint,
-                    decoded.bucket_force_setpoint,
-                ];
-                for (k, s) in m.signals.iter().enumerate() {
-                    let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
-                    let on_the_wire = s.offset
-                        + s.scale * read_raw(&data, s, m.length) as f64;
-                    assert!(
-                        (on_the_wire - values[k]).abs() <= half_count,
-                        "{}: {on_the_wire} on the wire for {}", s.name, values[k]
-                    );
-                    assert!(
-                        (back[k] - values[k]).abs() <= half_count,
-                        "{}: decoded {} for {}", s.name, back[k], values[k]
-                    );
-                }
-                assert_eq!(
-                    can::decode(BucketSetpoint::ID, BucketSetpoint::EXTENDED, & data),
-                    Ok(can::Message::BucketSetpoint(decoded))
-                );
-            }
-            let wrong = [0u8; 8 + 1];
-            assert_eq!(
-                BucketSetpoint::decode(& wrong), Err(CanError::WrongLength { message :
-                BucketSetpoint::NAME, expected : 8, got : 8 + 1 })
-            );
-            let middle: std::vec::Vec<f64> = m
-                .signals
-                .iter()
-                .map(|s| 0.5 * (s.min + s.max))
-                .collect();
-            for (k, s) in m.signals.iter().enumerate() {
-                for bad in [s.max + (s.max - s.min) + 1.0, f64::NAN] {
-                    let mut values = middle.clone();
-                    values[k] = bad;
-                    match build(&values).encode() {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => panic!("{}: encoding {bad} gave {other:?}", s.name),
-                    }
-                }
-                let (lo, hi) = raw_range(s);
-                let (_, max_raw) = excavator_spec::can::raw_range(s.length, s.signed);
-                if (hi as f64) < max_raw {
-                    let mut data = build(&middle)
-                        .encode()
-                        .unwrap_or_else(|e| panic!("{e}"));
-                    write_raw(
-                        &mut data,
-                        s,
-                        m.length,
-                        if s.scale > 0.0 { hi + 1 } else { lo - 1 },
-                    );
-                    match BucketSetpoint::decode(&data) {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => {
-                            panic!("{}: decoding past the range gave {other:?}", s.name)
-                        }
-                    }
-                }
-            }
-        }
-        {
-            let m = &spec.can.messages[8];
-            let build = |values: &[f64]| EmergencyStop { stop: values[0] };
-            for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
-                let values: std::vec::Vec<f64> = m
-                    .signals
-                    .iter()
-                    .map(|s| s.min + t * (s.max - s.min))
-                    .collect();
-                let message = build(&values);
-                let data = message.encode().unwrap_or_else(|e| panic!("{e}"));
-                assert_eq!(data.len(), usize::from(m.length));
-                let decoded = EmergencyStop::decode(&data)
-                    .unwrap_or_else(|e| panic!("{e}"));
-                let back = [decoded.stop];
-                for (k, s) in m.signals.iter().enumerate() {
-                    let half_count = 0.5 * s.scale.abs() * (1.0 + 1e-9);
-                    let on_the_wire = s.offset
-                        + s.scale * read_raw(&data, s, m.length) as f64;
-                    assert!(
-                        (on_the_wire - values[k]).abs() <= half_count,
-                        "{}: {on_the_wire} on the wire for {}", s.name, values[k]
-                    );
-                    assert!(
-                        (back[k] - values[k]).abs() <= half_count,
-                        "{}: decoded {} for {}", s.name, back[k], values[k]
-                    );
-                }
-                assert_eq!(
-                    can::decode(EmergencyStop::ID, EmergencyStop::EXTENDED, & data),
-                    Ok(can::Message::EmergencyStop(decoded))
-                );
-            }
-            let wrong = [0u8; 1 + 1];
-            assert_eq!(
-                EmergencyStop::decode(& wrong), Err(CanError::WrongLength { message :
-                EmergencyStop::NAME, expected : 1, got : 1 + 1 })
-            );
-            let middle: std::vec::Vec<f64> = m
-                .signals
-                .iter()
-                .map(|s| 0.5 * (s.min + s.max))
-                .collect();
-            for (k, s) in m.signals.iter().enumerate() {
-                for bad in [s.max + (s.max - s.min) + 1.0, f64::NAN] {
-                    let mut values = middle.clone();
-                    values[k] = bad;
-                    match build(&values).encode() {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => panic!("{}: encoding {bad} gave {other:?}", s.name),
-                    }
-                }
-                let (lo, hi) = raw_range(s);
-                let (_, max_raw) = excavator_spec::can::raw_range(s.length, s.signed);
-                if (hi as f64) < max_raw {
-                    let mut data = build(&middle)
-                        .encode()
-                        .unwrap_or_else(|e| panic!("{e}"));
-                    write_raw(
-                        &mut data,
-                        s,
-                        m.length,
-                        if s.scale > 0.0 { hi + 1 } else { lo - 1 },
-                    );
-                    match EmergencyStop::decode(&data) {
-                        Err(CanError::OutOfRange { signal, .. }) => {
-                            assert_eq!(signal, s.name)
-                        }
-                        other => {
-                            panic!("{}: decoding past the range gave {other:?}", s.name)
-                        }
-                    }
-                }
-            }
-        }
+        );
+        excavator_tests::check_can_message!(checks, 8, can::EmergencyStop { stop });
     }
-    /// The compiled-in gains are the spec's, and each controller type drives this
-    /// machine exactly as the control crate's cascade does with those gains.
     #[test]
     fn the_controllers_are_the_control_crates_laws_with_the_specs_gains() {
-        use ::excavator::{Cascade, Sensors, TipReference};
-        let gains = excavator_model::controller_gains(&spec().spec);
-        assert_eq!(super::GAINS, gains);
-        let m = Pc05;
-        let p = m.parameters();
-        let q = Vector3::from_fn(|i, _| 0.5 * (p.joint_lower[i] + p.joint_upper[i]));
-        let reference = TipReference::hold(
-            m.tip_pose(&q) + Vector3::new(0.01, -0.01, 0.02),
-        );
-        let mut impedance = (
-            super::Controller::new(),
-            Cascade::impedance(&m, &gains).unwrap_or_else(|| panic!("M_t")),
-        );
-        let mut position = (
+        let mut impedance = super::Controller::new();
+        let (mut position, mut hybrid) = (
             super::PositionController::new(),
-            Cascade::position(&m, &gains),
+            super::HybridController::new(),
         );
-        let mut hybrid = (super::HybridController::new(), Cascade::hybrid(&m, &gains));
-        for k in 0..50 {
-            let t = k as f64 * gains.axis_sample_time;
-            let sensors = Sensors {
-                joint_angles: [q[0] + 0.01 * t, q[1] - 0.02 * t, q[2]],
-                ram_forces: [5e3, -1e3, 5e2],
-                head_pressures: [5e6, 3e6, 2e6],
-                rod_pressures: [3e6, 2e6, 2e6],
-            };
-            assert_eq!(
-                impedance.0.step(& reference, & sensors), impedance.1.step(& m, &
-                reference, & sensors)
-            );
-            assert_eq!(
-                position.0.step(& reference, & sensors), position.1.step(& m, &
-                reference, & sensors)
-            );
-            assert_eq!(
-                hybrid.0.step(& reference, & sensors), hybrid.1.step(& m, & reference, &
-                sensors)
-            );
-        }
+        let step = |r: &_, s: &_| [
+            impedance.step(r, s),
+            position.step(r, s),
+            hybrid.step(r, s),
+        ];
+        checks()
+            .the_controllers_are_the_control_crates_laws_with_the_specs_gains(
+                &super::GAINS,
+                step,
+            )
     }
 }

@@ -76,9 +76,9 @@ macro_rules! generated_allocation_tests {
                         acc += m.joint_angles(&y).map_or(0.0, |x| x[0]) + m.moment_arms(&q)[0];
                         acc += m.joint_angles(&(y * 10.0)).map_or(1.0, |x| x[0]);
                         acc += m.load_torques(&q, &Vector3::new(100.0, 10.0, 0.0))[0];
-                        acc += Generated::bucket_force_model(0.1, 5e6, 2e6, 1.0).b1;
-                        acc += Generated::arm_pressure_rates(0.2, 0.1, 5e6, 2e6, -1.0).0;
-                        acc += Generated::boom_ram_force(5e6, 2e6);
+                        acc += Generated::force_model(2, 0.1, 5e6, 2e6, 1.0).b1;
+                        acc += Generated::pressure_rates(1, 0.2, 0.1, 5e6, 2e6, -1.0).0;
+                        acc += Generated::ram_force(0, 5e6, 2e6);
                     }
                     acc
                 });

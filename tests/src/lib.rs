@@ -3,6 +3,7 @@
 pub mod allocations;
 pub mod callgrind;
 pub mod generated;
+pub mod self_tests;
 
 use std::path::{Path, PathBuf};
 

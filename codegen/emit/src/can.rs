@@ -276,7 +276,7 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
         /// scaling of every signal folded in.
         pub mod can {
             pub use ::excavator::can::CanError;
-            use ::excavator::support::round;
+            use ::excavator::__private::{frame, round};
 
             #(#items)*
 
@@ -297,15 +297,9 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
             impl Message {
                 /// The identifier and data bytes of the message.
                 pub fn encode(&self) -> Result<(u32, bool, [u8; 8], usize), CanError> {
-                    let mut frame = [0u8; 8];
-                    let (id, extended, n) = match self {
-                        #(Message::#variants2(m) => {
-                            let data = m.encode()?;
-                            frame[..data.len()].copy_from_slice(&data);
-                            (#names::ID, #names::EXTENDED, data.len())
-                        })*
-                    };
-                    Ok((id, extended, frame, n))
+                    Ok(match self {
+                        #(Message::#variants2(m) => frame(#names::ID, #names::EXTENDED, &m.encode()?),)*
+                    })
                 }
             }
         }

@@ -1,13 +1,15 @@
-//! The shared scope of the chain's functions: three sine–cosine pairs, every other angle by
-//! angle addition, the link vectors, the tip, J, J̇, D, the Christoffel symbols and G, each
-//! written once as a named quantity. The trait methods take from it what they return.
+//! The chain's named quantities, in blocks that the generated code computes in inline
+//! helpers, each written once: the sines and cosines of the relative angles (what D and C
+//! depend on) and of the absolute angles (every other angle by angle addition), the link
+//! vectors, their rates, D, the Christoffel symbols, Cθ̇ and G. The trait methods call the
+//! helpers their results need.
 
 use quote::quote;
 
 use crate::Context;
 use crate::constants::{LinkageConstants, Named, NamedPoint};
 use crate::expr::{Expr, Scope, linear, sum, var};
-use crate::trig::{self, TrigPoly};
+use crate::trig::{self, Derivation, TrigPoly};
 
 /// The paper's joint numbers: θ₂ boom, θ₃ arm, θ₄ bucket.
 pub const JOINT_NUMBERS: [&str; 3] = ["2", "3", "4"];
@@ -54,9 +56,59 @@ fn christoffel_name(k: usize, j: usize, m: usize) -> String {
     format!("christoffel_{}_{}{}", JOINT_NUMBERS[k], JOINT_NUMBERS[a], JOINT_NUMBERS[b])
 }
 
-/// The chain's scope and the Christoffel symbols that are not identically zero.
+/// Subscript digits: `"23"` → `"₂₃"`.
+pub fn sub(n: &str) -> String {
+    n.chars().map(|c| char::from_u32(0x2080 + c.to_digit(10).unwrap_or(0)).unwrap_or(c)).collect()
+}
+
+/// The doc lines saying what each folded number of a polynomial is: its place (the constant,
+/// or the factor of a cosine or sine) and its derivation from the spec's quantities.
+fn provenance(what: &str, p: &TrigPoly, d: &TrigPoly<Derivation>) -> Vec<String> {
+    let names = match p.family {
+        trig::Family::Relative => ["α₃", "α₄", "(α₃ + α₄)"],
+        trig::Family::Absolute => ["φ₂", "φ₂₃", "φ₂₃₄"],
+    };
+    let mut lines = Vec::new();
+    let mut line = |value: f64, place: String, derivation: &Derivation| {
+        if value != 0.0 {
+            lines.push(format!("- `{value:?}`{place} in {what}: {derivation}."));
+        }
+    };
+    line(p.constant, String::new(), &d.constant);
+    for a in 0..3 {
+        line(p.cos[a], format!("·cos {}", names[a]), &d.cos[a]);
+        line(p.sin[a], format!("·sin {}", names[a]), &d.sin[a]);
+    }
+    lines
+}
+
+/// The chain's blocks of named quantities, the Christoffel symbols that are not identically
+/// zero, and what each folded number of D, C and G is.
 pub struct ChainScope {
-    pub scope: Scope,
+    /// s3, c3, s4, c4, s34, c34 from q.
+    pub relative: Scope,
+    /// s2, c2, s23, c23, s234, c234 from q and the relative ones.
+    pub absolute: Scope,
+    /// The link vectors from the absolute angles.
+    pub links: Scope,
+    /// x4, z4, θ_O4 from q and the link vectors.
+    pub tip: Scope,
+    /// ω and ω times the link vectors, from qd and the link vectors.
+    pub rates: Scope,
+    /// D's upper triangle from the relative angles.
+    pub inertia: Scope,
+    /// The distinct Christoffel symbols from the relative angles.
+    pub christoffel: Scope,
+    /// Cθ̇ from the symbols and qd.
+    pub coriolis: Scope,
+    /// G from the absolute angles.
+    pub gravity: Scope,
+    /// The names of the distinct Christoffel symbols, in the order bound.
+    pub symbol_names: Vec<String>,
+    /// What each folded number of D, of the symbols and of G is.
+    pub inertia_provenance: Vec<String>,
+    pub christoffel_provenance: Vec<String>,
+    pub gravity_provenance: Vec<String>,
     /// The name and sign of each Christoffel symbol c_kjm, `None` where it is 0.
     symbols: [[[Option<Symbol>; 3]; 3]; 3],
 }
@@ -64,12 +116,17 @@ pub struct ChainScope {
 /// A bound Christoffel symbol and the sign it is used with.
 type Symbol = (String, f64);
 
+/// `let (qd2, qd3, qd4) = (qd[0], qd[1], qd[2]);` into a scope.
+fn bind_rates(s: &mut Scope) {
+    s.bind_pattern(&["qd2", "qd3", "qd4"], None, quote!(let (qd2, qd3, qd4) = (qd[0], qd[1], qd[2]);));
+}
+
 impl ChainScope {
     pub fn new(cx: &Context, linkage: &LinkageConstants) -> ChainScope {
-        let mut s = Scope::new();
         let g = trig::ChainGeometry::new(cx.spec);
         let sign = g.sign;
         let bodies = ["boom", "arm", "bucket"];
+        let (mut relative, mut absolute) = (Scope::new(), Scope::new());
         for k in 0..3 {
             let n = JOINT_NUMBERS[k];
             let alpha = relative_angle(cx, k, Expr::index("q", k));
@@ -82,59 +139,75 @@ impl ChainScope {
             };
             let parent = if k == 0 { "base" } else { bodies[k - 1] };
             let note = format!("α{} = {law}, the {} frame's angle to the {parent} frame.", sub(n), bodies[k]);
+            let s = if k == 0 { &mut absolute } else { &mut relative };
             s.bind_pair_of([&format!("s{n}"), &format!("c{n}")], Some(&note), Expr::call("sin_cos", &[alpha]));
         }
-        add_angles(&mut s, "23", ("2", "3"), "φ₂₃ = α₂ + α₃, the arm's absolute angle (angle addition).");
-        add_angles(&mut s, "234", ("23", "4"), "φ₂₃₄ = φ₂₃ + α₄, the bucket's absolute angle (= θ_O4).");
-        add_angles(&mut s, "34", ("3", "4"), "α₃ + α₄, the bucket's angle to the boom (D depends on it).");
+        add_angles(&mut relative, "34", ("3", "4"), "α₃ + α₄, the bucket's angle to the boom (D depends on it).");
+        add_angles(&mut absolute, "23", ("2", "3"), "φ₂₃ = α₂ + α₃, the arm's absolute angle (angle addition).");
+        add_angles(&mut absolute, "234", ("23", "4"), "φ₂₃₄ = φ₂₃ + α₄, the bucket's absolute angle (= θ_O4).");
 
         // The link vectors O₁→O₂, O₂→O₃, O₃→O₄ in the base frame, and their partial sums.
-        s.bind_pair(["x12", "z12"], Some("O₂ − O₁ = R(φ₂)·ARM_PIN."), rotated(&linkage.arm_pin, "c2", "s2"));
-        s.bind_pair(["x23", "z23"], Some("O₃ − O₂ = R(φ₂₃)·BUCKET_PIN."), rotated(&linkage.bucket_pin, "c23", "s23"));
-        s.bind_pair(["x34", "z34"], Some("O₄ − O₃ = R(φ₂₃₄)·TIP."), rotated(&linkage.tip, "c234", "s234"));
-        s.bind_pair(["x24", "z24"], Some("O₄ − O₂."), (var("x23") + var("x34"), var("z23") + var("z34")));
-        s.bind_pair(["x14", "z14"], Some("O₄ − O₁."), (var("x12") + var("x24"), var("z12") + var("z24")));
+        let mut links = Scope::new();
+        links.bind_pair(["x12", "z12"], Some("O₂ − O₁ = R(φ₂)·ARM_PIN."), rotated(&linkage.arm_pin, "c2", "s2"));
+        links.bind_pair(
+            ["x23", "z23"],
+            Some("O₃ − O₂ = R(φ₂₃)·BUCKET_PIN."),
+            rotated(&linkage.bucket_pin, "c23", "s23"),
+        );
+        links.bind_pair(["x34", "z34"], Some("O₄ − O₃ = R(φ₂₃₄)·TIP."), rotated(&linkage.tip, "c234", "s234"));
+        links.bind_pair(["x24", "z24"], Some("O₄ − O₂."), (var("x23") + var("x34"), var("z23") + var("z34")));
+        links.bind_pair(["x14", "z14"], Some("O₄ − O₁."), (var("x12") + var("x24"), var("z12") + var("z24")));
+        let mut tip = Scope::new();
         let (fx, fz) = (linkage.boom_foot.x.path(), linkage.boom_foot.z.path());
-        s.bind_pair(["x4", "z4"], Some("The tip O₄ in the base frame."), (fx + var("x14"), fz + var("z14")));
+        tip.bind_pair(["x4", "z4"], Some("The tip O₄ = O₁ + (O₄ − O₁)."), (fx + var("x14"), fz + var("z14")));
         let alphas = sum(&[0usize, 1, 2].map(|k| relative_angle(cx, k, Expr::index("q", k))));
-        s.bind("theta_o4", Some("θ_O4 = α₂ + α₃ + α₄."), alphas);
+        tip.bind("theta_o4", Some("θ_O4 = α₂ + α₃ + α₄."), alphas);
 
         // Velocities: the absolute angular rates, and ω_k times each link vector (the link's
         // velocity turned back by a quarter turn).
-        s.bind_pattern(&["qd2", "qd3", "qd4"], None, quote!(let (qd2, qd3, qd4) = (qd[0], qd[1], qd[2]);));
-        s.bind("w2", Some("ω₂ = φ̇₂, rad/s."), linear(0.0, &[(sign[0], var("qd2"))]));
-        s.bind("w3", Some("ω₃ = φ̇₂₃."), linear(0.0, &[(1.0, var("w2")), (sign[1], var("qd3"))]));
-        s.bind("w4", Some("ω₄ = φ̇₂₃₄."), linear(0.0, &[(1.0, var("w3")), (sign[2], var("qd4"))]));
+        let mut rates = Scope::new();
+        bind_rates(&mut rates);
+        rates.bind("w2", Some("ω₂ = φ̇₂, rad/s."), linear(0.0, &[(sign[0], var("qd2"))]));
+        rates.bind("w3", Some("ω₃ = φ̇₂₃."), linear(0.0, &[(1.0, var("w2")), (sign[1], var("qd3"))]));
+        rates.bind("w4", Some("ω₄ = φ̇₂₃₄."), linear(0.0, &[(1.0, var("w3")), (sign[2], var("qd4"))]));
         for (w, link) in [("w2", "12"), ("w3", "23"), ("w4", "34")] {
             let (x, z) = (var(&format!("x{link}")), var(&format!("z{link}")));
             let note = format!("ω{}·(O{} − O{}).", sub(&w[1..]), sub(&link[1..]), sub(&link[..1]));
-            s.bind_pair([&format!("wx{link}"), &format!("wz{link}")], Some(&note), (var(w) * x, var(w) * z));
+            rates.bind_pair([&format!("wx{link}"), &format!("wz{link}")], Some(&note), (var(w) * x, var(w) * z));
         }
-        s.bind_pair(["wx24", "wz24"], None, (var("wx23") + var("wx34"), var("wz23") + var("wz34")));
-        s.bind_pair(["wx14", "wz14"], None, (var("wx12") + var("wx24"), var("wz12") + var("wz24")));
+        let partial = "Their partial sums ω₃(O₃ − O₂) + ω₄(O₄ − O₃) and ω₂(O₂ − O₁) + ….";
+        rates.bind_pair(["wx24", "wz24"], Some(partial), (var("wx23") + var("wx34"), var("wz23") + var("wz34")));
+        rates.bind_pair(["wx14", "wz14"], None, (var("wx12") + var("wx24"), var("wz12") + var("wz24")));
 
-        // eq. 1: D, its Christoffel symbols and G, as exact trigonometric polynomials.
-        let d = trig::inertia_matrix(&g);
+        // eq. 1: D, its Christoffel symbols and G, as exact trigonometric polynomials, with
+        // the derivation of each of their numbers.
+        let d: [[TrigPoly; 3]; 3] = trig::inertia_matrix(&g);
+        let d_derivation: [[TrigPoly<Derivation>; 3]; 3] = trig::inertia_matrix(&g);
+        let mut inertia = Scope::new();
+        let mut inertia_provenance = Vec::new();
         for k in 0..3 {
             for l in k..3 {
-                let note = ((k, l) == (0, 0))
-                    .then_some("eq. 1: D = Σ mᵢ J_vᵢᵀ J_vᵢ + Iᵢ J_ωᵢᵀ J_ωᵢ, expanded in the relative angles.");
-                s.bind(&inertia_name(k, l), note, poly(&d[k][l]));
+                inertia.bind(&inertia_name(k, l), None, poly(&d[k][l]));
+                let what = format!("D{}{}", sub(JOINT_NUMBERS[k]), sub(JOINT_NUMBERS[l]));
+                inertia_provenance.extend(provenance(&what, &d[k][l], &d_derivation[k][l]));
             }
         }
         let christoffel = trig::christoffel_symbols(&g, &d);
+        let christoffel_derivation = trig::christoffel_symbols(&g, &d_derivation);
         // Each distinct symbol once: c_kjm = c_kmj, and many coincide, or differ in sign only.
         let mut bound: Vec<(TrigPoly, String)> = Vec::new();
         let mut symbols: [[[Option<Symbol>; 3]; 3]; 3] = Default::default();
+        let mut symbol_scope = Scope::new();
+        let mut christoffel_provenance = Vec::new();
         for k in 0..3 {
             for j in 0..3 {
                 for m in j..3 {
-                    let p = christoffel[k][j][m];
+                    let p = &christoffel[k][j][m];
                     if p.is_zero() {
                         continue;
                     }
                     let same = bound.iter().find_map(|(b, name)| {
-                        if *b == p {
+                        if b == p {
                             Some((name.clone(), 1.0))
                         } else if *b == p.negated() {
                             Some((name.clone(), -1.0))
@@ -146,11 +219,11 @@ impl ChainScope {
                         Some(s) => s,
                         None => {
                             let name = christoffel_name(k, j, m);
-                            let note = bound.is_empty().then_some(
-                                "c_kjm = ½(∂D_kj/∂θ_m + ∂D_km/∂θ_j − ∂D_jm/∂θ_k), each distinct one once; the others are 0 or ±these.",
-                            );
-                            s.bind(&name, note, poly(&p));
-                            bound.push((p, name.clone()));
+                            symbol_scope.bind(&name, None, poly(p));
+                            let what =
+                                format!("c{}{}{}", sub(JOINT_NUMBERS[k]), sub(JOINT_NUMBERS[j]), sub(JOINT_NUMBERS[m]));
+                            christoffel_provenance.extend(provenance(&what, p, &christoffel_derivation[k][j][m]));
+                            bound.push((p.clone(), name.clone()));
                             (name, 1.0)
                         }
                     };
@@ -159,16 +232,35 @@ impl ChainScope {
                 }
             }
         }
-        let mut cs = ChainScope { scope: s, symbols };
+        let mut gravity = Scope::new();
+        let gravity_polys: [TrigPoly; 3] = trig::gravity_vector(&g);
+        let gravity_derivation: [TrigPoly<Derivation>; 3] = trig::gravity_vector(&g);
+        let mut gravity_provenance = Vec::new();
+        for k in 0..3 {
+            gravity.bind(&format!("g{}", JOINT_NUMBERS[k]), None, poly(&gravity_polys[k]));
+            let what = format!("G{}", sub(JOINT_NUMBERS[k]));
+            gravity_provenance.extend(provenance(&what, &gravity_polys[k], &gravity_derivation[k]));
+        }
+        let mut cs = ChainScope {
+            relative,
+            absolute,
+            links,
+            tip,
+            rates,
+            inertia,
+            christoffel: symbol_scope,
+            coriolis: Scope::new(),
+            gravity,
+            symbol_names: bound.into_iter().map(|(_, name)| name).collect(),
+            inertia_provenance,
+            christoffel_provenance,
+            gravity_provenance,
+            symbols,
+        };
+        bind_rates(&mut cs.coriolis);
         for k in 0..3 {
             let value = cs.coriolis_force(k);
-            let note = (k == 0).then_some("(Cθ̇)_k = Σ_jm c_kjm θ̇_j θ̇_m.");
-            cs.scope.bind(&format!("coriolis{}", JOINT_NUMBERS[k]), note, value);
-        }
-        let gravity = trig::gravity_vector(&g);
-        for k in 0..3 {
-            let note = (k == 0).then_some("G = ∂V/∂θ with V = −Σ mᵢ g·cᵢ, expanded in the absolute angles.");
-            cs.scope.bind(&format!("g{}", JOINT_NUMBERS[k]), note, poly(&gravity[k]));
+            cs.coriolis.bind(&format!("coriolis{}", JOINT_NUMBERS[k]), None, value);
         }
         cs
     }
@@ -198,10 +290,6 @@ impl ChainScope {
     }
 }
 
-fn sub(n: &str) -> String {
-    n.chars().map(|c| char::from_u32(0x2080 + c.to_digit(10).unwrap_or(0)).unwrap_or(c)).collect()
-}
-
 /// sin and cos of a sum of two angles whose sines and cosines are bound.
 fn add_angles(s: &mut Scope, name: &str, (a, b): (&str, &str), note: &str) {
     let (sa, ca, sb, cb) = (var(&format!("s{a}")), var(&format!("c{a}")), var(&format!("s{b}")), var(&format!("c{b}")));
@@ -209,7 +297,7 @@ fn add_angles(s: &mut Scope, name: &str, (a, b): (&str, &str), note: &str) {
     s.bind(&format!("c{name}"), None, ca * cb - sa * sb);
 }
 
-/// The results of the kinematic and dynamic functions in the scope's names.
+/// The results of the kinematic and dynamic helpers in the scopes' names.
 pub struct Results {
     pub tip: Expr,
     pub jacobian: Expr,
@@ -274,3 +362,8 @@ pub fn results(cx: &Context, cs: &ChainScope) -> Results {
         gravity: vector(JOINT_NUMBERS.map(|n| var(&format!("g{n}")))),
     }
 }
+
+/// The notation of the derivations in the docs of D, C and G.
+pub const NOTATION: &str = "mᵢ, Iᵢ and cᵢ are body i's mass, pitch inertia and centre of mass (in its frame: \
+`BOOM_CENTRE_OF_MASS_X`, …; 2 boom, 3 arm, 4 bucket), l₂ = `ARM_PIN` and l₃ = `BUCKET_PIN`, g the gravity \
+vector and O₁ = `BOOM_FOOT`; u·v = u_x v_x + u_z v_z and u×v = u_x v_z − u_z v_x, the axis signs folded in.";

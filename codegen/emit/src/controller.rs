@@ -76,45 +76,12 @@ fn gains(g: &ControllerGains) -> TokenStream {
     }
 }
 
-/// One controller type: a cascade of the given kind driving this machine.
-fn controller_type(name: &Ident, machine: &Ident, cascade: TokenStream, law: TokenStream, doc: &str) -> TokenStream {
+/// One controller type: the facade's generated controller of this machine with a law.
+fn controller_type(name: &str, machine: &Ident, law: TokenStream, doc: &str) -> TokenStream {
+    let name = quote::format_ident!("{name}");
     quote! {
         #[doc = #doc]
-        ///
-        /// Call [`Self::step`] every axis sample (`GAINS.axis_sample_time`); the outer law runs
-        /// inside it every `GAINS.sample_time`.
-        #[derive(Clone, Debug)]
-        pub struct #name {
-            cascade: #cascade,
-        }
-
-        impl #name {
-            pub fn new() -> Self {
-                Self { cascade: ::excavator::Cascade::with_law(&#machine, &GAINS, #law) }
-            }
-
-            /// One axis sample: sensor readings and the tip reference in, three valve
-            /// voltages and the diagnostics out.
-            pub fn step(&mut self, reference: &::excavator::TipReference, sensors: &::excavator::Sensors) -> ::excavator::Output {
-                self.cascade.step(&#machine, reference, sensors)
-            }
-
-            /// Forgets all state (integrals, observers, set-points).
-            pub fn reset(&mut self) {
-                self.cascade.reset();
-            }
-
-            /// The cascade, for its state (sliding variables, observer estimates).
-            pub fn cascade(&self) -> &#cascade {
-                &self.cascade
-            }
-        }
-
-        impl Default for #name {
-            fn default() -> Self {
-                Self::new()
-            }
-        }
+        pub type #name = ::excavator::GeneratedController<#machine, #law>;
     }
 }
 
@@ -132,29 +99,21 @@ pub fn module(cx: &Context, loaded: &LoadedSpec, machine: &Ident) -> Result<Toke
     let gains = gains(&g);
     let (m_inv, implicit_step) = (matrix(&m_inv), matrix(&implicit_step));
     let impedance = controller_type(
-        &quote::format_ident!("Controller"),
+        "Controller",
         machine,
-        quote!(::excavator::ImpedanceCascade),
-        quote!(::excavator::impedance::ImpedanceLaw::with_inverses(
-            GAINS.impedance,
-            GAINS.sample_time,
-            M_T_INVERSE,
-            IMPLICIT_STEP_INVERSE
-        )),
+        quote!(::excavator::impedance::ImpedanceLaw),
         " The paper's controller for this machine: sliding-mode impedance control of the bucket tip (eqs. 12–23) over one sliding-mode cylinder controller (eqs. 32–41) and one discontinuous observer (eqs. 29–31) per cylinder, with the spec's gains.",
     );
     let position = controller_type(
-        &quote::format_ident!("PositionController"),
+        "PositionController",
         machine,
-        quote!(::excavator::PositionCascade),
-        quote!(::excavator::position::PositionLaw::new(GAINS.position)),
+        quote!(::excavator::position::PositionLaw),
         " Baseline (a): the pure position controller the paper compares against, over the same cylinder controllers and observers.",
     );
     let hybrid = controller_type(
-        &quote::format_ident!("HybridController"),
+        "HybridController",
         machine,
-        quote!(::excavator::HybridCascade),
-        quote!(::excavator::hybrid::HybridLaw::new(GAINS.hybrid, GAINS.position, GAINS.sample_time)),
+        quote!(::excavator::hybrid::HybridLaw),
         " Baseline (b): hybrid position/force control that switches to force control on contact, over the same cylinder controllers and observers.",
     );
     Ok(quote! {
@@ -169,6 +128,12 @@ pub fn module(cx: &Context, loaded: &LoadedSpec, machine: &Ident) -> Result<Toke
             /// (M_t + B_t·T + K_t·T²)⁻¹, the implicit step of the target impedance at the
             /// outer law's sample time T.
             pub const IMPLICIT_STEP_INVERSE: ::excavator::Matrix3<f64> = #implicit_step;
+
+            impl ::excavator::CompiledGains for #machine {
+                const GAINS: ::excavator::ControllerGains = GAINS;
+                const M_T_INVERSE: ::excavator::Matrix3<f64> = M_T_INVERSE;
+                const IMPLICIT_STEP_INVERSE: ::excavator::Matrix3<f64> = IMPLICIT_STEP_INVERSE;
+            }
 
             #impedance
             #position

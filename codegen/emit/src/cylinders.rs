@@ -93,20 +93,19 @@ fn rotate(a: f64, b: f64) -> (Expr, Expr) {
     (linear(0.0, &[(a, var("c")), (-b, var("s"))]), linear(0.0, &[(a, var("s")), (b, var("c"))]))
 }
 
-/// The inherent functions of one cylinder.
-pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
+/// The inherent functions of one cylinder: y = f(θ) and dy/dθ, the same from (sin α, cos α),
+/// and θ = f⁻¹(y).
+pub fn cylinder_functions(cx: &Context, i: usize) -> [TokenStream; 3] {
     let name = CYLINDERS[i];
     let map = &cx.model.cylinders[i];
     let joint = &cx.spec.linkage.joints[i];
     let cylinder = &cx.spec.cylinders[i];
     let sin_cos_alpha = Expr::call("sin_cos", &[relative_angle(cx, i, var("theta"))]).tokens();
     let length_less_retracted = (var("length") - Expr::num(cylinder.retracted_length)).tokens();
-    let length_of_y = (var("y") + Expr::num(cylinder.retracted_length)).tokens();
+    let retracted = lit(cylinder.retracted_length);
     let stroke = lit(cylinder.stroke);
     let sign = joint.axis_sign;
     let index = int(i);
-    let position = ident(&format!("{name}_cylinder_position"));
-    let moment_arm = ident(&format!("{name}_moment_arm"));
     let angle = ident(&format!("{name}_joint_angle"));
     let kinematics = ident(&format!("{name}_cylinder_kinematics"));
     let kinematics_of = ident(&format!("{name}_cylinder_kinematics_of"));
@@ -114,7 +113,7 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
     // closing expression, in one function of (sin α, cos α) that the chain's dynamics terms
     // call with their own sines and cosines; y and dy/dθ alone take its halves (the
     // optimiser drops the other).
-    let (prelude, arm_tail, inverse_body, what) = match &map.kind {
+    let (prelude, arm_tail, inverse_body, what, [how_forward, how_inverse]) = match &map.kind {
         MapKind::TwoPin { u, v, branch } => {
             let (uv_dot, uv_cross) = (u.dot(v), u.x * v.y - u.y * v.x);
             let (a, b) = (u.norm(), v.norm());
@@ -123,14 +122,12 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
             let (rvx, rvz) = rotate(v.x, v.y);
             let (dx, dz) = (sub(&rvx, &Expr::num(u.x)).tokens(), sub(&rvz, &Expr::num(u.y)).tokens());
             let rotated = quote! {
-                /// The pin-to-pin vector R(α)·v − u (v the pin on the child, u the other,
-                /// from the joint).
                 let dx = #dx;
                 let dz = #dz;
                 let length = sqrt(dx * dx + dz * dz);
             };
             let arm = linear(0.0, &[(uv_dot * sign, var("s")), (uv_cross * sign, var("c"))]);
-            let acos = Expr::call("acos", &[var("c")]);
+            let acos = Expr::try_call("closing_angle", &[Expr::index_number(i), var("y"), var("c")]);
             let branch_acos = if *branch > 0.0 { acos } else { -acos };
             let alpha_value = add(&branch_acos, &angle_shift).tokens();
             let theta = wrapped(cx, i, joint_angle_of(cx, i, var("alpha"))).tokens();
@@ -138,15 +135,15 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
                 rotated,
                 (arm / var("length")).tokens(),
                 quote! {
-                    /// The law of cosines: ℓ² = |u|² + |v|² − 2|u||v|cos φ, φ = α + ∠v − ∠u.
                     let c = #cosine;
-                    if !(-1.0..=1.0).contains(&c) {
-                        return Err(KinematicsError::LinkageCannotClose { cylinder: #index, position: y });
-                    }
                     let alpha = #alpha_value;
                     Ok(#theta)
                 },
                 "a two-pin cylinder; dy/dθ = sign·(u·v sin α + u×v cos α)/|R(α)v − u|",
+                [
+                    "(dx, dz) = R(α)·v − u, the pin-to-pin vector (v the pin on the child, u the other, from the joint).",
+                    "c = cos φ by the law of cosines: ℓ² = |u|² + |v|² − 2|u||v|cos φ, φ = α + ∠v − ∠u (`closing_angle` is acos c, or the error when |c| > 1).",
+                ],
             )
         }
         MapKind::FourBar { g, j, k_child, r_jh, r_hk, side, inverse_side_h, inverse_side_k } => {
@@ -168,10 +165,8 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
             );
             let (ghx, ghz) = (sub(&var("h_x"), &gx).tokens(), sub(&var("h_z"), &gz).tokens());
             let pins = quote! {
-                /// K − O = R(α)·K (the bucket-link pin, from the bucket joint O).
                 let (rkx, rkz) = (#rkx, #rkz);
                 let (kx, kz) = (#kx, #kz);
-                /// H: where the H-link (about J) meets the bucket link (about K).
                 #h_pin
                 let (gh_x, gh_z) = (#ghx, #ghz);
                 let length = sqrt(gh_x * gh_x + gh_z * gh_z);
@@ -194,19 +189,14 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
             (
                 pins,
                 quote! {{
-                    /// K moves along perp(K − O) at dθ; H turns about J at the rate that keeps
-                    /// |H − K| fixed.
                     let (dk_x, dk_z) = (#dkx, #dkz);
                     let (hk_x, hk_z) = (h_x - kx, h_z - kz);
-                    /// perp(H − J).
                     let (pj_x, pj_z) = (#jhx, #jhz);
                     let along = hk_x * pj_x + hk_z * pj_z;
                     let omega_h = if along == 0.0 { 0.0 } else { (hk_x * dk_x + hk_z * dk_z) / along };
                     (gh_x * pj_x * omega_h + gh_z * pj_z * omega_h) / length
                 }},
                 quote! {
-                    /// H from the cylinder length (about G) and the H-link (about J); then K
-                    /// from the bucket link (about H) and the bucket joint (about O).
                     #inverse_h
                     #inverse_k
                     if !(h_meets && k_meets) {
@@ -216,82 +206,49 @@ pub fn cylinder_functions(cx: &Context, i: usize) -> TokenStream {
                     Ok(#theta)
                 },
                 "the bucket's four-bar; dy/dθ from the rate at which H turns about J",
+                [
+                    "(rkx, rkz) = K − O = R(α)·K, the bucket-link pin from the bucket joint O; H (`h_x`, `h_z`) where the H-link (about J) meets the bucket link (about K); dy/dθ: K moves along perp(K − O) = (dk_x, dk_z) at dθ, and H turns about J (perp(H − J) = (pj_x, pj_z)) at the rate that keeps |H − K| fixed.",
+                    "H from the cylinder length (about G) and the H-link (about J); then K from the bucket link (about H) and the bucket joint (about O).",
+                ],
             )
         }
     };
-    let doc_position = format!(" y = f(θ) of the {name} cylinder, m; θ in rad.");
-    let doc_arm = format!(" dy/dθ of the {name} cylinder, m/rad, its entry of Ã (eq. 1): {what}.");
-    let doc_kinematics = format!(" y = f(θ), m, and dy/dθ, m/rad, of the {name} cylinder from one prelude; θ in rad.");
-    let doc_kinematics_of = format!(
-        " [`Self::{kinematics}`] from (sin α, cos α) of the {name} joint's angle α to its parent (shared with the chain)."
-    );
-    let doc_angle = format!(" θ = f⁻¹(y) of the {name} cylinder, rad, wrapped into the joint's range.");
-    let force_model = ident(&format!("{name}_force_model"));
-    let pressure_rates = ident(&format!("{name}_pressure_rates"));
-    let ram_force = ident(&format!("{name}_ram_force"));
-    let doc_force = format!(
-        " eq. 28 (corrected, see docs/paper-notes.md) of the {name} cylinder at y (m), P₁, P₂ (Pa); u (V) selects the flow direction."
-    );
-    let doc_rates = format!(
-        " Ṗ₁, Ṗ₂ of eq. 25 (leakage sign corrected) of the {name} cylinder, Pa/s, at y (m), v (m/s), P₁, P₂ (Pa), u (V)."
-    );
-    let doc_ram = format!(" F = A₁P₁ − A₂P₂ (eq. 27) of the {name} cylinder, N.");
-    quote! {
-        #[doc = #doc_position]
-        #[inline]
-        pub fn #position(theta: f64) -> f64 {
-            Self::#kinematics(theta).0
-        }
-
-        #[doc = #doc_arm]
-        #[inline]
-        pub fn #moment_arm(theta: f64) -> f64 {
-            Self::#kinematics(theta).1
-        }
-
-        #[doc = #doc_kinematics]
-        #[inline]
-        pub fn #kinematics(theta: f64) -> (f64, f64) {
-            let (s, c) = #sin_cos_alpha;
-            Self::#kinematics_of(s, c)
-        }
-
-        #[doc = #doc_kinematics_of]
-        #[inline]
-        pub fn #kinematics_of(s: f64, c: f64) -> (f64, f64) {
-            #prelude
-            (#length_less_retracted, #arm_tail)
-        }
-
-        #[doc = #doc_angle]
-        #[inline]
-        pub fn #angle(y: f64) -> Result<f64, KinematicsError> {
-            if !y.is_finite() {
-                return Err(KinematicsError::NotFinite);
+    let doc_kinematics =
+        format!(" y = f(θ), m, and dy/dθ, m/rad (its entry of Ã, eq. 1), of the {name} cylinder, θ in rad: {what}.");
+    let doc_kinematics_of = [
+        format!(
+            " [`Self::{kinematics}`] from (sin α, cos α) of the {name} joint's angle α to its parent (shared with the chain):"
+        ),
+        format!(" {how_forward}"),
+    ];
+    let doc_angle = [
+        format!(" θ = f⁻¹(y) of the {name} cylinder, rad, wrapped into the joint's range:"),
+        format!(" {how_inverse}"),
+    ];
+    [
+        quote! {
+            #[doc = #doc_kinematics]
+            #[inline]
+            pub fn #kinematics(theta: f64) -> (f64, f64) {
+                let (s, c) = #sin_cos_alpha;
+                Self::#kinematics_of(s, c)
             }
-            if !(0.0..=#stroke).contains(&y) {
-                return Err(KinematicsError::OutsideStroke { cylinder: #index, position: y, stroke: #stroke });
+        },
+        quote! {
+            #(#[doc = #doc_kinematics_of])*
+            #[inline]
+            pub fn #kinematics_of(s: f64, c: f64) -> (f64, f64) {
+                #prelude
+                (#length_less_retracted, #arm_tail)
             }
-            let length = #length_of_y;
-            #inverse_body
-        }
-
-        #[doc = #doc_ram]
-        #[inline]
-        pub fn #ram_force(p1: f64, p2: f64) -> f64 {
-            hydraulics::ram_force(&Self::PARAMETERS.cylinders[#index], p1, p2)
-        }
-
-        #[doc = #doc_force]
-        #[inline]
-        pub fn #force_model(y: f64, p1: f64, p2: f64, u: f64) -> ForceModel {
-            hydraulics::force_model(&Self::PARAMETERS.cylinders[#index], &Self::PARAMETERS.hydraulics, y, p1, p2, u)
-        }
-
-        #[doc = #doc_rates]
-        #[inline]
-        pub fn #pressure_rates(y: f64, v: f64, p1: f64, p2: f64, u: f64) -> (f64, f64) {
-            hydraulics::pressure_rates(&Self::PARAMETERS.cylinders[#index], &Self::PARAMETERS.hydraulics, y, v, p1, p2, u)
-        }
-    }
+        },
+        quote! {
+            #(#[doc = #doc_angle])*
+            #[inline]
+            pub fn #angle(y: f64) -> Result<f64, KinematicsError> {
+                let length = cylinder_length(#index, y, #stroke, #retracted)?;
+                #inverse_body
+            }
+        },
+    ]
 }

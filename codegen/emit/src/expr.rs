@@ -80,7 +80,7 @@ impl BinaryOp {
 }
 
 /// An expression that needs no parentheses in any place: made only by [`Expr::var`],
-/// [`Expr::index`], [`Expr::call`] and [`Expr::tuple`].
+/// [`Expr::index_number`], [`Expr::index`], [`Expr::call`], [`Expr::try_call`] and [`Expr::tuple`].
 #[derive(Clone, Debug)]
 pub struct Atom(TokenStream);
 
@@ -106,6 +106,11 @@ impl Expr {
         Expr::Atom(Atom(path_tokens(path)))
     }
 
+    /// An unsigned integer (an index, a cylinder number), for a call argument.
+    pub fn index_number(x: usize) -> Expr {
+        Expr::Atom(Atom(int(x)))
+    }
+
     /// `name[i]`.
     pub fn index(name: &str, i: usize) -> Expr {
         let (n, i) = (ident(name), int(i));
@@ -117,6 +122,13 @@ impl Expr {
         let f = path_tokens(path);
         let args = args.iter().map(Expr::tokens);
         Expr::Atom(Atom(quote!(#f(#(#args),*))))
+    }
+
+    /// `path(args…)?`: a call whose error the function returns (postfix, so an atom too).
+    pub fn try_call(path: &str, args: &[Expr]) -> Expr {
+        let f = path_tokens(path);
+        let args = args.iter().map(Expr::tokens);
+        Expr::Atom(Atom(quote!(#f(#(#args),*)?)))
     }
 
     /// `(a, b, …)`.
@@ -330,8 +342,9 @@ pub fn square(a: &Expr) -> Expr {
     }
 }
 
-/// One `let` of a scope: the names it binds, an optional note (emitted as a doc comment
-/// on the statement: prettyplease keeps attributes, not comments) and the statement.
+/// One `let` of a scope: the names it binds, an optional note (for the doc of the function
+/// the scope's statements go into: prettyplease keeps attributes, not comments, and a doc
+/// comment on a statement is not one the function's docs show) and the statement.
 struct Binding {
     names: Vec<String>,
     note: Option<String>,
@@ -388,18 +401,21 @@ impl Scope {
                 collect_idents(&b.statement, &mut needed);
             }
         }
-        let statements = self.bindings.iter().zip(keep).filter(|(_, k)| *k).map(|(b, _)| {
-            let statement = &b.statement;
-            match &b.note {
-                Some(note) => {
-                    let note = format!(" {note}");
-                    quote!(#[doc = #note] #statement)
-                }
-                None => statement.clone(),
-            }
-        });
+        let statements = self.bindings.iter().zip(keep).filter(|(_, k)| *k).map(|(b, _)| &b.statement);
         quote!(#(#statements)* #result)
     }
+
+    /// The notes of the bindings, in order.
+    pub fn notes(&self) -> Vec<String> {
+        self.bindings.iter().filter_map(|b| b.note.clone()).collect()
+    }
+}
+
+/// Every identifier in `tokens`.
+pub fn idents(tokens: &TokenStream) -> HashSet<String> {
+    let mut out = HashSet::new();
+    collect_idents(tokens, &mut out);
+    out
 }
 
 fn collect_idents(tokens: &TokenStream, out: &mut HashSet<String>) {
@@ -642,5 +658,7 @@ mod tests {
         let body = s.body(quote!(y + 1.0)).to_string();
         assert!(body.contains("let x") && body.contains("let y") && !body.contains("unused"), "{body}");
         assert!(body.find("let x") < body.find("let y"), "{body}");
+        assert!(!body.contains("twice"), "{body}");
+        assert_eq!(s.notes(), ["twice x"]);
     }
 }

@@ -63,6 +63,10 @@ pub fn inverse_kinematics(cx: &Context, linkage: &LinkageConstants) -> (TokenStr
     let [lo2, lo3, lo4] = lowers;
     let [up2, up3, up4] = uppers;
     let ik = quote! {
+        /// θ = L⁻¹(x): the wrist (bucket pin O₃) = O₄ − R(θ_O4)·TIP, relative to the boom foot O₁,
+        /// is (wx, wz); c = cos(β + γ₂ − γ₁) by the law of cosines in the boom–arm triangle; the
+        /// arm angle β = γ₁ − γ₂ ± elbow, on the machine's own side first. Outside the joint
+        /// limits on both sides, the error names the joint farthest outside (the last of equals).
         fn inverse_kinematics(&self, x: &Vector3<f64>) -> Result<Vector3<f64>, KinematicsError> {
             if !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite()) {
                 return Err(KinematicsError::NotFinite);
@@ -70,11 +74,9 @@ pub fn inverse_kinematics(cx: &Context, linkage: &LinkageConstants) -> (TokenStr
             let psi = x[2];
             let (s_psi, c_psi) = sin_cos(psi);
             let (tip_x, tip_z) = #tip;
-            /// The wrist (bucket pin O₃) = O₄ − R(θ_O4)·TIP, relative to the boom foot O₁.
             let wx = #wx;
             let wz = #wz;
             let r = sqrt(wx * wx + wz * wz);
-            /// cos(β + γ₂ − γ₁) by the law of cosines in the boom–arm triangle.
             let c = #cosine;
             if !(-1.0..=1.0).contains(&c) {
                 return Err(KinematicsError::OutOfReach { distance: r, min: #min, max: #max });
@@ -82,7 +84,6 @@ pub fn inverse_kinematics(cx: &Context, linkage: &LinkageConstants) -> (TokenStr
             let elbow = acos(c);
             let sin_elbow = sqrt((1.0 - c) * (1.0 + c));
             let heading = atan2(wz, wx);
-            /// The arm angle β = γ₁ − γ₂ ± elbow, on the machine's own side first.
             let preferred = #first;
             if preferred.1 == 0.0 {
                 return Ok(preferred.0);
@@ -92,7 +93,6 @@ pub fn inverse_kinematics(cx: &Context, linkage: &LinkageConstants) -> (TokenStr
                 return Ok(other.0);
             }
             let q = if other.1 < preferred.1 { other.0 } else { preferred.0 };
-            /// Report the joint farthest outside its range (the last of equals).
             let (d2, d3, d4) = (
                 distance_to_range(q[0], #lo2, #up2),
                 distance_to_range(q[1], #lo3, #up3),
@@ -111,10 +111,10 @@ pub fn inverse_kinematics(cx: &Context, linkage: &LinkageConstants) -> (TokenStr
     let helper = quote! {
         /// One elbow solution of the inverse kinematics for the arm angle β (with its sine
         /// and cosine), the direction `heading` of the wrist from the boom foot and θ_O4:
-        /// the joint angles wrapped into their ranges and their total distance outside them.
+        /// the joint angles wrapped into their ranges and their total distance outside them;
+        /// (vx, vz) = O₃ − O₁ in the boom frame, ARM_PIN + R(β)·BUCKET_PIN.
         #[inline]
         fn elbow_solution(beta: f64, s_beta: f64, c_beta: f64, heading: f64, psi: f64) -> (Vector3<f64>, f64) {
-            /// O₃ − O₁ in the boom frame: ARM_PIN + R(β)·BUCKET_PIN.
             let vx = #vx;
             let vz = #vz;
             let a2 = heading - atan2(vz, vx);

@@ -53,61 +53,173 @@ impl Family {
     }
 }
 
-/// k + Σ_a (cos_a cos(angle_a) + sin_a sin(angle_a)) over the three angles of a family.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TrigPoly {
-    pub family: Family,
-    pub constant: f64,
-    pub cos: [f64; 3],
-    pub sin: [f64; 3],
+/// What a coefficient of a [`TrigPoly`] is: a number (`f64`), or its [`Derivation`] from the
+/// spec's quantities. The polynomials of this module are built by the same steps for both, so
+/// a derivation is that of the very number the generated code folds in.
+pub trait Coefficient: Clone + PartialEq + std::fmt::Debug {
+    fn zero() -> Self;
+    fn is_zero(&self) -> bool;
+    /// self += factor·other.
+    fn add_scaled(&mut self, other: &Self, factor: f64);
+    /// self += (quantity·sign)·other, the quantity a named number (a mass).
+    fn add_weighted(&mut self, other: &Self, quantity: (f64, &str), sign: f64);
+    /// self += value·sign, the value a named product of the geometry (`m₃(g·c₃)`).
+    fn add_term(&mut self, value: (f64, &str), sign: f64);
 }
 
-impl TrigPoly {
-    pub fn zero(family: Family) -> TrigPoly {
-        TrigPoly { family, constant: 0.0, cos: [0.0; 3], sin: [0.0; 3] }
+impl Coefficient for f64 {
+    fn zero() -> f64 {
+        0.0
     }
 
-    pub fn is_zero(&self) -> bool {
-        self.constant == 0.0 && self.cos.iter().chain(&self.sin).all(|c| *c == 0.0)
+    fn is_zero(&self) -> bool {
+        *self == 0.0
     }
 
-    fn add_scaled(&mut self, other: &TrigPoly, factor: f64) {
-        self.constant += factor * other.constant;
-        for a in 0..3 {
-            self.cos[a] += factor * other.cos[a];
-            self.sin[a] += factor * other.sin[a];
+    fn add_scaled(&mut self, other: &f64, factor: f64) {
+        *self += factor * other;
+    }
+
+    fn add_weighted(&mut self, other: &f64, (quantity, _): (f64, &str), sign: f64) {
+        *self += quantity * sign * other;
+    }
+
+    fn add_term(&mut self, (value, _): (f64, &str), sign: f64) {
+        *self += value * sign;
+    }
+}
+
+/// A coefficient as a sum of named products of the spec's quantities with their factors
+/// (`2m₃(l₂·c₃) − m₄(l₂×c₄)`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Derivation(pub std::collections::BTreeMap<String, f64>);
+
+impl Coefficient for Derivation {
+    fn zero() -> Derivation {
+        Derivation::default()
+    }
+
+    fn is_zero(&self) -> bool {
+        self.0.values().all(|f| *f == 0.0)
+    }
+
+    fn add_scaled(&mut self, other: &Derivation, factor: f64) {
+        for (term, f) in &other.0 {
+            *self.0.entry(term.clone()).or_insert(0.0) += factor * f;
+        }
+        self.0.retain(|_, f| *f != 0.0);
+    }
+
+    fn add_weighted(&mut self, other: &Derivation, (_, quantity): (f64, &str), sign: f64) {
+        for (term, f) in &other.0 {
+            *self.0.entry(format!("{quantity}({term})")).or_insert(0.0) += sign * f;
+        }
+        self.0.retain(|_, f| *f != 0.0);
+    }
+
+    fn add_term(&mut self, (_, name): (f64, &str), sign: f64) {
+        *self.0.entry(name.to_owned()).or_insert(0.0) += sign;
+        self.0.retain(|_, f| *f != 0.0);
+    }
+}
+
+impl std::fmt::Display for Derivation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.0.is_empty() {
+            return f.write_str("0");
+        }
+        for (i, (term, factor)) in self.0.iter().enumerate() {
+            let sign = match (i, *factor < 0.0) {
+                (0, false) => "",
+                (0, true) => "−",
+                (_, false) => " + ",
+                (_, true) => " − ",
+            };
+            let magnitude = match factor.abs() {
+                1.0 => String::new(),
+                0.5 => "½".to_owned(),
+                m => format!("{m}"),
+            };
+            write!(f, "{sign}{magnitude}{term}")?;
+        }
+        Ok(())
+    }
+}
+
+/// k + Σ_a (cos_a cos(angle_a) + sin_a sin(angle_a)) over the three angles of a family.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrigPoly<C = f64> {
+    pub family: Family,
+    pub constant: C,
+    pub cos: [C; 3],
+    pub sin: [C; 3],
+}
+
+impl<C: Coefficient> TrigPoly<C> {
+    pub fn zero(family: Family) -> TrigPoly<C> {
+        TrigPoly {
+            family,
+            constant: C::zero(),
+            cos: std::array::from_fn(|_| C::zero()),
+            sin: std::array::from_fn(|_| C::zero()),
         }
     }
 
-    fn scaled(&self, factor: f64) -> TrigPoly {
+    pub fn is_zero(&self) -> bool {
+        self.constant.is_zero() && self.cos.iter().chain(&self.sin).all(Coefficient::is_zero)
+    }
+
+    fn add_scaled(&mut self, other: &TrigPoly<C>, factor: f64) {
+        self.constant.add_scaled(&other.constant, factor);
+        for a in 0..3 {
+            self.cos[a].add_scaled(&other.cos[a], factor);
+            self.sin[a].add_scaled(&other.sin[a], factor);
+        }
+    }
+
+    fn add_weighted(&mut self, other: &TrigPoly<C>, quantity: (f64, &str), sign: f64) {
+        self.constant.add_weighted(&other.constant, quantity, sign);
+        for a in 0..3 {
+            self.cos[a].add_weighted(&other.cos[a], quantity, sign);
+            self.sin[a].add_weighted(&other.sin[a], quantity, sign);
+        }
+    }
+
+    fn scaled(&self, factor: f64) -> TrigPoly<C> {
         let mut out = TrigPoly::zero(self.family);
         out.add_scaled(self, factor);
         out
     }
 
     /// −self.
-    pub fn negated(&self) -> TrigPoly {
+    pub fn negated(&self) -> TrigPoly<C> {
         self.scaled(-1.0)
     }
 
     /// ∂/∂θ_m, with `signs` the joints' axis signs: d cos(Σα)/dθ_m = −sign_m sin(Σα) when
     /// α_m is in the sum.
-    pub fn derivative(&self, m: usize, signs: [f64; 3]) -> TrigPoly {
-        let mut out = TrigPoly::zero(self.family);
+    pub fn derivative(&self, m: usize, signs: [f64; 3]) -> TrigPoly<C> {
+        let mut out: TrigPoly<C> = TrigPoly::zero(self.family);
         for (a, joints) in self.family.joints().iter().enumerate() {
             if joints[m] {
-                out.cos[a] = signs[m] * self.sin[a];
-                out.sin[a] = -signs[m] * self.cos[a];
+                out.cos[a].add_scaled(&self.sin[a], signs[m]);
+                out.sin[a].add_scaled(&self.cos[a], -signs[m]);
             }
         }
         out
     }
+}
 
+impl TrigPoly {
     /// The value at the given cosines and sines of the family's angles.
     pub fn eval(&self, cos: [f64; 3], sin: [f64; 3]) -> f64 {
         self.constant + (0..3).map(|a| self.cos[a] * cos[a] + self.sin[a] * sin[a]).sum::<f64>()
     }
 }
+
+/// The names of the spec's quantities in derivations: the paper's body numbers (2 boom,
+/// 3 arm, 4 bucket).
+const BODIES: [&str; 3] = ["₂", "₃", "₄"];
 
 /// The constant geometry of the chain in the notation of the module docs.
 #[derive(Clone, Debug)]
@@ -126,6 +238,9 @@ pub struct ChainGeometry {
     pub gravity: Vec2,
 }
 
+/// A vector of the chain with its name in derivations.
+type Named = (Vec2, String);
+
 impl ChainGeometry {
     pub fn new(spec: &MachineSpec) -> ChainGeometry {
         let l = &spec.linkage;
@@ -142,54 +257,63 @@ impl ChainGeometry {
         }
     }
 
-    /// Centre of mass of body i seen from joint k (k ≤ i), as (body, vector in its frame).
-    fn com_from_joint(&self, i: usize, k: usize) -> Vec<(usize, Vec2)> {
-        let mut terms: Vec<(usize, Vec2)> = (k..i).map(|j| (j, self.link[j])).collect();
-        terms.push((i, self.centre_of_mass[i]));
+    /// Centre of mass of body i seen from joint k (k ≤ i), as (body, vector in its frame)
+    /// with the vectors' names: the next joint's origin in each body's frame on the way
+    /// (l₂ = ARM_PIN, l₃ = BUCKET_PIN), the centre of mass cᵢ at the end.
+    fn com_from_joint(&self, i: usize, k: usize) -> Vec<(usize, Named)> {
+        let mut terms: Vec<(usize, Named)> = (k..i).map(|j| (j, (self.link[j], format!("l{}", BODIES[j])))).collect();
+        terms.push((i, (self.centre_of_mass[i], format!("c{}", BODIES[i]))));
         terms
+    }
+
+    fn mass(&self, i: usize) -> (f64, String) {
+        (self.mass[i], format!("m{}", BODIES[i]))
     }
 }
 
 /// (Σ_a R(φ_a)u_a)·(Σ_b R(φ_b)v_b) for vectors on the bodies of the chain.
-fn dot_sums(a: &[(usize, Vec2)], b: &[(usize, Vec2)]) -> TrigPoly {
-    let mut out = TrigPoly::zero(Family::Relative);
-    for &(i, u) in a {
-        for &(j, v) in b {
+fn dot_sums<C: Coefficient>(a: &[(usize, Named)], b: &[(usize, Named)]) -> TrigPoly<C> {
+    let mut out: TrigPoly<C> = TrigPoly::zero(Family::Relative);
+    for (i, u) in a {
+        for (j, v) in b {
             // u·R(φ_hi − φ_lo)v with u on the lower body.
-            let (lo, hi, u, v) = if i <= j { (i, j, u, v) } else { (j, i, v, u) };
+            let (lo, hi, u, v) = if i <= j { (*i, *j, u, v) } else { (*j, *i, v, u) };
+            let dot_term = (dot(u.0, v.0), format!("{}·{}", u.1, v.1));
             // φ_hi − φ_lo for (lo, hi) = (0, 1): α₃; (1, 2): α₄; (0, 2): α₃ + α₄.
-            match (lo, hi) {
-                _ if lo == hi => out.constant += dot(u, v),
-                (0, 1) => add_angle(&mut out, 0, u, v),
-                (1, 2) => add_angle(&mut out, 1, u, v),
-                _ => add_angle(&mut out, 2, u, v),
-            }
+            let angle = match (lo, hi) {
+                _ if lo == hi => {
+                    out.constant.add_term((dot_term.0, &dot_term.1), 1.0);
+                    continue;
+                }
+                (0, 1) => 0,
+                (1, 2) => 1,
+                _ => 2,
+            };
+            out.cos[angle].add_term((dot_term.0, &dot_term.1), 1.0);
+            out.sin[angle].add_term((cross(u.0, v.0), &format!("{}×{}", u.1, v.1)), -1.0);
         }
     }
     out
 }
 
-fn add_angle(p: &mut TrigPoly, a: usize, u: Vec2, v: Vec2) {
-    p.cos[a] += dot(u, v);
-    p.sin[a] -= cross(u, v);
-}
-
 /// The upper triangle of D (row ≤ column) as polynomials in the relative angles.
-pub fn inertia_matrix(g: &ChainGeometry) -> [[TrigPoly; 3]; 3] {
-    let mut d = [[TrigPoly::zero(Family::Relative); 3]; 3];
+pub fn inertia_matrix<C: Coefficient>(g: &ChainGeometry) -> [[TrigPoly<C>; 3]; 3] {
+    let mut d: [[TrigPoly<C>; 3]; 3] =
+        std::array::from_fn(|_| std::array::from_fn(|_| TrigPoly::zero(Family::Relative)));
     for i in 0..3 {
+        let (mass, mass_name) = g.mass(i);
         for k in 0..=i {
             for l in k..=i {
                 let signs = g.sign[k] * g.sign[l];
-                let translation = dot_sums(&g.com_from_joint(i, k), &g.com_from_joint(i, l));
-                d[k][l].add_scaled(&translation, g.mass[i] * signs);
-                d[k][l].constant += g.pitch_inertia[i] * signs;
+                let translation: TrigPoly<C> = dot_sums(&g.com_from_joint(i, k), &g.com_from_joint(i, l));
+                d[k][l].add_weighted(&translation, (mass, &mass_name), signs);
+                d[k][l].constant.add_term((g.pitch_inertia[i], &format!("I{}", BODIES[i])), signs);
             }
         }
     }
     for k in 0..3 {
         for l in 0..k {
-            d[k][l] = d[l][k];
+            d[k][l] = d[l][k].clone();
         }
     }
     d
@@ -197,39 +321,37 @@ pub fn inertia_matrix(g: &ChainGeometry) -> [[TrigPoly; 3]; 3] {
 
 /// The Christoffel symbols c_kjm = ½(∂D_kj/∂θ_m + ∂D_km/∂θ_j − ∂D_jm/∂θ_k), indexed
 /// [k][j][m]; symmetric in j and m.
-pub fn christoffel_symbols(g: &ChainGeometry, d: &[[TrigPoly; 3]; 3]) -> [[[TrigPoly; 3]; 3]; 3] {
+pub fn christoffel_symbols<C: Coefficient>(g: &ChainGeometry, d: &[[TrigPoly<C>; 3]; 3]) -> [[[TrigPoly<C>; 3]; 3]; 3] {
     let dd = |a: usize, b: usize, m: usize| d[a][b].derivative(m, g.sign);
-    let mut c = [[[TrigPoly::zero(Family::Relative); 3]; 3]; 3];
-    for k in 0..3 {
-        for j in 0..3 {
-            for m in 0..3 {
+    std::array::from_fn(|k| {
+        std::array::from_fn(|j| {
+            std::array::from_fn(|m| {
                 let mut s = dd(k, j, m);
                 s.add_scaled(&dd(k, m, j), 1.0);
                 s.add_scaled(&dd(j, m, k), -1.0);
-                c[k][j][m] = s.scaled(0.5);
-            }
-        }
-    }
-    c
+                s.scaled(0.5)
+            })
+        })
+    })
 }
 
 /// V(θ) = −Σ mᵢ g·cᵢ as a polynomial in the absolute angles.
-pub fn potential_energy(g: &ChainGeometry) -> TrigPoly {
-    let mut v = TrigPoly::zero(Family::Absolute);
+pub fn potential_energy<C: Coefficient>(g: &ChainGeometry) -> TrigPoly<C> {
+    let mut v: TrigPoly<C> = TrigPoly::zero(Family::Absolute);
     for i in 0..3 {
-        let m = g.mass[i];
-        v.constant -= m * dot(g.gravity, g.base_origin);
+        let (m, mass) = g.mass(i);
+        v.constant.add_term((m * dot(g.gravity, g.base_origin), &format!("{mass}(g·O₁)")), -1.0);
         // g·R(φ_j)w = cos φ_j (g·w) − sin φ_j (g × w).
-        for (j, w) in g.com_from_joint(i, 0) {
-            v.cos[j] -= m * dot(g.gravity, w);
-            v.sin[j] += m * cross(g.gravity, w);
+        for (j, (w, name)) in g.com_from_joint(i, 0) {
+            v.cos[j].add_term((m * dot(g.gravity, w), &format!("{mass}(g·{name})")), -1.0);
+            v.sin[j].add_term((m * cross(g.gravity, w), &format!("{mass}(g×{name})")), 1.0);
         }
     }
     v
 }
 
 /// G = ∂V/∂θ.
-pub fn gravity_vector(g: &ChainGeometry) -> [TrigPoly; 3] {
+pub fn gravity_vector<C: Coefficient>(g: &ChainGeometry) -> [TrigPoly<C>; 3] {
     let v = potential_energy(g);
     [0, 1, 2].map(|k| v.derivative(k, g.sign))
 }
@@ -268,9 +390,9 @@ mod tests {
         for spec in [pc05(), skewed()] {
             let g = ChainGeometry::new(&spec);
             let model = ReferenceModel::new(&spec);
-            let d = inertia_matrix(&g);
+            let d: [[TrigPoly; 3]; 3] = inertia_matrix(&g);
             let c = christoffel_symbols(&g, &d);
-            let gv = gravity_vector(&g);
+            let gv: [TrigPoly; 3] = gravity_vector(&g);
             for (i, q) in [[0.1, -1.2, -0.7], [0.9, -0.6, 0.3], [-0.4, -2.4, -2.0]].into_iter().enumerate() {
                 let q = Vector3::from(q);
                 let qd = Vector3::new(0.3, -0.5, 0.8 - i as f64);
@@ -294,7 +416,7 @@ mod tests {
     #[test]
     fn d_does_not_depend_on_the_boom_angle() {
         let g = ChainGeometry::new(&skewed());
-        let d = inertia_matrix(&g);
+        let d: [[TrigPoly; 3]; 3] = inertia_matrix(&g);
         for row in &d {
             for p in row {
                 assert!(p.derivative(0, g.sign).is_zero());

@@ -1445,10 +1445,8 @@ excavator.workspace = true
 nalgebra.workspace = true
 
 [dev-dependencies]
-# The generated tests compare with the reference model and read the spec.
-excavator-model.workspace = true
-excavator-spec.workspace = true
-# The expansion snapshot and the allocation tests.
+# The generated self-tests (excavator_tests::self_tests), the expansion snapshot and the
+# allocation tests.
 excavator-tests = { path = "../../tests" }
 
 [lints]

@@ -17,8 +17,8 @@
 //! (a machine crate's `src/lib.rs` is that one line, under `#![no_std]`: see
 //! `generated/pc05`). The path is relative to the invoking crate's `Cargo.toml`. The macro checks the spec as
 //! `excavator check` does; every problem becomes a compile error on the string literal.
-//! A generated crate depends on `excavator` and `nalgebra`; its generated tests also need
-//! `excavator-model` and `excavator-spec` as dev-dependencies.
+//! A generated crate depends on `excavator` and `nalgebra`; its generated tests, one a check
+//! of `excavator_tests::self_tests`, need `excavator-tests` as a dev-dependency.
 
 #![no_std]
 #![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
@@ -27,4 +27,11 @@ pub use excavator_control::*;
 pub use excavator_macros::machine;
 
 pub mod can;
-pub mod support;
+mod controller;
+
+pub use controller::{CompiledGains, FromCompiledGains, GeneratedController};
+
+/// What only generated code uses (the emitter's helpers); not an API.
+#[doc(hidden)]
+#[path = "private.rs"]
+pub mod __private;

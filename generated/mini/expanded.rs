@@ -800,71 +800,21 @@ pub mod can {
         pub const LENGTH: usize = 8;
         /// s.
         pub const CYCLE_TIME: f64 = 0.01;
+        /// The signals' names, in the order of the fields.
+        pub const SIGNALS: [&'static str; 4] = [
+            "boom_angle",
+            "boom_ram_force",
+            "boom_piston_velocity",
+            "boom_head_pressure",
+        ];
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            if data.len() != 8 {
-                return Err(CanError::WrongLength {
-                    message: "boom_status",
-                    expected: 8,
-                    got: data.len(),
-                });
-            }
-            let boom_angle = {
-                let raw = ((u64::from(data[0]) | (u64::from(data[1]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "boom_status",
-                        signal: "boom_angle",
-                        value: 0.0001 * raw as f64,
-                        min: -3.0,
-                        max: 3.0,
-                    });
-                }
-                0.0001 * raw as f64
-            };
-            let boom_ram_force = {
-                let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "boom_status",
-                        signal: "boom_ram_force",
-                        value: 4.0 * raw as f64,
-                        min: -120000.0,
-                        max: 120000.0,
-                    });
-                }
-                4.0 * raw as f64
-            };
-            let boom_piston_velocity = {
-                let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "boom_status",
-                        signal: "boom_piston_velocity",
-                        value: 0.0001 * raw as f64,
-                        min: -3.0,
-                        max: 3.0,
-                    });
-                }
-                0.0001 * raw as f64
-            };
-            let boom_head_pressure = {
-                let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
-                if !(0..=25000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "boom_status",
-                        signal: "boom_head_pressure",
-                        value: 1000.0 * raw as f64,
-                        min: 0.0,
-                        max: 25000000.0,
-                    });
-                }
-                1000.0 * raw as f64
-            };
+            let [boom_angle, boom_ram_force, boom_piston_velocity, boom_head_pressure] = decode_layout_0(
+                Self::NAME,
+                &Self::SIGNALS,
+                data,
+            )?;
             Ok(Self {
                 boom_angle,
                 boom_ram_force,
@@ -875,60 +825,16 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            let mut data = [0u8; 8];
-            let value = self.boom_angle;
-            if !(-3.0..=3.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "boom_status",
-                    signal: "boom_angle",
-                    value,
-                    min: -3.0,
-                    max: 3.0,
-                });
-            }
-            let raw = round(value / 0.0001) as i64;
-            data[0] |= raw as u8;
-            data[1] |= (raw >> 8) as u8;
-            let value = self.boom_ram_force;
-            if !(-120000.0..=120000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "boom_status",
-                    signal: "boom_ram_force",
-                    value,
-                    min: -120000.0,
-                    max: 120000.0,
-                });
-            }
-            let raw = round(value / 4.0) as i64;
-            data[2] |= raw as u8;
-            data[3] |= (raw >> 8) as u8;
-            let value = self.boom_piston_velocity;
-            if !(-3.0..=3.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "boom_status",
-                    signal: "boom_piston_velocity",
-                    value,
-                    min: -3.0,
-                    max: 3.0,
-                });
-            }
-            let raw = round(value / 0.0001) as i64;
-            data[4] |= raw as u8;
-            data[5] |= (raw >> 8) as u8;
-            let value = self.boom_head_pressure;
-            if !(0.0..=25000000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "boom_status",
-                    signal: "boom_head_pressure",
-                    value,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            let raw = round(value / 1000.0) as i64;
-            data[6] |= raw as u8;
-            data[7] |= (raw >> 8) as u8;
-            Ok(data)
+            encode_layout_0(
+                Self::NAME,
+                &Self::SIGNALS,
+                [
+                    self.boom_angle,
+                    self.boom_ram_force,
+                    self.boom_piston_velocity,
+                    self.boom_head_pressure,
+                ],
+            )
         }
     }
     /// `arm_status`: ID 0x182, 8 bytes, every 0.01 s, from the machine to the controller.
@@ -951,71 +857,21 @@ pub mod can {
         pub const LENGTH: usize = 8;
         /// s.
         pub const CYCLE_TIME: f64 = 0.01;
+        /// The signals' names, in the order of the fields.
+        pub const SIGNALS: [&'static str; 4] = [
+            "arm_angle",
+            "arm_ram_force",
+            "arm_piston_velocity",
+            "arm_head_pressure",
+        ];
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            if data.len() != 8 {
-                return Err(CanError::WrongLength {
-                    message: "arm_status",
-                    expected: 8,
-                    got: data.len(),
-                });
-            }
-            let arm_angle = {
-                let raw = ((u64::from(data[0]) | (u64::from(data[1]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "arm_status",
-                        signal: "arm_angle",
-                        value: 0.0001 * raw as f64,
-                        min: -3.0,
-                        max: 3.0,
-                    });
-                }
-                0.0001 * raw as f64
-            };
-            let arm_ram_force = {
-                let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "arm_status",
-                        signal: "arm_ram_force",
-                        value: 4.0 * raw as f64,
-                        min: -120000.0,
-                        max: 120000.0,
-                    });
-                }
-                4.0 * raw as f64
-            };
-            let arm_piston_velocity = {
-                let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "arm_status",
-                        signal: "arm_piston_velocity",
-                        value: 0.0001 * raw as f64,
-                        min: -3.0,
-                        max: 3.0,
-                    });
-                }
-                0.0001 * raw as f64
-            };
-            let arm_head_pressure = {
-                let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
-                if !(0..=25000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "arm_status",
-                        signal: "arm_head_pressure",
-                        value: 1000.0 * raw as f64,
-                        min: 0.0,
-                        max: 25000000.0,
-                    });
-                }
-                1000.0 * raw as f64
-            };
+            let [arm_angle, arm_ram_force, arm_piston_velocity, arm_head_pressure] = decode_layout_0(
+                Self::NAME,
+                &Self::SIGNALS,
+                data,
+            )?;
             Ok(Self {
                 arm_angle,
                 arm_ram_force,
@@ -1026,60 +882,16 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            let mut data = [0u8; 8];
-            let value = self.arm_angle;
-            if !(-3.0..=3.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "arm_status",
-                    signal: "arm_angle",
-                    value,
-                    min: -3.0,
-                    max: 3.0,
-                });
-            }
-            let raw = round(value / 0.0001) as i64;
-            data[0] |= raw as u8;
-            data[1] |= (raw >> 8) as u8;
-            let value = self.arm_ram_force;
-            if !(-120000.0..=120000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "arm_status",
-                    signal: "arm_ram_force",
-                    value,
-                    min: -120000.0,
-                    max: 120000.0,
-                });
-            }
-            let raw = round(value / 4.0) as i64;
-            data[2] |= raw as u8;
-            data[3] |= (raw >> 8) as u8;
-            let value = self.arm_piston_velocity;
-            if !(-3.0..=3.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "arm_status",
-                    signal: "arm_piston_velocity",
-                    value,
-                    min: -3.0,
-                    max: 3.0,
-                });
-            }
-            let raw = round(value / 0.0001) as i64;
-            data[4] |= raw as u8;
-            data[5] |= (raw >> 8) as u8;
-            let value = self.arm_head_pressure;
-            if !(0.0..=25000000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "arm_status",
-                    signal: "arm_head_pressure",
-                    value,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            let raw = round(value / 1000.0) as i64;
-            data[6] |= raw as u8;
-            data[7] |= (raw >> 8) as u8;
-            Ok(data)
+            encode_layout_0(
+                Self::NAME,
+                &Self::SIGNALS,
+                [
+                    self.arm_angle,
+                    self.arm_ram_force,
+                    self.arm_piston_velocity,
+                    self.arm_head_pressure,
+                ],
+            )
         }
     }
     /// `bucket_status`: ID 0x183, 8 bytes, every 0.01 s, from the machine to the controller.
@@ -1102,71 +914,18 @@ pub mod can {
         pub const LENGTH: usize = 8;
         /// s.
         pub const CYCLE_TIME: f64 = 0.01;
+        /// The signals' names, in the order of the fields.
+        pub const SIGNALS: [&'static str; 4] = [
+            "bucket_angle",
+            "bucket_ram_force",
+            "bucket_piston_velocity",
+            "bucket_head_pressure",
+        ];
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            if data.len() != 8 {
-                return Err(CanError::WrongLength {
-                    message: "bucket_status",
-                    expected: 8,
-                    got: data.len(),
-                });
-            }
-            let bucket_angle = {
-                let raw = ((u64::from(data[0]) | (u64::from(data[1]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "bucket_status",
-                        signal: "bucket_angle",
-                        value: 0.0001 * raw as f64,
-                        min: -3.0,
-                        max: 3.0,
-                    });
-                }
-                0.0001 * raw as f64
-            };
-            let bucket_ram_force = {
-                let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "bucket_status",
-                        signal: "bucket_ram_force",
-                        value: 4.0 * raw as f64,
-                        min: -120000.0,
-                        max: 120000.0,
-                    });
-                }
-                4.0 * raw as f64
-            };
-            let bucket_piston_velocity = {
-                let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "bucket_status",
-                        signal: "bucket_piston_velocity",
-                        value: 0.0001 * raw as f64,
-                        min: -3.0,
-                        max: 3.0,
-                    });
-                }
-                0.0001 * raw as f64
-            };
-            let bucket_head_pressure = {
-                let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
-                if !(0..=25000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "bucket_status",
-                        signal: "bucket_head_pressure",
-                        value: 1000.0 * raw as f64,
-                        min: 0.0,
-                        max: 25000000.0,
-                    });
-                }
-                1000.0 * raw as f64
-            };
+            let [bucket_angle, bucket_ram_force, bucket_piston_velocity,
+            bucket_head_pressure] = decode_layout_0(Self::NAME, &Self::SIGNALS, data)?;
             Ok(Self {
                 bucket_angle,
                 bucket_ram_force,
@@ -1177,60 +936,16 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            let mut data = [0u8; 8];
-            let value = self.bucket_angle;
-            if !(-3.0..=3.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "bucket_status",
-                    signal: "bucket_angle",
-                    value,
-                    min: -3.0,
-                    max: 3.0,
-                });
-            }
-            let raw = round(value / 0.0001) as i64;
-            data[0] |= raw as u8;
-            data[1] |= (raw >> 8) as u8;
-            let value = self.bucket_ram_force;
-            if !(-120000.0..=120000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "bucket_status",
-                    signal: "bucket_ram_force",
-                    value,
-                    min: -120000.0,
-                    max: 120000.0,
-                });
-            }
-            let raw = round(value / 4.0) as i64;
-            data[2] |= raw as u8;
-            data[3] |= (raw >> 8) as u8;
-            let value = self.bucket_piston_velocity;
-            if !(-3.0..=3.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "bucket_status",
-                    signal: "bucket_piston_velocity",
-                    value,
-                    min: -3.0,
-                    max: 3.0,
-                });
-            }
-            let raw = round(value / 0.0001) as i64;
-            data[4] |= raw as u8;
-            data[5] |= (raw >> 8) as u8;
-            let value = self.bucket_head_pressure;
-            if !(0.0..=25000000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "bucket_status",
-                    signal: "bucket_head_pressure",
-                    value,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            let raw = round(value / 1000.0) as i64;
-            data[6] |= raw as u8;
-            data[7] |= (raw >> 8) as u8;
-            Ok(data)
+            encode_layout_0(
+                Self::NAME,
+                &Self::SIGNALS,
+                [
+                    self.bucket_angle,
+                    self.bucket_ram_force,
+                    self.bucket_piston_velocity,
+                    self.bucket_head_pressure,
+                ],
+            )
         }
     }
     /// `rod_pressures`: ID 0x184, 8 bytes, every 0.01 s, from the machine to the controller.
@@ -1253,68 +968,21 @@ pub mod can {
         pub const LENGTH: usize = 8;
         /// s.
         pub const CYCLE_TIME: f64 = 0.01;
+        /// The signals' names, in the order of the fields.
+        pub const SIGNALS: [&'static str; 4] = [
+            "boom_rod_pressure",
+            "arm_rod_pressure",
+            "bucket_rod_pressure",
+            "supply",
+        ];
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            if data.len() != 8 {
-                return Err(CanError::WrongLength {
-                    message: "rod_pressures",
-                    expected: 8,
-                    got: data.len(),
-                });
-            }
-            let boom_rod_pressure = {
-                let raw = (u64::from(data[0]) | (u64::from(data[1]) << 8)) as i64;
-                if !(0..=25000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "rod_pressures",
-                        signal: "boom_rod_pressure",
-                        value: 1000.0 * raw as f64,
-                        min: 0.0,
-                        max: 25000000.0,
-                    });
-                }
-                1000.0 * raw as f64
-            };
-            let arm_rod_pressure = {
-                let raw = (u64::from(data[2]) | (u64::from(data[3]) << 8)) as i64;
-                if !(0..=25000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "rod_pressures",
-                        signal: "arm_rod_pressure",
-                        value: 1000.0 * raw as f64,
-                        min: 0.0,
-                        max: 25000000.0,
-                    });
-                }
-                1000.0 * raw as f64
-            };
-            let bucket_rod_pressure = {
-                let raw = (u64::from(data[4]) | (u64::from(data[5]) << 8)) as i64;
-                if !(0..=25000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "rod_pressures",
-                        signal: "bucket_rod_pressure",
-                        value: 1000.0 * raw as f64,
-                        min: 0.0,
-                        max: 25000000.0,
-                    });
-                }
-                1000.0 * raw as f64
-            };
-            let supply = {
-                let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
-                if !(0..=25000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "rod_pressures",
-                        signal: "supply",
-                        value: 1000.0 * raw as f64,
-                        min: 0.0,
-                        max: 25000000.0,
-                    });
-                }
-                1000.0 * raw as f64
-            };
+            let [boom_rod_pressure, arm_rod_pressure, bucket_rod_pressure, supply] = decode_layout_1(
+                Self::NAME,
+                &Self::SIGNALS,
+                data,
+            )?;
             Ok(Self {
                 boom_rod_pressure,
                 arm_rod_pressure,
@@ -1325,60 +993,16 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            let mut data = [0u8; 8];
-            let value = self.boom_rod_pressure;
-            if !(0.0..=25000000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "rod_pressures",
-                    signal: "boom_rod_pressure",
-                    value,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            let raw = round(value / 1000.0) as i64;
-            data[0] |= raw as u8;
-            data[1] |= (raw >> 8) as u8;
-            let value = self.arm_rod_pressure;
-            if !(0.0..=25000000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "rod_pressures",
-                    signal: "arm_rod_pressure",
-                    value,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            let raw = round(value / 1000.0) as i64;
-            data[2] |= raw as u8;
-            data[3] |= (raw >> 8) as u8;
-            let value = self.bucket_rod_pressure;
-            if !(0.0..=25000000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "rod_pressures",
-                    signal: "bucket_rod_pressure",
-                    value,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            let raw = round(value / 1000.0) as i64;
-            data[4] |= raw as u8;
-            data[5] |= (raw >> 8) as u8;
-            let value = self.supply;
-            if !(0.0..=25000000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "rod_pressures",
-                    signal: "supply",
-                    value,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            let raw = round(value / 1000.0) as i64;
-            data[6] |= raw as u8;
-            data[7] |= (raw >> 8) as u8;
-            Ok(data)
+            encode_layout_1(
+                Self::NAME,
+                &Self::SIGNALS,
+                [
+                    self.boom_rod_pressure,
+                    self.arm_rod_pressure,
+                    self.bucket_rod_pressure,
+                    self.supply,
+                ],
+            )
         }
     }
     /// `axis_command`: ID 0x200, 1 bytes, every 0.01 s, from the controller to the machine.
@@ -1395,48 +1019,18 @@ pub mod can {
         pub const LENGTH: usize = 1;
         /// s.
         pub const CYCLE_TIME: f64 = 0.01;
+        /// The signals' names, in the order of the fields.
+        pub const SIGNALS: [&'static str; 1] = ["enable"];
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            if data.len() != 1 {
-                return Err(CanError::WrongLength {
-                    message: "axis_command",
-                    expected: 1,
-                    got: data.len(),
-                });
-            }
-            let enable = {
-                let raw = ((u64::from(data[0]) & 1)) as i64;
-                if !(0..=1).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "axis_command",
-                        signal: "enable",
-                        value: 1.0 * raw as f64,
-                        min: 0.0,
-                        max: 1.0,
-                    });
-                }
-                1.0 * raw as f64
-            };
+            let [enable] = decode_layout_2(Self::NAME, &Self::SIGNALS, data)?;
             Ok(Self { enable })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 1], CanError> {
-            let mut data = [0u8; 1];
-            let value = self.enable;
-            if !(0.0..=1.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "axis_command",
-                    signal: "enable",
-                    value,
-                    min: 0.0,
-                    max: 1.0,
-                });
-            }
-            let raw = round(value / 1.0) as i64;
-            data[0] |= (raw as u8 & 1);
-            Ok(data)
+            encode_layout_2(Self::NAME, &Self::SIGNALS, [self.enable])
         }
     }
     /// `boom_setpoint`: ID 0x201, 8 bytes, every 0.01 s, from the controller to the machine.
@@ -1459,71 +1053,22 @@ pub mod can {
         pub const LENGTH: usize = 8;
         /// s.
         pub const CYCLE_TIME: f64 = 0.01;
+        /// The signals' names, in the order of the fields.
+        pub const SIGNALS: [&'static str; 4] = [
+            "boom_position_setpoint",
+            "boom_velocity_setpoint",
+            "boom_acceleration_setpoint",
+            "boom_force_setpoint",
+        ];
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            if data.len() != 8 {
-                return Err(CanError::WrongLength {
-                    message: "boom_setpoint",
-                    expected: 8,
-                    got: data.len(),
-                });
-            }
-            let boom_position_setpoint = {
-                let raw = (u64::from(data[0]) | (u64::from(data[1]) << 8)) as i64;
-                if !(0..=60000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "boom_setpoint",
-                        signal: "boom_position_setpoint",
-                        value: 1e-5 * raw as f64,
-                        min: 0.0,
-                        max: 0.6,
-                    });
-                }
-                1e-5 * raw as f64
-            };
-            let boom_velocity_setpoint = {
-                let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "boom_setpoint",
-                        signal: "boom_velocity_setpoint",
-                        value: 0.0001 * raw as f64,
-                        min: -3.0,
-                        max: 3.0,
-                    });
-                }
-                0.0001 * raw as f64
-            };
-            let boom_acceleration_setpoint = {
-                let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "boom_setpoint",
-                        signal: "boom_acceleration_setpoint",
-                        value: 0.001 * raw as f64,
-                        min: -30.0,
-                        max: 30.0,
-                    });
-                }
-                0.001 * raw as f64
-            };
-            let boom_force_setpoint = {
-                let raw = ((u64::from(data[6]) | (u64::from(data[7]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "boom_setpoint",
-                        signal: "boom_force_setpoint",
-                        value: 4.0 * raw as f64,
-                        min: -120000.0,
-                        max: 120000.0,
-                    });
-                }
-                4.0 * raw as f64
-            };
+            let [boom_position_setpoint, boom_velocity_setpoint,
+            boom_acceleration_setpoint, boom_force_setpoint] = decode_layout_3(
+                Self::NAME,
+                &Self::SIGNALS,
+                data,
+            )?;
             Ok(Self {
                 boom_position_setpoint,
                 boom_velocity_setpoint,
@@ -1534,60 +1079,16 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            let mut data = [0u8; 8];
-            let value = self.boom_position_setpoint;
-            if !(0.0..=0.6).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "boom_setpoint",
-                    signal: "boom_position_setpoint",
-                    value,
-                    min: 0.0,
-                    max: 0.6,
-                });
-            }
-            let raw = round(value / 1e-5) as i64;
-            data[0] |= raw as u8;
-            data[1] |= (raw >> 8) as u8;
-            let value = self.boom_velocity_setpoint;
-            if !(-3.0..=3.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "boom_setpoint",
-                    signal: "boom_velocity_setpoint",
-                    value,
-                    min: -3.0,
-                    max: 3.0,
-                });
-            }
-            let raw = round(value / 0.0001) as i64;
-            data[2] |= raw as u8;
-            data[3] |= (raw >> 8) as u8;
-            let value = self.boom_acceleration_setpoint;
-            if !(-30.0..=30.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "boom_setpoint",
-                    signal: "boom_acceleration_setpoint",
-                    value,
-                    min: -30.0,
-                    max: 30.0,
-                });
-            }
-            let raw = round(value / 0.001) as i64;
-            data[4] |= raw as u8;
-            data[5] |= (raw >> 8) as u8;
-            let value = self.boom_force_setpoint;
-            if !(-120000.0..=120000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "boom_setpoint",
-                    signal: "boom_force_setpoint",
-                    value,
-                    min: -120000.0,
-                    max: 120000.0,
-                });
-            }
-            let raw = round(value / 4.0) as i64;
-            data[6] |= raw as u8;
-            data[7] |= (raw >> 8) as u8;
-            Ok(data)
+            encode_layout_3(
+                Self::NAME,
+                &Self::SIGNALS,
+                [
+                    self.boom_position_setpoint,
+                    self.boom_velocity_setpoint,
+                    self.boom_acceleration_setpoint,
+                    self.boom_force_setpoint,
+                ],
+            )
         }
     }
     /// `arm_setpoint`: ID 0x202, 8 bytes, every 0.01 s, from the controller to the machine.
@@ -1610,71 +1111,18 @@ pub mod can {
         pub const LENGTH: usize = 8;
         /// s.
         pub const CYCLE_TIME: f64 = 0.01;
+        /// The signals' names, in the order of the fields.
+        pub const SIGNALS: [&'static str; 4] = [
+            "arm_position_setpoint",
+            "arm_velocity_setpoint",
+            "arm_acceleration_setpoint",
+            "arm_force_setpoint",
+        ];
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            if data.len() != 8 {
-                return Err(CanError::WrongLength {
-                    message: "arm_setpoint",
-                    expected: 8,
-                    got: data.len(),
-                });
-            }
-            let arm_position_setpoint = {
-                let raw = (u64::from(data[0]) | (u64::from(data[1]) << 8)) as i64;
-                if !(0..=60000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "arm_setpoint",
-                        signal: "arm_position_setpoint",
-                        value: 1e-5 * raw as f64,
-                        min: 0.0,
-                        max: 0.6,
-                    });
-                }
-                1e-5 * raw as f64
-            };
-            let arm_velocity_setpoint = {
-                let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "arm_setpoint",
-                        signal: "arm_velocity_setpoint",
-                        value: 0.0001 * raw as f64,
-                        min: -3.0,
-                        max: 3.0,
-                    });
-                }
-                0.0001 * raw as f64
-            };
-            let arm_acceleration_setpoint = {
-                let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "arm_setpoint",
-                        signal: "arm_acceleration_setpoint",
-                        value: 0.001 * raw as f64,
-                        min: -30.0,
-                        max: 30.0,
-                    });
-                }
-                0.001 * raw as f64
-            };
-            let arm_force_setpoint = {
-                let raw = ((u64::from(data[6]) | (u64::from(data[7]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "arm_setpoint",
-                        signal: "arm_force_setpoint",
-                        value: 4.0 * raw as f64,
-                        min: -120000.0,
-                        max: 120000.0,
-                    });
-                }
-                4.0 * raw as f64
-            };
+            let [arm_position_setpoint, arm_velocity_setpoint, arm_acceleration_setpoint,
+            arm_force_setpoint] = decode_layout_3(Self::NAME, &Self::SIGNALS, data)?;
             Ok(Self {
                 arm_position_setpoint,
                 arm_velocity_setpoint,
@@ -1685,60 +1133,16 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            let mut data = [0u8; 8];
-            let value = self.arm_position_setpoint;
-            if !(0.0..=0.6).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "arm_setpoint",
-                    signal: "arm_position_setpoint",
-                    value,
-                    min: 0.0,
-                    max: 0.6,
-                });
-            }
-            let raw = round(value / 1e-5) as i64;
-            data[0] |= raw as u8;
-            data[1] |= (raw >> 8) as u8;
-            let value = self.arm_velocity_setpoint;
-            if !(-3.0..=3.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "arm_setpoint",
-                    signal: "arm_velocity_setpoint",
-                    value,
-                    min: -3.0,
-                    max: 3.0,
-                });
-            }
-            let raw = round(value / 0.0001) as i64;
-            data[2] |= raw as u8;
-            data[3] |= (raw >> 8) as u8;
-            let value = self.arm_acceleration_setpoint;
-            if !(-30.0..=30.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "arm_setpoint",
-                    signal: "arm_acceleration_setpoint",
-                    value,
-                    min: -30.0,
-                    max: 30.0,
-                });
-            }
-            let raw = round(value / 0.001) as i64;
-            data[4] |= raw as u8;
-            data[5] |= (raw >> 8) as u8;
-            let value = self.arm_force_setpoint;
-            if !(-120000.0..=120000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "arm_setpoint",
-                    signal: "arm_force_setpoint",
-                    value,
-                    min: -120000.0,
-                    max: 120000.0,
-                });
-            }
-            let raw = round(value / 4.0) as i64;
-            data[6] |= raw as u8;
-            data[7] |= (raw >> 8) as u8;
-            Ok(data)
+            encode_layout_3(
+                Self::NAME,
+                &Self::SIGNALS,
+                [
+                    self.arm_position_setpoint,
+                    self.arm_velocity_setpoint,
+                    self.arm_acceleration_setpoint,
+                    self.arm_force_setpoint,
+                ],
+            )
         }
     }
     /// `bucket_setpoint`: ID 0x203, 8 bytes, every 0.01 s, from the controller to the machine.
@@ -1761,71 +1165,22 @@ pub mod can {
         pub const LENGTH: usize = 8;
         /// s.
         pub const CYCLE_TIME: f64 = 0.01;
+        /// The signals' names, in the order of the fields.
+        pub const SIGNALS: [&'static str; 4] = [
+            "bucket_position_setpoint",
+            "bucket_velocity_setpoint",
+            "bucket_acceleration_setpoint",
+            "bucket_force_setpoint",
+        ];
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            if data.len() != 8 {
-                return Err(CanError::WrongLength {
-                    message: "bucket_setpoint",
-                    expected: 8,
-                    got: data.len(),
-                });
-            }
-            let bucket_position_setpoint = {
-                let raw = (u64::from(data[0]) | (u64::from(data[1]) << 8)) as i64;
-                if !(0..=60000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "bucket_setpoint",
-                        signal: "bucket_position_setpoint",
-                        value: 1e-5 * raw as f64,
-                        min: 0.0,
-                        max: 0.6,
-                    });
-                }
-                1e-5 * raw as f64
-            };
-            let bucket_velocity_setpoint = {
-                let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "bucket_setpoint",
-                        signal: "bucket_velocity_setpoint",
-                        value: 0.0001 * raw as f64,
-                        min: -3.0,
-                        max: 3.0,
-                    });
-                }
-                0.0001 * raw as f64
-            };
-            let bucket_acceleration_setpoint = {
-                let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "bucket_setpoint",
-                        signal: "bucket_acceleration_setpoint",
-                        value: 0.001 * raw as f64,
-                        min: -30.0,
-                        max: 30.0,
-                    });
-                }
-                0.001 * raw as f64
-            };
-            let bucket_force_setpoint = {
-                let raw = ((u64::from(data[6]) | (u64::from(data[7]) << 8)) << 48) as i64
-                    >> 48;
-                if !(-30000..=30000).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "bucket_setpoint",
-                        signal: "bucket_force_setpoint",
-                        value: 4.0 * raw as f64,
-                        min: -120000.0,
-                        max: 120000.0,
-                    });
-                }
-                4.0 * raw as f64
-            };
+            let [bucket_position_setpoint, bucket_velocity_setpoint,
+            bucket_acceleration_setpoint, bucket_force_setpoint] = decode_layout_3(
+                Self::NAME,
+                &Self::SIGNALS,
+                data,
+            )?;
             Ok(Self {
                 bucket_position_setpoint,
                 bucket_velocity_setpoint,
@@ -1836,60 +1191,16 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            let mut data = [0u8; 8];
-            let value = self.bucket_position_setpoint;
-            if !(0.0..=0.6).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "bucket_setpoint",
-                    signal: "bucket_position_setpoint",
-                    value,
-                    min: 0.0,
-                    max: 0.6,
-                });
-            }
-            let raw = round(value / 1e-5) as i64;
-            data[0] |= raw as u8;
-            data[1] |= (raw >> 8) as u8;
-            let value = self.bucket_velocity_setpoint;
-            if !(-3.0..=3.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "bucket_setpoint",
-                    signal: "bucket_velocity_setpoint",
-                    value,
-                    min: -3.0,
-                    max: 3.0,
-                });
-            }
-            let raw = round(value / 0.0001) as i64;
-            data[2] |= raw as u8;
-            data[3] |= (raw >> 8) as u8;
-            let value = self.bucket_acceleration_setpoint;
-            if !(-30.0..=30.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "bucket_setpoint",
-                    signal: "bucket_acceleration_setpoint",
-                    value,
-                    min: -30.0,
-                    max: 30.0,
-                });
-            }
-            let raw = round(value / 0.001) as i64;
-            data[4] |= raw as u8;
-            data[5] |= (raw >> 8) as u8;
-            let value = self.bucket_force_setpoint;
-            if !(-120000.0..=120000.0).contains(&value) {
-                return Err(CanError::OutOfRange {
-                    message: "bucket_setpoint",
-                    signal: "bucket_force_setpoint",
-                    value,
-                    min: -120000.0,
-                    max: 120000.0,
-                });
-            }
-            let raw = round(value / 4.0) as i64;
-            data[6] |= raw as u8;
-            data[7] |= (raw >> 8) as u8;
-            Ok(data)
+            encode_layout_3(
+                Self::NAME,
+                &Self::SIGNALS,
+                [
+                    self.bucket_position_setpoint,
+                    self.bucket_velocity_setpoint,
+                    self.bucket_acceleration_setpoint,
+                    self.bucket_force_setpoint,
+                ],
+            )
         }
     }
     /// `emergency_stop`: ID 0x80, 1 bytes, every 0.1 s, from the machine to the controller.
@@ -1906,49 +1217,466 @@ pub mod can {
         pub const LENGTH: usize = 1;
         /// s.
         pub const CYCLE_TIME: f64 = 0.1;
+        /// The signals' names, in the order of the fields.
+        pub const SIGNALS: [&'static str; 1] = ["stop"];
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            if data.len() != 1 {
-                return Err(CanError::WrongLength {
-                    message: "emergency_stop",
-                    expected: 1,
-                    got: data.len(),
-                });
-            }
-            let stop = {
-                let raw = ((u64::from(data[0]) & 1)) as i64;
-                if !(0..=1).contains(&raw) {
-                    return Err(CanError::OutOfRange {
-                        message: "emergency_stop",
-                        signal: "stop",
-                        value: 1.0 * raw as f64,
-                        min: 0.0,
-                        max: 1.0,
-                    });
-                }
-                1.0 * raw as f64
-            };
+            let [stop] = decode_layout_2(Self::NAME, &Self::SIGNALS, data)?;
             Ok(Self { stop })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 1], CanError> {
-            let mut data = [0u8; 1];
-            let value = self.stop;
-            if !(0.0..=1.0).contains(&value) {
+            encode_layout_2(Self::NAME, &Self::SIGNALS, [self.stop])
+        }
+    }
+    /// The signals of `boom_status`, `arm_status`, `bucket_status` from their data bytes, scaled to SI and checked against their ranges (`message` and `signals` name them in the errors).
+    #[inline(always)]
+    fn decode_layout_0(
+        message: &'static str,
+        signals: &[&'static str; 4],
+        data: &[u8],
+    ) -> Result<[f64; 4], CanError> {
+        if data.len() != 8 {
+            return Err(CanError::WrongLength {
+                message,
+                expected: 8,
+                got: data.len(),
+            });
+        }
+        let signal_0 = {
+            let raw = ((u64::from(data[0]) | (u64::from(data[1]) << 8)) << 48) as i64
+                >> 48;
+            if !(-30000..=30000).contains(&raw) {
                 return Err(CanError::OutOfRange {
-                    message: "emergency_stop",
-                    signal: "stop",
-                    value,
+                    message,
+                    signal: signals[0],
+                    value: 0.0001 * raw as f64,
+                    min: -3.0,
+                    max: 3.0,
+                });
+            }
+            0.0001 * raw as f64
+        };
+        let signal_1 = {
+            let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
+                >> 48;
+            if !(-30000..=30000).contains(&raw) {
+                return Err(CanError::OutOfRange {
+                    message,
+                    signal: signals[1],
+                    value: 4.0 * raw as f64,
+                    min: -120000.0,
+                    max: 120000.0,
+                });
+            }
+            4.0 * raw as f64
+        };
+        let signal_2 = {
+            let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
+                >> 48;
+            if !(-30000..=30000).contains(&raw) {
+                return Err(CanError::OutOfRange {
+                    message,
+                    signal: signals[2],
+                    value: 0.0001 * raw as f64,
+                    min: -3.0,
+                    max: 3.0,
+                });
+            }
+            0.0001 * raw as f64
+        };
+        let signal_3 = {
+            let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
+            if !(0..=25000).contains(&raw) {
+                return Err(CanError::OutOfRange {
+                    message,
+                    signal: signals[3],
+                    value: 1000.0 * raw as f64,
+                    min: 0.0,
+                    max: 25000000.0,
+                });
+            }
+            1000.0 * raw as f64
+        };
+        Ok([signal_0, signal_1, signal_2, signal_3])
+    }
+    /// The data bytes of `boom_status`, `arm_status`, `bucket_status`; a signal outside its declared range (or not a number) is an error, never a wrapped or saturated value.
+    #[inline(always)]
+    fn encode_layout_0(
+        message: &'static str,
+        signals: &[&'static str; 4],
+        values: [f64; 4],
+    ) -> Result<[u8; 8], CanError> {
+        let mut data = [0u8; 8];
+        let value = values[0];
+        if !(-3.0..=3.0).contains(&value) {
+            return Err(CanError::OutOfRange {
+                message,
+                signal: signals[0],
+                value,
+                min: -3.0,
+                max: 3.0,
+            });
+        }
+        let raw = round(value / 0.0001) as i64;
+        data[0] |= raw as u8;
+        data[1] |= (raw >> 8) as u8;
+        let value = values[1];
+        if !(-120000.0..=120000.0).contains(&value) {
+            return Err(CanError::OutOfRange {
+                message,
+                signal: signals[1],
+                value,
+                min: -120000.0,
+                max: 120000.0,
+            });
+        }
+        let raw = round(value / 4.0) as i64;
+        data[2] |= raw as u8;
+        data[3] |= (raw >> 8) as u8;
+        let value = values[2];
+        if !(-3.0..=3.0).contains(&value) {
+            return Err(CanError::OutOfRange {
+                message,
+                signal: signals[2],
+                value,
+                min: -3.0,
+                max: 3.0,
+            });
+        }
+        let raw = round(value / 0.0001) as i64;
+        data[4] |= raw as u8;
+        data[5] |= (raw >> 8) as u8;
+        let value = values[3];
+        if !(0.0..=25000000.0).contains(&value) {
+            return Err(CanError::OutOfRange {
+                message,
+                signal: signals[3],
+                value,
+                min: 0.0,
+                max: 25000000.0,
+            });
+        }
+        let raw = round(value / 1000.0) as i64;
+        data[6] |= raw as u8;
+        data[7] |= (raw >> 8) as u8;
+        Ok(data)
+    }
+    /// The signals of `rod_pressures` from their data bytes, scaled to SI and checked against their ranges (`message` and `signals` name them in the errors).
+    #[inline(always)]
+    fn decode_layout_1(
+        message: &'static str,
+        signals: &[&'static str; 4],
+        data: &[u8],
+    ) -> Result<[f64; 4], CanError> {
+        if data.len() != 8 {
+            return Err(CanError::WrongLength {
+                message,
+                expected: 8,
+                got: data.len(),
+            });
+        }
+        let signal_0 = {
+            let raw = (u64::from(data[0]) | (u64::from(data[1]) << 8)) as i64;
+            if !(0..=25000).contains(&raw) {
+                return Err(CanError::OutOfRange {
+                    message,
+                    signal: signals[0],
+                    value: 1000.0 * raw as f64,
+                    min: 0.0,
+                    max: 25000000.0,
+                });
+            }
+            1000.0 * raw as f64
+        };
+        let signal_1 = {
+            let raw = (u64::from(data[2]) | (u64::from(data[3]) << 8)) as i64;
+            if !(0..=25000).contains(&raw) {
+                return Err(CanError::OutOfRange {
+                    message,
+                    signal: signals[1],
+                    value: 1000.0 * raw as f64,
+                    min: 0.0,
+                    max: 25000000.0,
+                });
+            }
+            1000.0 * raw as f64
+        };
+        let signal_2 = {
+            let raw = (u64::from(data[4]) | (u64::from(data[5]) << 8)) as i64;
+            if !(0..=25000).contains(&raw) {
+                return Err(CanError::OutOfRange {
+                    message,
+                    signal: signals[2],
+                    value: 1000.0 * raw as f64,
+                    min: 0.0,
+                    max: 25000000.0,
+                });
+            }
+            1000.0 * raw as f64
+        };
+        let signal_3 = {
+            let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
+            if !(0..=25000).contains(&raw) {
+                return Err(CanError::OutOfRange {
+                    message,
+                    signal: signals[3],
+                    value: 1000.0 * raw as f64,
+                    min: 0.0,
+                    max: 25000000.0,
+                });
+            }
+            1000.0 * raw as f64
+        };
+        Ok([signal_0, signal_1, signal_2, signal_3])
+    }
+    /// The data bytes of `rod_pressures`; a signal outside its declared range (or not a number) is an error, never a wrapped or saturated value.
+    #[inline(always)]
+    fn encode_layout_1(
+        message: &'static str,
+        signals: &[&'static str; 4],
+        values: [f64; 4],
+    ) -> Result<[u8; 8], CanError> {
+        let mut data = [0u8; 8];
+        let value = values[0];
+        if !(0.0..=25000000.0).contains(&value) {
+            return Err(CanError::OutOfRange {
+                message,
+                signal: signals[0],
+                value,
+                min: 0.0,
+                max: 25000000.0,
+            });
+        }
+        let raw = round(value / 1000.0) as i64;
+        data[0] |= raw as u8;
+        data[1] |= (raw >> 8) as u8;
+        let value = values[1];
+        if !(0.0..=25000000.0).contains(&value) {
+            return Err(CanError::OutOfRange {
+                message,
+                signal: signals[1],
+                value,
+                min: 0.0,
+                max: 25000000.0,
+            });
+        }
+        let raw = round(value / 1000.0) as i64;
+        data[2] |= raw as u8;
+        data[3] |= (raw >> 8) as u8;
+        let value = values[2];
+        if !(0.0..=25000000.0).contains(&value) {
+            return Err(CanError::OutOfRange {
+                message,
+                signal: signals[2],
+                value,
+                min: 0.0,
+                max: 25000000.0,
+            });
+        }
+        let raw = round(value / 1000.0) as i64;
+        data[4] |= raw as u8;
+        data[5] |= (raw >> 8) as u8;
+        let value = values[3];
+        if !(0.0..=25000000.0).contains(&value) {
+            return Err(CanError::OutOfRange {
+                message,
+                signal: signals[3],
+                value,
+                min: 0.0,
+                max: 25000000.0,
+            });
+        }
+        let raw = round(value / 1000.0) as i64;
+        data[6] |= raw as u8;
+        data[7] |= (raw >> 8) as u8;
+        Ok(data)
+    }
+    /// The signals of `axis_command`, `emergency_stop` from their data bytes, scaled to SI and checked against their ranges (`message` and `signals` name them in the errors).
+    #[inline(always)]
+    fn decode_layout_2(
+        message: &'static str,
+        signals: &[&'static str; 1],
+        data: &[u8],
+    ) -> Result<[f64; 1], CanError> {
+        if data.len() != 1 {
+            return Err(CanError::WrongLength {
+                message,
+                expected: 1,
+                got: data.len(),
+            });
+        }
+        let signal_0 = {
+            let raw = ((u64::from(data[0]) & 1)) as i64;
+            if !(0..=1).contains(&raw) {
+                return Err(CanError::OutOfRange {
+                    message,
+                    signal: signals[0],
+                    value: 1.0 * raw as f64,
                     min: 0.0,
                     max: 1.0,
                 });
             }
-            let raw = round(value / 1.0) as i64;
-            data[0] |= (raw as u8 & 1);
-            Ok(data)
+            1.0 * raw as f64
+        };
+        Ok([signal_0])
+    }
+    /// The data bytes of `axis_command`, `emergency_stop`; a signal outside its declared range (or not a number) is an error, never a wrapped or saturated value.
+    #[inline(always)]
+    fn encode_layout_2(
+        message: &'static str,
+        signals: &[&'static str; 1],
+        values: [f64; 1],
+    ) -> Result<[u8; 1], CanError> {
+        let mut data = [0u8; 1];
+        let value = values[0];
+        if !(0.0..=1.0).contains(&value) {
+            return Err(CanError::OutOfRange {
+                message,
+                signal: signals[0],
+                value,
+                min: 0.0,
+                max: 1.0,
+            });
         }
+        let raw = round(value / 1.0) as i64;
+        data[0] |= (raw as u8 & 1);
+        Ok(data)
+    }
+    /// The signals of `boom_setpoint`, `arm_setpoint`, `bucket_setpoint` from their data bytes, scaled to SI and checked against their ranges (`message` and `signals` name them in the errors).
+    #[inline(always)]
+    fn decode_layout_3(
+        message: &'static str,
+        signals: &[&'static str; 4],
+        data: &[u8],
+    ) -> Result<[f64; 4], CanError> {
+        if data.len() != 8 {
+            return Err(CanError::WrongLength {
+                message,
+                expected: 8,
+                got: data.len(),
+            });
+        }
+        let signal_0 = {
+            let raw = (u64::from(data[0]) | (u64::from(data[1]) << 8)) as i64;
+            if !(0..=60000).contains(&raw) {
+                return Err(CanError::OutOfRange {
+                    message,
+                    signal: signals[0],
+                    value: 1e-5 * raw as f64,
+                    min: 0.0,
+                    max: 0.6,
+                });
+            }
+            1e-5 * raw as f64
+        };
+        let signal_1 = {
+            let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
+                >> 48;
+            if !(-30000..=30000).contains(&raw) {
+                return Err(CanError::OutOfRange {
+                    message,
+                    signal: signals[1],
+                    value: 0.0001 * raw as f64,
+                    min: -3.0,
+                    max: 3.0,
+                });
+            }
+            0.0001 * raw as f64
+        };
+        let signal_2 = {
+            let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
+                >> 48;
+            if !(-30000..=30000).contains(&raw) {
+                return Err(CanError::OutOfRange {
+                    message,
+                    signal: signals[2],
+                    value: 0.001 * raw as f64,
+                    min: -30.0,
+                    max: 30.0,
+                });
+            }
+            0.001 * raw as f64
+        };
+        let signal_3 = {
+            let raw = ((u64::from(data[6]) | (u64::from(data[7]) << 8)) << 48) as i64
+                >> 48;
+            if !(-30000..=30000).contains(&raw) {
+                return Err(CanError::OutOfRange {
+                    message,
+                    signal: signals[3],
+                    value: 4.0 * raw as f64,
+                    min: -120000.0,
+                    max: 120000.0,
+                });
+            }
+            4.0 * raw as f64
+        };
+        Ok([signal_0, signal_1, signal_2, signal_3])
+    }
+    /// The data bytes of `boom_setpoint`, `arm_setpoint`, `bucket_setpoint`; a signal outside its declared range (or not a number) is an error, never a wrapped or saturated value.
+    #[inline(always)]
+    fn encode_layout_3(
+        message: &'static str,
+        signals: &[&'static str; 4],
+        values: [f64; 4],
+    ) -> Result<[u8; 8], CanError> {
+        let mut data = [0u8; 8];
+        let value = values[0];
+        if !(0.0..=0.6).contains(&value) {
+            return Err(CanError::OutOfRange {
+                message,
+                signal: signals[0],
+                value,
+                min: 0.0,
+                max: 0.6,
+            });
+        }
+        let raw = round(value / 1e-5) as i64;
+        data[0] |= raw as u8;
+        data[1] |= (raw >> 8) as u8;
+        let value = values[1];
+        if !(-3.0..=3.0).contains(&value) {
+            return Err(CanError::OutOfRange {
+                message,
+                signal: signals[1],
+                value,
+                min: -3.0,
+                max: 3.0,
+            });
+        }
+        let raw = round(value / 0.0001) as i64;
+        data[2] |= raw as u8;
+        data[3] |= (raw >> 8) as u8;
+        let value = values[2];
+        if !(-30.0..=30.0).contains(&value) {
+            return Err(CanError::OutOfRange {
+                message,
+                signal: signals[2],
+                value,
+                min: -30.0,
+                max: 30.0,
+            });
+        }
+        let raw = round(value / 0.001) as i64;
+        data[4] |= raw as u8;
+        data[5] |= (raw >> 8) as u8;
+        let value = values[3];
+        if !(-120000.0..=120000.0).contains(&value) {
+            return Err(CanError::OutOfRange {
+                message,
+                signal: signals[3],
+                value,
+                min: -120000.0,
+                max: 120000.0,
+            });
+        }
+        let raw = round(value / 4.0) as i64;
+        data[6] |= raw as u8;
+        data[7] |= (raw >> 8) as u8;
+        Ok(data)
     }
     /// Any message of the layout.
     #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,7 +1,8 @@
 //! The CAN layout as code: one struct per message with its signals in SI, `decode` from the
 //! data bytes and `encode` to them, the bit layout (Intel or Motorola sawtooth, from
 //! `excavator_spec::can::signal_bits`) unrolled into byte-wise shifts and masks and the
-//! scaling folded in.
+//! scaling folded in. Messages of the same layout (the boom's, arm's and bucket's status
+//! frames) share one pair of inline layout functions, which take the names for the errors.
 
 use excavator_spec::can::signal_bits;
 use excavator_spec::ir::{CanMessage, Direction, Signal};
@@ -113,19 +114,41 @@ struct MessageCode {
     name: Ident,
 }
 
-fn message(m: &CanMessage, name: Ident, fields: &[Ident]) -> MessageCode {
-    let length = usize::from(m.length);
-    let message_name = &m.name;
+/// What makes two messages' codecs the same code: the length and each signal's bits,
+/// scaling and range (names aside).
+fn layout_key(m: &CanMessage) -> String {
+    let signals: Vec<String> = m
+        .signals
+        .iter()
+        .map(|s| {
+            let numbers = [s.scale, s.offset, s.min, s.max].map(f64::to_bits);
+            format!("{}|{}|{:?}|{}|{numbers:?}", s.start_bit, s.length, s.byte_order, s.signed)
+        })
+        .collect();
+    format!("{}:{}", m.length, signals.join(";"))
+}
+
+fn layout_names(index: usize) -> (Ident, Ident) {
+    (quote::format_ident!("decode_layout_{index}"), quote::format_ident!("encode_layout_{index}"))
+}
+
+/// The decode and encode functions of one layout, shared by the messages that have it: the
+/// bit layout unrolled into byte-wise shifts and masks and the scaling folded in, the
+/// message's and signals' names (for the errors) passed in.
+fn layout_functions(m: &CanMessage, index: usize, users: &[&str]) -> TokenStream {
+    let (decode_name, encode_name) = layout_names(index);
+    let length = int(usize::from(m.length));
+    let n = int(m.signals.len());
     let mut decode = Vec::new();
     let mut encode = Vec::new();
-    let mut docs = Vec::new();
-    for (s, field) in m.signals.iter().zip(fields) {
+    let mut decoded = Vec::new();
+    for (k, s) in m.signals.iter().enumerate() {
         let bits = signal_bits(s.start_bit, s.length, s.byte_order, m.length).unwrap_or_default();
         let runs = runs(&bits);
         let (min, max) = (lit(s.min), lit(s.max));
         let (raw_lo, raw_hi) = raw_bounds(s);
         let (raw_lo, raw_hi) = (i64_lit(raw_lo), i64_lit(raw_hi));
-        let signal_name = &s.name;
+        let k_lit = int(k);
         let read = read_raw(&runs);
         let bits_n = u32::from(s.length);
         let raw = if s.signed {
@@ -135,25 +158,65 @@ fn message(m: &CanMessage, name: Ident, fields: &[Ident]) -> MessageCode {
             quote!((#read) as i64)
         };
         let physical = add(&Expr::num(s.offset), &(Expr::num(s.scale) * var("raw").as_float())).tokens();
+        let value = quote::format_ident!("signal_{k}");
         decode.push(quote! {
-            let #field = {
+            let #value = {
                 let raw = #raw;
                 if !(#raw_lo..=#raw_hi).contains(&raw) {
-                    return Err(CanError::OutOfRange { message: #message_name, signal: #signal_name, value: #physical, min: #min, max: #max });
+                    return Err(CanError::OutOfRange { message, signal: signals[#k_lit], value: #physical, min: #min, max: #max });
                 }
                 #physical
             };
         });
+        decoded.push(value);
         let raw_value = (sub(&var("value"), &Expr::num(s.offset)) / Expr::num(s.scale)).tokens();
         let write = write_raw(&runs);
         encode.push(quote! {
-            let value = self.#field;
+            let value = values[#k_lit];
             if !(#min..=#max).contains(&value) {
-                return Err(CanError::OutOfRange { message: #message_name, signal: #signal_name, value, min: #min, max: #max });
+                return Err(CanError::OutOfRange { message, signal: signals[#k_lit], value, min: #min, max: #max });
             }
             let raw = round(#raw_value) as i64;
             #write
         });
+    }
+    let users = users.iter().map(|u| format!("`{u}`")).collect::<Vec<_>>().join(", ");
+    let decode_doc = format!(
+        " The signals of {users} from their data bytes, scaled to SI and checked against their ranges (`message` and `signals` name them in the errors)."
+    );
+    let encode_doc = format!(
+        " The data bytes of {users}; a signal outside its declared range (or not a number) is an error, never a wrapped or saturated value."
+    );
+    let signals_param = if m.signals.is_empty() { quote!(_signals) } else { quote!(signals) };
+    let values_param = if m.signals.is_empty() { quote!(_values) } else { quote!(values) };
+    let data =
+        if m.signals.is_empty() { quote!(let data = [0u8; #length];) } else { quote!(let mut data = [0u8; #length];) };
+    quote! {
+        #[doc = #decode_doc]
+        #[inline(always)]
+        fn #decode_name(message: &'static str, #signals_param: &[&'static str; #n], data: &[u8]) -> Result<[f64; #n], CanError> {
+            if data.len() != #length {
+                return Err(CanError::WrongLength { message, expected: #length, got: data.len() });
+            }
+            #(#decode)*
+            Ok([#(#decoded),*])
+        }
+
+        #[doc = #encode_doc]
+        #[inline(always)]
+        fn #encode_name(message: &'static str, #signals_param: &[&'static str; #n], #values_param: [f64; #n]) -> Result<[u8; #length], CanError> {
+            #data
+            #(#encode)*
+            Ok(data)
+        }
+    }
+}
+
+fn message(m: &CanMessage, name: Ident, fields: &[Ident], layout: usize) -> MessageCode {
+    let length = usize::from(m.length);
+    let message_name = &m.name;
+    let mut docs = Vec::new();
+    for s in &m.signals {
         let order = match s.byte_order {
             excavator_spec::ir::ByteOrder::LittleEndian => "little-endian",
             excavator_spec::ir::ByteOrder::BigEndian => "big-endian",
@@ -196,6 +259,9 @@ fn message(m: &CanMessage, name: Ident, fields: &[Ident]) -> MessageCode {
         m.cycle_time
     );
     let len = int(length);
+    let n = int(m.signals.len());
+    let signal_names = m.signals.iter().map(|s| &s.name);
+    let (decode_layout, encode_layout) = layout_names(layout);
     let variant = name.clone();
     let items = quote! {
         #[doc = #doc]
@@ -212,23 +278,20 @@ fn message(m: &CanMessage, name: Ident, fields: &[Ident]) -> MessageCode {
             pub const LENGTH: usize = #len;
             /// s.
             pub const CYCLE_TIME: f64 = #cycle;
+            /// The signals' names, in the order of the fields.
+            pub const SIGNALS: [&'static str; #n] = [#(#signal_names),*];
 
             /// The message from its data bytes: every signal scaled to SI and checked against
             /// its declared range.
             pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-                if data.len() != #len {
-                    return Err(CanError::WrongLength { message: #message_name, expected: #len, got: data.len() });
-                }
-                #(#decode)*
+                let [#(#fields),*] = #decode_layout(Self::NAME, &Self::SIGNALS, data)?;
                 Ok(Self { #(#fields),* })
             }
 
             /// The data bytes of the message; a signal outside its declared range (or not a
             /// number) is an error, never a wrapped or saturated value.
             pub fn encode(&self) -> Result<[u8; #len], CanError> {
-                let mut data = [0u8; #len];
-                #(#encode)*
-                Ok(data)
+                #encode_layout(Self::NAME, &Self::SIGNALS, [#(self.#fields),*])
             }
         }
     };
@@ -240,6 +303,7 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
     let mut d = Diagnostics::new();
     let mut codes = Vec::new();
     let mut types: Vec<(String, String)> = Vec::new();
+    let mut layouts: Vec<(String, &CanMessage, Vec<&str>)> = Vec::new();
     for (i, m) in loaded.spec.can.messages.iter().enumerate() {
         let path = format!("can.messages[{i}].name");
         let Some(name) = type_ident(&m.name) else {
@@ -259,9 +323,20 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
         }
         types.push((type_name, m.name.clone()));
         let fields: Vec<Ident> = m.signals.iter().map(|s| field_ident(&s.name)).collect();
-        codes.push((m, message(m, name, &fields)));
+        // Messages with the same layout share its codec.
+        let key = layout_key(m);
+        let layout = match layouts.iter().position(|(k, _, _)| *k == key) {
+            Some(l) => l,
+            None => {
+                layouts.push((key, m, Vec::new()));
+                layouts.len() - 1
+            }
+        };
+        layouts[layout].2.push(m.name.as_str());
+        codes.push((m, message(m, name, &fields, layout)));
     }
     d.into_result(())?;
+    let layout_items = layouts.iter().enumerate().map(|(i, (_, m, users))| layout_functions(m, i, users));
     let items = codes.iter().map(|(_, c)| &c.items);
     let variants = codes.iter().map(|(_, c)| &c.variant);
     let names: Vec<&Ident> = codes.iter().map(|(_, c)| &c.name).collect();
@@ -279,6 +354,8 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
             use ::excavator::__private::{frame, round};
 
             #(#items)*
+
+            #(#layout_items)*
 
             /// Any message of the layout.
             #[derive(Clone, Copy, Debug, PartialEq)]

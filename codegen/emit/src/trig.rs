@@ -413,6 +413,63 @@ mod tests {
         }
     }
 
+    /// The value of a derivation's products at the geometry: mᵢ(u·v), mᵢ(u×v), mᵢ(g·u), Iᵢ.
+    fn evaluate(d: &Derivation, g: &ChainGeometry) -> f64 {
+        let mut vectors: Vec<(String, Vec2)> = vec![("g".into(), g.gravity), ("O₁".into(), g.base_origin)];
+        for i in 0..3 {
+            vectors.push((format!("c{}", BODIES[i]), g.centre_of_mass[i]));
+        }
+        for j in 0..2 {
+            vectors.push((format!("l{}", BODIES[j]), g.link[j]));
+        }
+        let mut values = std::collections::HashMap::new();
+        for i in 0..3 {
+            values.insert(format!("I{}", BODIES[i]), g.pitch_inertia[i]);
+            for (a, u) in &vectors {
+                for (b, v) in &vectors {
+                    values.insert(format!("m{}({a}·{b})", BODIES[i]), g.mass[i] * dot(*u, *v));
+                    values.insert(format!("m{}({a}×{b})", BODIES[i]), g.mass[i] * cross(*u, *v));
+                }
+            }
+        }
+        d.0.iter().map(|(term, f)| f * values.get(term).unwrap_or_else(|| panic!("{term}?"))).sum()
+    }
+
+    #[test]
+    fn the_derivations_are_those_of_the_numbers() {
+        for spec in [pc05(), skewed()] {
+            let g = ChainGeometry::new(&spec);
+            let (d, dd): ([[TrigPoly; 3]; 3], [[TrigPoly<Derivation>; 3]; 3]) =
+                (inertia_matrix(&g), inertia_matrix(&g));
+            let (c, cd) = (christoffel_symbols(&g, &d), christoffel_symbols(&g, &dd));
+            let (gv, gd): ([TrigPoly; 3], [TrigPoly<Derivation>; 3]) = (gravity_vector(&g), gravity_vector(&g));
+            let mut pairs: Vec<(&TrigPoly, &TrigPoly<Derivation>)> = vec![];
+            for k in 0..3 {
+                pairs.push((&gv[k], &gd[k]));
+                for j in 0..3 {
+                    pairs.push((&d[k][j], &dd[k][j]));
+                    for m in 0..3 {
+                        pairs.push((&c[k][j][m], &cd[k][j][m]));
+                    }
+                }
+            }
+            for (p, q) in pairs {
+                let slots = [(&p.constant, &q.constant)]
+                    .into_iter()
+                    .chain((0..3).flat_map(|a| [(&p.cos[a], &q.cos[a]), (&p.sin[a], &q.sin[a])]));
+                for (number, derivation) in slots {
+                    let value = evaluate(derivation, &g);
+                    assert!(
+                        (value - number).abs() <= 1e-9 * number.abs().max(1.0),
+                        "{number} vs {derivation} = {value}"
+                    );
+                }
+            }
+        }
+        let d: [[TrigPoly<Derivation>; 3]; 3] = inertia_matrix(&ChainGeometry::new(&pc05()));
+        assert_eq!(d[0][0].cos[0].to_string(), "2m₃(l₂·c₃) + 2m₄(l₂·l₃)");
+    }
+
     #[test]
     fn d_does_not_depend_on_the_boom_angle() {
         let g = ChainGeometry::new(&skewed());

@@ -23,6 +23,10 @@
 #![no_std]
 #![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 
+/// The floating-point functions of the core; generated code takes them from `__private`, and
+/// nothing else of a machine crate's needs them from here.
+#[doc(hidden)]
+pub use excavator_control::math;
 pub use excavator_control::*;
 pub use excavator_macros::machine;
 

@@ -489,7 +489,6 @@ impl<M: Machine> Plant<M> {
     #[inline]
     fn friction_and_damping(&self, i: usize, v: f64) -> (f64, f64) {
         let c = &self.parameters.cylinders[i];
-        // The inline exp (the same on every x86-64; glibc's call was 50 instructions).
         let stribeck = (c.breakaway_friction - c.coulomb_friction) * exp(-v.abs() / c.breakaway_velocity);
         let smoothing = self.config.friction_smoothing * self.config.friction_smoothing;
         let inverse_root = 1.0 / (v * v + smoothing).sqrt();

@@ -38,9 +38,8 @@ struct Ziggurat {
 }
 
 /// The unnormalised density e^{−x²/2}.
-#[inline]
 fn density(x: f64) -> f64 {
-    excavator_control::math::exp(-0.5 * x * x)
+    libm::exp(-0.5 * x * x)
 }
 
 fn ziggurat() -> &'static Ziggurat {

@@ -6,7 +6,6 @@
 #![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 
 pub mod plant;
-pub mod recorder;
 pub mod report;
 pub mod rng;
 pub mod run;

@@ -132,7 +132,7 @@ pub struct Recording {
     pub controller: ControllerKind,
     pub task: &'static str,
     /// One sample per axis sample.
-    pub samples: crate::recorder::HugePageVec<Sample>,
+    pub samples: Vec<Sample>,
     /// The axis sample time (the recording's step), s.
     pub sample_time: f64,
     /// The controller's (outer law's) sample time, s.
@@ -157,7 +157,8 @@ pub fn run<C: Machine, P: Machine>(
     let mut rng = Rng::new(seed);
     let sample_time = gains.axis_sample_time;
     let n = (duration / sample_time).round() as usize;
-    let mut samples = crate::recorder::HugePageVec::with_capacity(n);
+    // Reserved once for the whole run: the loop allocates nothing after this.
+    let mut samples = Vec::with_capacity(n);
     let mut output = Output::default();
     for k in 0..n {
         let time = k as f64 * sample_time;

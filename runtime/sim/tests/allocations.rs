@@ -1,7 +1,6 @@
 //! The simulation loop allocates nothing per sample: a counting global allocator, per
-//! thread. A whole run allocates its recording once, reserved for the whole run, however
-//! long it is (and, for a recording past a huge page, starts the thread that faults its
-//! pages in ahead, runtime/sim/src/recorder.rs).
+//! thread. A whole run allocates once, however long it is: its recording, a `Vec` reserved
+//! for the whole run before the loop starts.
 
 use excavator_sim::rng::Rng;
 use excavator_sim::scenario::{self, Scenario};
@@ -44,12 +43,11 @@ fn a_sample_of_sensors_controller_and_plant_does_not_allocate() {
 }
 
 #[test]
-fn a_run_allocates_the_same_on_the_loop_thread_however_long_it_is() {
+fn a_run_allocates_its_recording_once_however_long_it_is() {
     let spec = spec();
     let run = |duration: f64| {
         let s = Scenario { duration: Some(duration), ..Scenario::default() };
-        let p = scenario::prepare(&pc05::Pc05, &spec, &s).unwrap_or_else(|e| panic!("{e}"));
-        let mut p = p;
+        let mut p = scenario::prepare(&pc05::Pc05, &spec, &s).unwrap_or_else(|e| panic!("{e}"));
         let (n, rec) = allocations(|| {
             excavator_sim::run::run(
                 &pc05::Pc05,
@@ -64,14 +62,11 @@ fn a_run_allocates_the_same_on_the_loop_thread_however_long_it_is() {
             )
         });
         let rec = rec.unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(rec.samples.len(), (duration / p.gains.axis_sample_time).round() as usize);
+        let samples = (duration / p.gains.axis_sample_time).round() as usize;
+        assert_eq!(rec.samples.len(), samples);
         n
     };
-    // Longer and longer: each recording is too large for the storage the last one left.
-    let (short, long, longer) = (run(1.0), run(12.0), run(60.0));
-    eprintln!("allocations on the loop thread: 1 s {short}, 12 s {long}, 60 s {longer}");
-    assert_eq!(longer, long, "12 s: {long} allocations, 60 s: {longer}");
-    assert!(short <= 2, "1 s: {short} allocations");
-    // The recording, and the prefaulting thread's start (its handle, name and closure).
-    assert!(long <= short + 8, "12 s: {long} allocations, 1 s: {short}");
+    for duration in [1.0, 12.0, 60.0] {
+        assert_eq!(run(duration), 1, "{duration} s");
+    }
 }

@@ -233,10 +233,8 @@ fn spd_solve(d: &Matrix3<f64>, b: &Vector3<f64>) -> Option<Vector3<f64>> {
 #[derive(Clone, Debug)]
 pub struct Plant<M> {
     pub machine: M,
-    /// Behind [`Plant::parameters_mut`] and [`Plant::config_mut`], which forget what was
-    /// computed from them.
-    parameters: Parameters,
-    config: PlantConfig,
+    pub parameters: Parameters,
+    pub config: PlantConfig,
     pub state: PlantState,
     pub ground: Ground,
     pub soil: Option<Soil>,
@@ -251,25 +249,6 @@ pub struct Plant<M> {
     last_contact: Contact,
     /// The last [`Plant::advance`]'s division into steps, and what it was made for.
     plan_cache: Option<(PlanKey, StepPlan)>,
-    /// Each cylinder's friction at the piston velocity the last step ended with.
-    friction_memo: [FrictionAt; 3],
-}
-
-/// [`Plant::friction_and_damping`] at one piston velocity. The rod forces the sensors read
-/// after a step, and the next step's start unless the rigid-body terms are refreshed in
-/// between (which moves the moment arms, and so the velocity), need the friction at the
-/// velocity the step ended with: taken from here, its exponential is evaluated once for
-/// both instead of twice.
-#[derive(Clone, Copy, Debug)]
-struct FrictionAt {
-    /// m/s (NaN: none yet, equal to no velocity).
-    velocity: f64,
-    force: f64,
-    damping: f64,
-}
-
-impl FrictionAt {
-    const NONE: FrictionAt = FrictionAt { velocity: f64::NAN, force: 0.0, damping: 0.0 };
 }
 
 impl<M: Machine> Plant<M> {
@@ -321,7 +300,6 @@ impl<M: Machine> Plant<M> {
             steps_since_refresh: 0,
             last_contact: Contact::default(),
             plan_cache: None,
-            friction_memo: [FrictionAt::NONE; 3],
         };
         plant.refresh(0.0)?;
         Ok(plant)
@@ -350,29 +328,6 @@ impl<M: Machine> Plant<M> {
             }
         }
         if fastest > 0.0 { (0.5 / fastest).clamp(1e-5, 1e-3) } else { 1e-3 }
-    }
-
-    /// The cylinders' and the circuit's parameters (the plant's own: possibly perturbed).
-    pub fn parameters(&self) -> &Parameters {
-        &self.parameters
-    }
-
-    /// The parameters, to change between steps (the friction kept from the last step is
-    /// forgotten).
-    pub fn parameters_mut(&mut self) -> &mut Parameters {
-        self.friction_memo = [FrictionAt::NONE; 3];
-        &mut self.parameters
-    }
-
-    pub fn config(&self) -> &PlantConfig {
-        &self.config
-    }
-
-    /// The integrator's settings, to change between steps (the friction kept from the last
-    /// step is forgotten; the division into steps is redone when it no longer fits).
-    pub fn config_mut(&mut self) -> &mut PlantConfig {
-        self.friction_memo = [FrictionAt::NONE; 3];
-        &mut self.config
     }
 
     /// The tip pose now (first order from the last refresh).
@@ -473,14 +428,7 @@ impl<M: Machine> Plant<M> {
     /// Coulomb friction with a Stribeck peak at breakaway, and viscous friction, N.
     #[inline]
     fn friction(&self, i: usize, v: f64) -> f64 {
-        self.remembered_friction(i, v).0
-    }
-
-    /// [`Plant::friction_and_damping`], from the memo when it holds velocity `v`.
-    #[inline]
-    fn remembered_friction(&self, i: usize, v: f64) -> (f64, f64) {
-        let memo = &self.friction_memo[i];
-        if memo.velocity == v { (memo.force, memo.damping) } else { self.friction_and_damping(i, v) }
+        self.friction_and_damping(i, v).0
     }
 
     /// The friction at piston velocity `v`, N, and the non-negative part of its slope
@@ -668,7 +616,7 @@ impl<M: Machine> Plant<M> {
         for i in 0..3 {
             let c = &p.cylinders[i];
             piston[i] = c.head_area * self.state.p1[i] - c.annulus_area * self.state.p2[i];
-            (friction[i], damping[i]) = self.remembered_friction(i, v_old[i]);
+            (friction[i], damping[i]) = self.friction_and_damping(i, v_old[i]);
             stop[i] = self.end_stop(i, y[i], v_old[i]);
             tau[i] = fz.arms[i] * (piston[i] - friction[i] + stop[i]);
             m[(i, i)] += h * fz.arms[i] * fz.arms[i] * damping[i];
@@ -678,12 +626,9 @@ impl<M: Machine> Plant<M> {
             .ok_or(PlantError::SingularInertia { time: self.state.time })?;
         let qd_new = self.state.qd + dqd;
         let v = fz.arms.component_mul(&qd_new);
-        // The friction the step applied; and the friction at the step's end, for the rod
-        // forces and the next step.
+        // The friction the step applied.
         for i in 0..3 {
             friction[i] += damping[i] * (v[i] - v_old[i]);
-            let (force, damping) = self.friction_and_damping(i, v[i]);
-            self.friction_memo[i] = FrictionAt { velocity: v[i], force, damping };
         }
 
         // Chamber pressures (eq. 25, corrected) with the new velocity.
@@ -840,42 +785,6 @@ mod tests {
             b.advance(&u, 1e-3).unwrap_or_else(|e| panic!("{e}"));
         }
         assert_eq!(a.state, b.state);
-    }
-
-    /// The friction memo changes nothing: a plant whose memo is thrown away before every
-    /// sample reads the same rod forces and ends bit for bit where the one keeping it does,
-    /// through refreshes, standstill and motion; and the memo is used (it holds the last
-    /// step's end velocity).
-    #[test]
-    fn the_remembered_friction_is_the_friction() {
-        let (model, q) = pc05_at_a_pose();
-        let mut kept = Plant::at_rest(model, PlantConfig::default(), q).unwrap_or_else(|e| panic!("{e}"));
-        let mut forgetful = kept.clone();
-        for k in 0..300 {
-            let u = [3.0, -2.0, 4.0].map(|x| x * (k as f64 * 0.03).sin() * f64::from(k > 20));
-            forgetful.friction_memo = [FrictionAt::NONE; 3];
-            kept.advance(&u, 1e-3).unwrap_or_else(|e| panic!("{e}"));
-            forgetful.advance(&u, 1e-3).unwrap_or_else(|e| panic!("{e}"));
-            let v = kept.cylinder_velocities();
-            assert!((0..3).all(|i| kept.friction_memo[i].velocity == v[i]), "sample {k}");
-            let fresh = {
-                let mut p = forgetful.clone();
-                p.friction_memo = [FrictionAt::NONE; 3];
-                p.rod_forces()
-            };
-            assert_eq!(kept.rod_forces(), fresh, "sample {k}");
-            assert_eq!(kept.state, forgetful.state, "sample {k}");
-        }
-        // A friction parameter changed between samples is used at once: changing it
-        // forgets what was kept.
-        let before = kept.rod_forces();
-        kept.parameters_mut().cylinders[1].coulomb_friction *= 3.0;
-        forgetful.parameters_mut().cylinders[1].coulomb_friction *= 3.0;
-        forgetful.friction_memo = [FrictionAt::NONE; 3];
-        assert_ne!(kept.rod_forces()[1], before[1]);
-        assert_eq!(kept.rod_forces(), forgetful.rod_forces());
-        kept.config_mut().friction_smoothing *= 2.0;
-        assert!(kept.friction_memo.iter().all(|m| m.velocity.is_nan()));
     }
 
     #[test]

@@ -48,7 +48,7 @@ impl SensorModel {
     #[inline]
     pub fn read_with_forces<M: Machine>(&self, plant: &Plant<M>, forces: &[f64; 3], rng: &mut Rng) -> Sensors {
         let q = plant.state.q;
-        let p = plant.parameters();
+        let p = &plant.parameters;
         let mut s =
             Sensors { joint_angles: [0.0; 3], ram_forces: [0.0; 3], head_pressures: [0.0; 3], rod_pressures: [0.0; 3] };
         for i in 0..3 {

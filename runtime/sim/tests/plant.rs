@@ -17,7 +17,7 @@ fn pc05() -> MachineSpec {
 }
 
 fn finite_and_bounded(plant: &Plant<ReferenceModel>) {
-    let h = plant.parameters().hydraulics;
+    let h = plant.parameters.hydraulics;
     assert!(plant.state.q.iter().chain(plant.state.qd.iter()).all(|x| x.is_finite()), "{:?}", plant.state);
     for p in plant.state.p1.iter().chain(&plant.state.p2) {
         assert!((h.tank_pressure..=h.relief_pressure).contains(p), "pressure {p} Pa outside tank..relief");
@@ -82,7 +82,7 @@ fn full_valve_voltage_into_the_end_stops_stays_finite() {
         }
         finite_and_bounded(&plant);
         let y = plant.cylinder_positions();
-        for (i, c) in plant.parameters().cylinders.iter().enumerate() {
+        for (i, c) in plant.parameters.cylinders.iter().enumerate() {
             // Pushed against a stop as stiff as the oil column, the piston goes only
             // millimetres past the end of its stroke.
             assert!(y[i] > -5e-3 && y[i] < c.stroke + 5e-3, "u = {u} V: cylinder {i} at {} m", y[i]);
@@ -170,8 +170,8 @@ fn the_integrator_converges_when_the_step_is_halved() {
     let spec = pc05();
     let motion_refreshed = |step: f64, rigid_body_period: f64| {
         let mut plant = at_rest(&spec);
-        plant.config_mut().step = step;
-        plant.config_mut().rigid_body_period = rigid_body_period;
+        plant.config.step = step;
+        plant.config.rigid_body_period = rigid_body_period;
         for k in 0..1500 {
             let t = k as f64 * 1e-3;
             let u = [0, 1, 2].map(|i| 3.0 * (std::f64::consts::TAU * 0.8 * t + i as f64).sin());
@@ -257,8 +257,8 @@ fn a_quarter_of_the_step_moves_the_closed_loop_less_than_the_noise_seed_does() {
         let s = Scenario { seed, ..Scenario::default() };
         let mut p = scenario::prepare_with(&pc05::Pc05, pc05::Pc05, &spec, &s).unwrap_or_else(|e| panic!("{e}"));
         if fine {
-            p.plant.config_mut().step /= 4.0;
-            p.plant.config_mut().rigid_body_period = p.plant.config().step;
+            p.plant.config.step /= 4.0;
+            p.plant.config.rigid_body_period = p.plant.config.step;
         }
         let rec =
             run(&pc05::Pc05, &mut p.controller, &mut p.plant, &p.task, &s.sensors, &p.gains, p.duration, seed, |_| {});

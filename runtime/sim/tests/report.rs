@@ -42,8 +42,7 @@ fn the_perturbation_reaches_the_plant_and_not_the_controller() {
     let a = scenario::prepare(&model, &spec, &nominal).unwrap_or_else(|e| panic!("{e}"));
     let b = scenario::prepare(&model, &spec, &heavy).unwrap_or_else(|e| panic!("{e}"));
     assert!(
-        (b.plant.parameters().cylinders[0].moving_mass / a.plant.parameters().cylinders[0].moving_mass - 1.3).abs()
-            < 1e-12
+        (b.plant.parameters.cylinders[0].moving_mass / a.plant.parameters.cylinders[0].moving_mass - 1.3).abs() < 1e-12
     );
     assert_eq!(a.gains, b.gains);
     let ra = scenario::simulate(&model, &spec, &nominal, |_| {}).unwrap_or_else(|e| panic!("{e}"));

@@ -282,9 +282,7 @@ impl AxisControllers {
                 velocity: self.observers[i].velocity,
                 load_force: self.observers[i].load_force,
             };
-        }
-        CylinderController::control_each(&mut self.cylinders, current, states, commands);
-        for i in 0..3 {
+            commands[i] = self.cylinders[i].control(&current[i], &states[i]);
             voltages[i] = commands[i].voltage;
         }
         // The references move on until the next set-points.

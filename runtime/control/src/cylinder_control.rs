@@ -100,24 +100,6 @@ pub struct CylinderController {
     surface_noise: f64,
 }
 
-/// One direction's (u, û, u_sw, u_ft), V.
-type Attempt = (f64, f64, f64, f64);
-
-/// A sample's direction-independent terms ([`CylinderController::prepare`]).
-#[derive(Clone, Copy, Debug, Default)]
-struct Prepared {
-    /// S, m/s².
-    surface: f64,
-    /// M·Ṡ less b₁u, N/s.
-    drift: f64,
-    /// b₁ for u ≥ 0, N/(s·V).
-    extending_gain: f64,
-    /// The layer's noise floor, m/s².
-    noise_floor: f64,
-    /// y, P₁, P₂, for b₁ of the other direction.
-    state: (f64, f64, f64),
-}
-
 /// sat(x) = x clamped to [−1, 1].
 #[inline]
 fn sat(x: f64) -> f64 {
@@ -180,8 +162,15 @@ impl CylinderController {
 
     /// u = û + u_sw + u_ft (eqs. 38–41) for the flow direction `sign` with valve gain b₁:
     /// (u, û, u_sw, u_ft), or `None` if b₁ vanishes or u points the other way.
-    #[inline(always)]
-    fn command_for_direction(&self, sign: f64, b1: f64, drift: f64, surface: f64, noise_floor: f64) -> Option<Attempt> {
+    #[inline]
+    fn command_for_direction(
+        &self,
+        sign: f64,
+        b1: f64,
+        drift: f64,
+        surface: f64,
+        noise_floor: f64,
+    ) -> Option<(f64, f64, f64, f64)> {
         // A valve that cannot pass flow in this direction (a chamber at supply or tank
         // pressure) has no equivalent control.
         if b1 <= f64::EPSILON {
@@ -204,55 +193,14 @@ impl CylinderController {
     /// The valve command for one sample (eqs. 36–41).
     #[inline]
     pub fn control(&mut self, r: &CylinderReference, s: &CylinderState) -> CylinderCommand {
-        match self.prepare(r, s) {
-            Ok(p) => self.finish(&p, self.try_direction(1.0, &p)),
-            Err(degenerate) => degenerate,
-        }
-    }
-
-    /// [`CylinderController::control`] for several cylinders, phase by phase: each
-    /// cylinder's command is one long chain of divisions and square roots, and taken one
-    /// cylinder after another the chains ran back to back; phase by phase, the others' fill
-    /// the wait. Each command is bit for bit that of `control`.
-    #[inline]
-    pub fn control_each<const N: usize>(
-        controllers: &mut [CylinderController; N],
-        references: &[CylinderReference; N],
-        states: &[CylinderState; N],
-        commands: &mut [CylinderCommand; N],
-    ) {
-        let mut prepared = [Prepared::default(); N];
-        let mut finite = [false; N];
-        for i in 0..N {
-            match controllers[i].prepare(&references[i], &states[i]) {
-                Ok(p) => (prepared[i], finite[i]) = (p, true),
-                Err(degenerate) => commands[i] = degenerate,
-            }
-        }
-        let mut extending = [None; N];
-        for i in 0..N {
-            if finite[i] {
-                extending[i] = controllers[i].try_direction(1.0, &prepared[i]);
-            }
-        }
-        for i in 0..N {
-            if finite[i] {
-                commands[i] = controllers[i].finish(&prepared[i], extending[i]);
-            }
-        }
-    }
-
-    /// The part of a sample's command that does not depend on the flow direction: the
-    /// surface of eq. 36 (and its noise estimate, updated), M·Ṡ's drift and b₁ for u ≥ 0; or, for a
-    /// non-finite input, the degenerate command.
-    #[inline]
-    fn prepare(&mut self, r: &CylinderReference, s: &CylinderState) -> Result<Prepared, CylinderCommand> {
+        let c = &self.cylinder;
+        let (lo, hi) = (c.voltage_min, c.voltage_max);
         let inputs = [r.position, r.velocity, r.acceleration, r.force, r.force_rate];
         let states = [s.position, s.force, s.head_pressure, s.rod_pressure, s.velocity, s.load_force];
         if !(all_finite(&inputs) & all_finite(&states)) {
-            return Err(CylinderCommand { degenerate: true, ..CylinderCommand::default() });
+            return CylinderCommand { degenerate: true, ..CylinderCommand::default() };
         }
-        let m = self.cylinder.moving_mass;
+        let m = c.moving_mass;
         let surface = self.sliding_surface(r, s);
         if let Some(previous) = self.previous_surface {
             let d = surface - previous;
@@ -263,8 +211,8 @@ impl CylinderController {
         // M·Ṡ = drift + b₁u, from eq. 28: Ḟ = a₁₂v + a₁₃F + a₁₄P₁ + b₁u and
         // v̇ = (F − F̂_L)/M. The a-coefficients do not depend on the flow direction; b₁
         // does (eq. 26), so the direction is found by trying both.
-        let c = &self.cylinder;
-        let f = force_model(c, &self.hydraulics, s.position, s.head_pressure, s.rod_pressure, 1.0);
+        let h = &self.hydraulics;
+        let f = force_model(c, h, s.position, s.head_pressure, s.rod_pressure, 1.0);
         // The piston's motion squeezes the oil during the whole coming sample, and the oil
         // column is stiff (|a₁₂|/M puts the hydraulic resonance near the sample rate): the
         // flow term uses the velocity predicted for mid-sample.
@@ -274,35 +222,10 @@ impl CylinderController {
             - m * self.c2 * r.acceleration
             + m * self.c1 * (s.velocity - r.velocity);
         let noise_floor = NOISE_FLOOR * crate::math::sqrt(self.surface_noise);
-        Ok(Prepared {
-            surface,
-            drift,
-            extending_gain: f.b1,
-            noise_floor,
-            state: (s.position, s.head_pressure, s.rod_pressure),
-        })
-    }
-
-    /// The command for the flow direction `sign` (+1: b₁ of `p`; −1: b₁ evaluated here).
-    /// Always inline: tried once or twice per cylinder and sample, the call was left
-    /// standing with its arguments passed through memory.
-    #[inline(always)]
-    fn try_direction(&self, sign: f64, p: &Prepared) -> Option<Attempt> {
-        let b1 = if sign > 0.0 {
-            p.extending_gain
-        } else {
-            let (c, h) = (&self.cylinder, &self.hydraulics);
-            valve_gain(c, h, p.state.0, p.state.1, p.state.2, -1.0)
-        };
-        self.command_for_direction(sign, b1, p.drift, p.surface, p.noise_floor)
-    }
-
-    /// The command from the attempt for u ≥ 0, else the one for u < 0, clamped.
-    #[inline]
-    fn finish(&self, p: &Prepared, extending: Option<Attempt>) -> CylinderCommand {
-        let c = &self.cylinder;
-        let (lo, hi) = (c.voltage_min, c.voltage_max);
-        let chosen = extending.or_else(|| self.try_direction(-1.0, p));
+        let chosen = self.command_for_direction(1.0, f.b1, drift, surface, noise_floor).or_else(|| {
+            let b1 = valve_gain(c, h, s.position, s.head_pressure, s.rod_pressure, -1.0);
+            self.command_for_direction(-1.0, b1, drift, surface, noise_floor)
+        });
         let (u, equivalent, switching, fuzzy, degenerate) = match chosen {
             Some((u, eq, sw, ft)) if u.is_finite() => (u, eq, sw, ft, false),
             // Neither direction is consistent (or the gain vanished): the command sits at
@@ -310,14 +233,6 @@ impl CylinderController {
             _ => (0.0, 0.0, 0.0, 0.0, true),
         };
         let voltage = u.clamp(lo, hi);
-        CylinderCommand {
-            voltage,
-            surface: p.surface,
-            equivalent,
-            switching,
-            fuzzy,
-            saturated: voltage != u,
-            degenerate,
-        }
+        CylinderCommand { voltage, surface, equivalent, switching, fuzzy, saturated: voltage != u, degenerate }
     }
 }

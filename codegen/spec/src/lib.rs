@@ -14,11 +14,8 @@
 
 #![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 
-pub mod can;
 pub mod diagnostics;
-pub mod fmt;
 pub mod geometry;
-pub mod ir;
 pub mod raw;
 pub mod source;
 pub mod summary;
@@ -26,6 +23,10 @@ pub mod units;
 pub mod urdf;
 pub mod validate;
 pub mod yaml_index;
+
+/// The IR and its arithmetic live in `excavator-ir`, which links no parser; they are part of
+/// this crate's interface as they always were.
+pub use excavator_ir::{can, fmt, ir};
 
 use std::path::{Path, PathBuf};
 

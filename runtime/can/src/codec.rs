@@ -10,8 +10,8 @@
 
 use std::fmt;
 
-use excavator_spec::can::signal_bits;
-use excavator_spec::ir::{CanLayout, Signal};
+use excavator_ir::can::signal_bits;
+use excavator_ir::ir::{CanLayout, Signal};
 
 use crate::frame::Frame;
 

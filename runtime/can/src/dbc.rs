@@ -9,7 +9,7 @@
 
 use std::fmt::Write;
 
-use excavator_spec::ir::{ByteOrder, Direction, MachineSpec};
+use excavator_ir::ir::{ByteOrder, Direction, MachineSpec};
 
 /// The controller's node name.
 pub const PC_NODE: &str = "PC";

@@ -1,8 +1,8 @@
 //! Bus load as measured from the frames on the bus: the bits each frame takes on the wire,
 //! with its actual stuff bits (computed from its identifier, DLC, data and CRC) and with the
-//! worst-case stuffing the validator predicts with (`excavator_spec::can::frame_bits`).
+//! worst-case stuffing the validator predicts with (`excavator_ir::can::frame_bits`).
 
-use excavator_spec::can::frame_bits;
+use excavator_ir::can::frame_bits;
 
 use crate::frame::{Frame, Micros};
 

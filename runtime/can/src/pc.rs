@@ -303,7 +303,7 @@ impl<M: Machine, C: Codec> PcNode<M, C> {
                 }
             };
             let message = &self.codec.layout().messages[d.message];
-            if message.direction != excavator_spec::ir::Direction::Sensor {
+            if message.direction != excavator_ir::ir::Direction::Sensor {
                 self.counters.foreign_commands += 1;
                 self.events.push(now, Source::Pc, "foreign_command", format!("{} {}", message.name, r.frame));
                 continue;

@@ -4,7 +4,7 @@
 use std::fmt;
 use std::io::{self, Write};
 
-use excavator_spec::ir::Signal;
+use excavator_ir::ir::Signal;
 
 use crate::bus::MAX_FRAMES_PER_SAMPLE;
 use crate::bus::{BusError, CanBus};

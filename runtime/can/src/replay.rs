@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use excavator_spec::ir::CanLayout;
+use excavator_ir::ir::CanLayout;
 
 use crate::bus::CanBus;
 use crate::candump::{LogError, LogReplay, parse_log};

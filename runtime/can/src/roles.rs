@@ -4,7 +4,7 @@
 //! cylinder loops on the machine (the PC sends set-points, the axis controllers report).
 
 use excavator_control::axis::Setpoint;
-use excavator_spec::ir::{CanLayout, Direction, Joint, SignalKind};
+use excavator_ir::ir::{CanLayout, Direction, Joint, SignalKind};
 
 /// A signal's place: (message index, signal index).
 pub type Slot = (usize, usize);

@@ -786,7 +786,7 @@ pub mod machine {
 /// scaling of every signal folded in.
 pub mod can {
     pub use ::excavator::can::CanError;
-    use ::excavator::__private::{frame, round};
+    use ::excavator::__private::{frame, put_bytes, put_values, round, signal_values};
     /// `boom_status`: ID 0x181, 8 bytes, every 0.01 s, from the machine to the controller.
     #[derive(Clone, Copy, Debug, Default, PartialEq)]
     pub struct BoomStatus {
@@ -814,6 +814,14 @@ pub mod can {
             "boom_piston_velocity",
             "boom_head_pressure",
         ];
+        /// The message as its layout lists it.
+        pub const INFO: ::excavator::can::MessageInfo = ::excavator::can::MessageInfo {
+            name: Self::NAME,
+            id: Self::ID,
+            extended: Self::EXTENDED,
+            length: Self::LENGTH,
+            signals: &Self::SIGNALS,
+        };
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
@@ -871,6 +879,14 @@ pub mod can {
             "arm_piston_velocity",
             "arm_head_pressure",
         ];
+        /// The message as its layout lists it.
+        pub const INFO: ::excavator::can::MessageInfo = ::excavator::can::MessageInfo {
+            name: Self::NAME,
+            id: Self::ID,
+            extended: Self::EXTENDED,
+            length: Self::LENGTH,
+            signals: &Self::SIGNALS,
+        };
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
@@ -928,6 +944,14 @@ pub mod can {
             "bucket_piston_velocity",
             "bucket_head_pressure",
         ];
+        /// The message as its layout lists it.
+        pub const INFO: ::excavator::can::MessageInfo = ::excavator::can::MessageInfo {
+            name: Self::NAME,
+            id: Self::ID,
+            extended: Self::EXTENDED,
+            length: Self::LENGTH,
+            signals: &Self::SIGNALS,
+        };
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
@@ -982,6 +1006,14 @@ pub mod can {
             "bucket_rod_pressure",
             "supply",
         ];
+        /// The message as its layout lists it.
+        pub const INFO: ::excavator::can::MessageInfo = ::excavator::can::MessageInfo {
+            name: Self::NAME,
+            id: Self::ID,
+            extended: Self::EXTENDED,
+            length: Self::LENGTH,
+            signals: &Self::SIGNALS,
+        };
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
@@ -1028,6 +1060,14 @@ pub mod can {
         pub const CYCLE_TIME: f64 = 0.01;
         /// The signals' names, in the order of the fields.
         pub const SIGNALS: [&'static str; 1] = ["enable"];
+        /// The message as its layout lists it.
+        pub const INFO: ::excavator::can::MessageInfo = ::excavator::can::MessageInfo {
+            name: Self::NAME,
+            id: Self::ID,
+            extended: Self::EXTENDED,
+            length: Self::LENGTH,
+            signals: &Self::SIGNALS,
+        };
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
@@ -1067,6 +1107,14 @@ pub mod can {
             "boom_acceleration_setpoint",
             "boom_force_setpoint",
         ];
+        /// The message as its layout lists it.
+        pub const INFO: ::excavator::can::MessageInfo = ::excavator::can::MessageInfo {
+            name: Self::NAME,
+            id: Self::ID,
+            extended: Self::EXTENDED,
+            length: Self::LENGTH,
+            signals: &Self::SIGNALS,
+        };
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
@@ -1125,6 +1173,14 @@ pub mod can {
             "arm_acceleration_setpoint",
             "arm_force_setpoint",
         ];
+        /// The message as its layout lists it.
+        pub const INFO: ::excavator::can::MessageInfo = ::excavator::can::MessageInfo {
+            name: Self::NAME,
+            id: Self::ID,
+            extended: Self::EXTENDED,
+            length: Self::LENGTH,
+            signals: &Self::SIGNALS,
+        };
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
@@ -1179,6 +1235,14 @@ pub mod can {
             "bucket_acceleration_setpoint",
             "bucket_force_setpoint",
         ];
+        /// The message as its layout lists it.
+        pub const INFO: ::excavator::can::MessageInfo = ::excavator::can::MessageInfo {
+            name: Self::NAME,
+            id: Self::ID,
+            extended: Self::EXTENDED,
+            length: Self::LENGTH,
+            signals: &Self::SIGNALS,
+        };
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
@@ -1226,6 +1290,14 @@ pub mod can {
         pub const CYCLE_TIME: f64 = 0.1;
         /// The signals' names, in the order of the fields.
         pub const SIGNALS: [&'static str; 1] = ["stop"];
+        /// The message as its layout lists it.
+        pub const INFO: ::excavator::can::MessageInfo = ::excavator::can::MessageInfo {
+            name: Self::NAME,
+            id: Self::ID,
+            extended: Self::EXTENDED,
+            length: Self::LENGTH,
+            signals: &Self::SIGNALS,
+        };
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
@@ -1768,6 +1840,277 @@ pub mod can {
             )
         }
     }
+    /// The layout by message index (the spec's order), with the values of each
+    /// message's signals in the spec's order: `excavator-can`'s codec runs on it.
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+    pub struct Layout;
+    impl ::excavator::can::MessageSet for Layout {
+        const MESSAGES: &'static [::excavator::can::MessageInfo] = &[
+            BoomStatus::INFO,
+            ArmStatus::INFO,
+            BucketStatus::INFO,
+            RodPressures::INFO,
+            AxisCommand::INFO,
+            BoomSetpoint::INFO,
+            ArmSetpoint::INFO,
+            BucketSetpoint::INFO,
+            EmergencyStop::INFO,
+        ];
+        fn decode_values(
+            id: u32,
+            extended: bool,
+            data: &[u8],
+            values: &mut [f64],
+        ) -> Result<usize, CanError> {
+            match (id, extended) {
+                (BoomStatus::ID, false) => {
+                    let m = BoomStatus::decode(data)?;
+                    put_values(
+                        values,
+                        &[
+                            m.boom_angle,
+                            m.boom_ram_force,
+                            m.boom_piston_velocity,
+                            m.boom_head_pressure,
+                        ],
+                    );
+                    Ok(0)
+                }
+                (ArmStatus::ID, false) => {
+                    let m = ArmStatus::decode(data)?;
+                    put_values(
+                        values,
+                        &[
+                            m.arm_angle,
+                            m.arm_ram_force,
+                            m.arm_piston_velocity,
+                            m.arm_head_pressure,
+                        ],
+                    );
+                    Ok(1)
+                }
+                (BucketStatus::ID, false) => {
+                    let m = BucketStatus::decode(data)?;
+                    put_values(
+                        values,
+                        &[
+                            m.bucket_angle,
+                            m.bucket_ram_force,
+                            m.bucket_piston_velocity,
+                            m.bucket_head_pressure,
+                        ],
+                    );
+                    Ok(2)
+                }
+                (RodPressures::ID, false) => {
+                    let m = RodPressures::decode(data)?;
+                    put_values(
+                        values,
+                        &[
+                            m.boom_rod_pressure,
+                            m.arm_rod_pressure,
+                            m.bucket_rod_pressure,
+                            m.supply,
+                        ],
+                    );
+                    Ok(3)
+                }
+                (AxisCommand::ID, false) => {
+                    let m = AxisCommand::decode(data)?;
+                    put_values(values, &[m.enable]);
+                    Ok(4)
+                }
+                (BoomSetpoint::ID, false) => {
+                    let m = BoomSetpoint::decode(data)?;
+                    put_values(
+                        values,
+                        &[
+                            m.boom_position_setpoint,
+                            m.boom_velocity_setpoint,
+                            m.boom_acceleration_setpoint,
+                            m.boom_force_setpoint,
+                        ],
+                    );
+                    Ok(5)
+                }
+                (ArmSetpoint::ID, false) => {
+                    let m = ArmSetpoint::decode(data)?;
+                    put_values(
+                        values,
+                        &[
+                            m.arm_position_setpoint,
+                            m.arm_velocity_setpoint,
+                            m.arm_acceleration_setpoint,
+                            m.arm_force_setpoint,
+                        ],
+                    );
+                    Ok(6)
+                }
+                (BucketSetpoint::ID, false) => {
+                    let m = BucketSetpoint::decode(data)?;
+                    put_values(
+                        values,
+                        &[
+                            m.bucket_position_setpoint,
+                            m.bucket_velocity_setpoint,
+                            m.bucket_acceleration_setpoint,
+                            m.bucket_force_setpoint,
+                        ],
+                    );
+                    Ok(7)
+                }
+                (EmergencyStop::ID, false) => {
+                    let m = EmergencyStop::decode(data)?;
+                    put_values(values, &[m.stop]);
+                    Ok(8)
+                }
+                _ => {
+                    Err(CanError::UnknownId {
+                        id,
+                        extended,
+                    })
+                }
+            }
+        }
+        fn encode_values(
+            index: usize,
+            values: &[f64],
+            data: &mut [u8; 8],
+        ) -> Result<usize, CanError> {
+            match index {
+                0 => {
+                    let [boom_angle, boom_ram_force, boom_piston_velocity,
+                    boom_head_pressure] = signal_values(BoomStatus::NAME, values)?;
+                    Ok(
+                        put_bytes(
+                            data,
+                            &BoomStatus {
+                                boom_angle,
+                                boom_ram_force,
+                                boom_piston_velocity,
+                                boom_head_pressure,
+                            }
+                                .encode()?,
+                        ),
+                    )
+                }
+                1 => {
+                    let [arm_angle, arm_ram_force, arm_piston_velocity, arm_head_pressure,
+                    ] = signal_values(ArmStatus::NAME, values)?;
+                    Ok(
+                        put_bytes(
+                            data,
+                            &ArmStatus {
+                                arm_angle,
+                                arm_ram_force,
+                                arm_piston_velocity,
+                                arm_head_pressure,
+                            }
+                                .encode()?,
+                        ),
+                    )
+                }
+                2 => {
+                    let [bucket_angle, bucket_ram_force, bucket_piston_velocity,
+                    bucket_head_pressure] = signal_values(BucketStatus::NAME, values)?;
+                    Ok(
+                        put_bytes(
+                            data,
+                            &BucketStatus {
+                                bucket_angle,
+                                bucket_ram_force,
+                                bucket_piston_velocity,
+                                bucket_head_pressure,
+                            }
+                                .encode()?,
+                        ),
+                    )
+                }
+                3 => {
+                    let [boom_rod_pressure, arm_rod_pressure, bucket_rod_pressure, supply,
+                    ] = signal_values(RodPressures::NAME, values)?;
+                    Ok(
+                        put_bytes(
+                            data,
+                            &RodPressures {
+                                boom_rod_pressure,
+                                arm_rod_pressure,
+                                bucket_rod_pressure,
+                                supply,
+                            }
+                                .encode()?,
+                        ),
+                    )
+                }
+                4 => {
+                    let [enable] = signal_values(AxisCommand::NAME, values)?;
+                    Ok(put_bytes(data, &AxisCommand { enable }.encode()?))
+                }
+                5 => {
+                    let [boom_position_setpoint, boom_velocity_setpoint,
+                    boom_acceleration_setpoint, boom_force_setpoint] = signal_values(
+                        BoomSetpoint::NAME,
+                        values,
+                    )?;
+                    Ok(
+                        put_bytes(
+                            data,
+                            &BoomSetpoint {
+                                boom_position_setpoint,
+                                boom_velocity_setpoint,
+                                boom_acceleration_setpoint,
+                                boom_force_setpoint,
+                            }
+                                .encode()?,
+                        ),
+                    )
+                }
+                6 => {
+                    let [arm_position_setpoint, arm_velocity_setpoint,
+                    arm_acceleration_setpoint, arm_force_setpoint] = signal_values(
+                        ArmSetpoint::NAME,
+                        values,
+                    )?;
+                    Ok(
+                        put_bytes(
+                            data,
+                            &ArmSetpoint {
+                                arm_position_setpoint,
+                                arm_velocity_setpoint,
+                                arm_acceleration_setpoint,
+                                arm_force_setpoint,
+                            }
+                                .encode()?,
+                        ),
+                    )
+                }
+                7 => {
+                    let [bucket_position_setpoint, bucket_velocity_setpoint,
+                    bucket_acceleration_setpoint, bucket_force_setpoint] = signal_values(
+                        BucketSetpoint::NAME,
+                        values,
+                    )?;
+                    Ok(
+                        put_bytes(
+                            data,
+                            &BucketSetpoint {
+                                bucket_position_setpoint,
+                                bucket_velocity_setpoint,
+                                bucket_acceleration_setpoint,
+                                bucket_force_setpoint,
+                            }
+                                .encode()?,
+                        ),
+                    )
+                }
+                8 => {
+                    let [stop] = signal_values(EmergencyStop::NAME, values)?;
+                    Ok(put_bytes(data, &EmergencyStop { stop }.encode()?))
+                }
+                _ => Err(CanError::NoSuchMessage { index }),
+            }
+        }
+    }
 }
 /// This machine's controllers, with the gains of its spec.
 pub mod controller {
@@ -1886,6 +2229,9 @@ pub mod controller {
     >;
 }
 pub use machine::Large;
+impl ::excavator::can::CanMachine for machine::Large {
+    type Messages = can::Layout;
+}
 pub use controller::{Controller, GAINS, HybridController, PositionController};
 /// The generated code checked against its mathematics, the reference model and the
 /// spec: each test is the check of its name in `excavator_tests::self_tests`.

@@ -280,6 +280,14 @@ fn message(m: &CanMessage, name: Ident, fields: &[Ident], layout: usize) -> Mess
             pub const CYCLE_TIME: f64 = #cycle;
             /// The signals' names, in the order of the fields.
             pub const SIGNALS: [&'static str; #n] = [#(#signal_names),*];
+            /// The message as its layout lists it.
+            pub const INFO: ::excavator::can::MessageInfo = ::excavator::can::MessageInfo {
+                name: Self::NAME,
+                id: Self::ID,
+                extended: Self::EXTENDED,
+                length: Self::LENGTH,
+                signals: &Self::SIGNALS,
+            };
 
             /// The message from its data bytes: every signal scaled to SI and checked against
             /// its declared range.
@@ -311,7 +319,7 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
             continue;
         };
         let type_name = name.to_string();
-        if ["CanError", "Message"].contains(&type_name.as_str()) {
+        if ["CanError", "Message", "Layout"].contains(&type_name.as_str()) {
             d.push(loaded.diagnostic(&path, format!("{type_name} is a name the generated CAN module already uses")));
             continue;
         }
@@ -333,25 +341,42 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
             }
         };
         layouts[layout].2.push(m.name.as_str());
-        codes.push((m, message(m, name, &fields, layout)));
+        codes.push((m, fields.clone(), message(m, name, &fields, layout)));
     }
     d.into_result(())?;
     let layout_items = layouts.iter().enumerate().map(|(i, (_, m, users))| layout_functions(m, i, users));
-    let items = codes.iter().map(|(_, c)| &c.items);
-    let variants = codes.iter().map(|(_, c)| &c.variant);
-    let names: Vec<&Ident> = codes.iter().map(|(_, c)| &c.name).collect();
-    let arms = codes.iter().map(|(m, c)| {
+    let items = codes.iter().map(|(_, _, c)| &c.items);
+    let variants = codes.iter().map(|(_, _, c)| &c.variant);
+    let names: Vec<&Ident> = codes.iter().map(|(_, _, c)| &c.name).collect();
+    let arms = codes.iter().map(|(m, _, c)| {
         let (name, variant) = (&c.name, &c.variant);
         let extended = m.extended;
         quote!((#name::ID, #extended) => #name::decode(data).map(Message::#variant),)
     });
     let variants2 = variants.clone();
+    // The layout by message index, for `excavator::can::MessageSet`.
+    let decode_arms = codes.iter().enumerate().map(|(i, (m, fields, c))| {
+        let (name, extended, index) = (&c.name, m.extended, int(i));
+        quote!((#name::ID, #extended) => {
+            let m = #name::decode(data)?;
+            put_values(values, &[#(m.#fields),*]);
+            Ok(#index)
+        })
+    });
+    let encode_arms = codes.iter().enumerate().map(|(i, (_, fields, c))| {
+        let (name, index) = (&c.name, int(i));
+        quote!(#index => {
+            let [#(#fields),*] = signal_values(#name::NAME, values)?;
+            Ok(put_bytes(data, &#name { #(#fields),* }.encode()?))
+        })
+    });
+    let infos = names.iter().map(|n| quote!(#n::INFO));
     Ok(quote! {
         /// The machine's CAN layout: one type per message, `decode` and `encode` with the
         /// scaling of every signal folded in.
         pub mod can {
             pub use ::excavator::can::CanError;
-            use ::excavator::__private::{frame, round};
+            use ::excavator::__private::{frame, put_bytes, put_values, round, signal_values};
 
             #(#items)*
 
@@ -377,6 +402,29 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
                     Ok(match self {
                         #(Message::#variants2(m) => frame(#names::ID, #names::EXTENDED, &m.encode()?),)*
                     })
+                }
+            }
+
+            /// The layout by message index (the spec's order), with the values of each
+            /// message's signals in the spec's order: `excavator-can`'s codec runs on it.
+            #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+            pub struct Layout;
+
+            impl ::excavator::can::MessageSet for Layout {
+                const MESSAGES: &'static [::excavator::can::MessageInfo] = &[#(#infos),*];
+
+                fn decode_values(id: u32, extended: bool, data: &[u8], values: &mut [f64]) -> Result<usize, CanError> {
+                    match (id, extended) {
+                        #(#decode_arms)*
+                        _ => Err(CanError::UnknownId { id, extended }),
+                    }
+                }
+
+                fn encode_values(index: usize, values: &[f64], data: &mut [u8; 8]) -> Result<usize, CanError> {
+                    match index {
+                        #(#encode_arms)*
+                        _ => Err(CanError::NoSuchMessage { index }),
+                    }
                 }
             }
         }

@@ -91,6 +91,9 @@ pub fn emit(loaded: &LoadedSpec, spec_path: &str) -> Result<TokenStream, Diagnos
         #can
         #controller
         pub use machine::#name;
+        impl ::excavator::can::CanMachine for machine::#name {
+            type Messages = can::Layout;
+        }
         pub use controller::{Controller, GAINS, HybridController, PositionController};
         #tests
     })

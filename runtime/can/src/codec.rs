@@ -1,14 +1,17 @@
 //! A machine's CAN layout as a codec: frames to signal values in SI and back.
 //!
 //! Two implementations: [`LayoutCodec`], built at run time from any validated spec's
-//! layout (for `--spec`), and the code the compiler generated for a built-in machine
-//! (`crate::builtin`). Both give the same answers bit for bit — the same raw ranges (the
+//! layout (for `--spec`), and [`Generated`], the code the compiler generated for a machine
+//! (its `can::Layout`, for `--machine`). Both give the same answers bit for bit — the same raw ranges (the
 //! declared range rounded to whole counts), the same rounding when encoding (half away
 //! from zero), the same scaling — which `tests/codecs.rs` checks on random frames.
 //! Values are addressed by message index (in the spec's order) and signal index (in the
 //! message's order).
 
 use std::fmt;
+use std::marker::PhantomData;
+
+use excavator_control::can::{CanError, MessageSet};
 
 use excavator_ir::can::signal_bits;
 use excavator_ir::ir::{CanLayout, Signal};
@@ -260,5 +263,87 @@ impl Codec for LayoutCodec {
             }
         }
         Frame::new(m.id, m.extended, &data[..usize::from(m.length)]).map_err(|_| EncodeError::NoSuchMessage { message })
+    }
+}
+
+/// The codec the compiler generated for a machine (`<machine>::can::Layout`), addressed by
+/// the layout of the spec it was generated from: what `--machine` runs on. One adapter for
+/// every generated machine; [`Generated::new`] checks that the two describe the same
+/// messages.
+#[derive(Clone, Debug)]
+pub struct Generated<S> {
+    layout: CanLayout,
+    messages: PhantomData<S>,
+}
+
+impl<S: MessageSet> Generated<S> {
+    /// The generated codec, if `layout` lists the messages it was generated for (names,
+    /// identifiers, lengths, signals, in order); otherwise what differs.
+    pub fn new(layout: &CanLayout) -> Result<Generated<S>, String> {
+        let generated = S::MESSAGES;
+        if generated.len() != layout.messages.len() {
+            return Err(format!(
+                "the generated codec has {} messages, the layout {}",
+                generated.len(),
+                layout.messages.len()
+            ));
+        }
+        for (g, m) in generated.iter().zip(&layout.messages) {
+            let signals: Vec<&str> = m.signals.iter().map(|s| s.name.as_str()).collect();
+            if g.name != m.name
+                || g.id != m.id
+                || g.extended != m.extended
+                || g.length != usize::from(m.length)
+                || g.signals != signals.as_slice()
+            {
+                return Err(format!("the generated message {} is not the layout's {}", g.name, m.name));
+            }
+        }
+        Ok(Generated { layout: layout.clone(), messages: PhantomData })
+    }
+
+    fn signal(message: usize, name: &str) -> usize {
+        S::MESSAGES.get(message).and_then(|m| m.signals.iter().position(|s| *s == name)).unwrap_or(usize::MAX)
+    }
+
+    fn message(name: &str) -> usize {
+        S::MESSAGES.iter().position(|m| m.name == name).unwrap_or(usize::MAX)
+    }
+}
+
+impl<S: MessageSet> Codec for Generated<S> {
+    fn layout(&self) -> &CanLayout {
+        &self.layout
+    }
+
+    fn decode(&self, frame: &Frame) -> Result<Decoded, DecodeError> {
+        let mut values = [0.0; MAX_SIGNALS];
+        match S::decode_values(frame.id(), frame.is_extended(), frame.data(), &mut values) {
+            Ok(message) => {
+                let count = S::MESSAGES.get(message).map_or(0, |m| m.signals.len());
+                Ok(Decoded { message, count, values })
+            }
+            Err(CanError::WrongLength { message, expected, got }) => {
+                Err(DecodeError::WrongLength { message: Self::message(message), expected, got })
+            }
+            Err(CanError::OutOfRange { message, signal, value, .. }) => {
+                let m = Self::message(message);
+                Err(DecodeError::OutOfRange { message: m, signal: Self::signal(m, signal), value })
+            }
+            Err(_) => Err(DecodeError::UnknownId { id: frame.id(), extended: frame.is_extended() }),
+        }
+    }
+
+    fn encode(&self, message: usize, values: &[f64]) -> Result<Frame, EncodeError> {
+        let mut data = [0u8; 8];
+        let length = S::encode_values(message, values, &mut data).map_err(|e| match e {
+            CanError::WrongCount { expected, got, .. } => EncodeError::WrongCount { message, expected, got },
+            CanError::OutOfRange { signal, value, .. } => {
+                EncodeError::OutOfRange { message, signal: Self::signal(message, signal), value }
+            }
+            _ => EncodeError::NoSuchMessage { message },
+        })?;
+        let info = S::MESSAGES.get(message).ok_or(EncodeError::NoSuchMessage { message })?;
+        Frame::new(info.id, info.extended, &data[..length]).map_err(|_| EncodeError::NoSuchMessage { message })
     }
 }

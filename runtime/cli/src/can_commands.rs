@@ -181,7 +181,7 @@ fn run_sil(arg: &MachineArg, scenario_args: &ScenarioArgs, log: &Path) -> Result
     let s = scenario_of(scenario_args)?;
     let (name, loaded) = load_machine(arg)?;
     let spec = &loaded.spec;
-    let codec = AnyCodec::for_machine(name.as_deref(), &spec.can);
+    let codec = codec_of(name.as_deref(), &spec.can)?;
     let file = create(log, "candump log")?;
     let options = SilOptions {
         timeout_samples: scenario_args.timeout_samples,
@@ -290,7 +290,7 @@ fn run_realtime(a: RealtimeArgs, side: Side) -> Result<(), Failure> {
     let s = scenario_of(args)?;
     let (name, loaded) = load_machine(&a.machine)?;
     let spec = &loaded.spec;
-    let codec = AnyCodec::for_machine(name.as_deref(), &spec.can);
+    let codec = codec_of(name.as_deref(), &spec.can)?;
     let bus = if can == "virtual" {
         None
     } else {
@@ -319,6 +319,24 @@ fn run_realtime(a: RealtimeArgs, side: Side) -> Result<(), Failure> {
     }
 }
 
+/// A built-in machine's generated codec, or the layout codec of a spec.
+fn codec_of(name: Option<&str>, layout: &excavator_spec::ir::CanLayout) -> Result<AnyCodec, Failure> {
+    fn generated<M: excavator_control::can::CanMachine>(
+        _: &M,
+        name: &str,
+        layout: &excavator_spec::ir::CanLayout,
+    ) -> Result<AnyCodec, Failure>
+    where
+        M::Messages: Send + Sync + 'static,
+    {
+        AnyCodec::generated::<M>(name, layout).map_err(|e| Failure::Internal(format!("{name}: {e}")))
+    }
+    match name {
+        Some(n) => with_machine!(n, |m| generated(m, n, layout)),
+        None => Ok(AnyCodec::layout(layout)),
+    }
+}
+
 fn session_failure(e: SessionError) -> Failure {
     match e {
         SessionError::Scenario(e) => crate::simulate::scenario_failure(e),
@@ -330,7 +348,7 @@ fn session_failure(e: SessionError) -> Failure {
 fn replay(log: &Path, arg: &MachineArg, out_dir: &Path, no_plots: bool) -> Result<(), Failure> {
     let (name, loaded) = load_machine(arg)?;
     let spec = &loaded.spec;
-    let codec = AnyCodec::for_machine(name.as_deref(), &spec.can);
+    let codec = codec_of(name.as_deref(), &spec.can)?;
     let display = log.display().to_string();
     let text =
         std::fs::read_to_string(log).map_err(|e| Failure::Usage(format!("{display}: cannot read the log: {e}")))?;

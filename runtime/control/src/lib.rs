@@ -16,6 +16,7 @@
 pub mod arm;
 pub mod arm_controller;
 pub mod axis;
+pub mod can;
 pub mod cascade;
 pub mod contact_observer;
 pub mod cylinder_control;

@@ -30,7 +30,6 @@ pub use excavator_control::math;
 pub use excavator_control::*;
 pub use excavator_macros::machine;
 
-pub mod can;
 mod controller;
 
 pub use controller::{CompiledGains, FromCompiledGains, GeneratedController};

@@ -133,6 +133,31 @@ pub fn frame(id: u32, extended: bool, data: &[u8]) -> (u32, bool, [u8; 8], usize
     (id, extended, frame, data.len())
 }
 
+/// A message's values, one per signal, as its fields; or why they are not.
+#[inline]
+pub fn signal_values<const N: usize>(message: &'static str, values: &[f64]) -> Result<[f64; N], crate::can::CanError> {
+    <[f64; N]>::try_from(values).map_err(|_| crate::can::CanError::WrongCount {
+        message,
+        expected: N,
+        got: values.len(),
+    })
+}
+
+/// `from` into the start of `values` (which must be at least as long).
+#[inline]
+pub fn put_values(values: &mut [f64], from: &[f64]) {
+    for (v, x) in values.iter_mut().zip(from) {
+        *v = *x;
+    }
+}
+
+/// A message's encoded bytes into a frame's data; their number.
+#[inline]
+pub fn put_bytes(data: &mut [u8; 8], bytes: &[u8]) -> usize {
+    data[..bytes.len()].copy_from_slice(bytes);
+    bytes.len()
+}
+
 /// acos c, the angle of a two-pin cylinder's triangle whose cosine `c` the law of cosines
 /// gives for its position `y`, or, when |c| > 1, that the linkage cannot close there.
 #[inline(always)]

@@ -7,7 +7,7 @@ use excavator_can::codec::{Codec, DecodeError, LayoutCodec, quantise};
 use excavator_can::frame::Frame;
 use excavator_can::pc::{AnyLaw, PcConfig, PcNode};
 use excavator_control::TipReference;
-use excavator_sil::builtin::{Pc05Codec, pc05_spec};
+use excavator_sil::builtin::{pc05_codec, pc05_spec};
 use excavator_sil::virtual_bus::VirtualBus;
 use excavator_sim::run::ControllerKind;
 use std::sync::LazyLock;
@@ -49,7 +49,7 @@ proptest! {
     #[test]
     fn both_decoders_agree_on_any_frame(frame in any_frame()) {
         let l = layout();
-        let generated = Pc05Codec::new(&l).decode(&frame);
+        let generated = pc05_codec(&l).unwrap().decode(&frame);
         let runtime = LayoutCodec::new(&l).decode(&frame);
         prop_assert_eq!(generated, runtime);
     }
@@ -62,7 +62,7 @@ proptest! {
         if nan {
             values[0] = f64::NAN;
         }
-        let generated = Pc05Codec::new(&l).encode(message, &values);
+        let generated = pc05_codec(&l).unwrap().encode(message, &values);
         let runtime = LayoutCodec::new(&l).encode(message, &values);
         match (&generated, &runtime) {
             (Ok(a), Ok(b)) => prop_assert_eq!(a, b),
@@ -123,7 +123,7 @@ proptest! {
 #[test]
 fn every_layout_message_round_trips_through_both_codecs_at_its_range_ends() {
     let l = layout();
-    let (g, r) = (Pc05Codec::new(&l), LayoutCodec::new(&l));
+    let (g, r) = (pc05_codec(&l).unwrap(), LayoutCodec::new(&l));
     for (i, m) in l.messages.iter().enumerate() {
         for pick in [0.0, 1.0, 0.5] {
             let values: Vec<f64> = m.signals.iter().map(|s| s.min + pick * (s.max - s.min)).collect();
@@ -133,4 +133,18 @@ fn every_layout_message_round_trips_through_both_codecs_at_its_range_ends() {
         }
         assert_eq!(g.encode(i, &[]).unwrap_err(), r.encode(i, &[]).unwrap_err());
     }
+}
+
+/// The one adapter behind every generated codec checks that the layout it is given is the
+/// one the code was generated from, message by message.
+#[test]
+fn a_generated_codec_refuses_a_layout_it_was_not_generated_from() {
+    let mut l = layout();
+    assert!(pc05_codec(&l).is_ok());
+    l.messages[3].signals[1].name = "renamed".into();
+    let e = pc05_codec(&l).err().unwrap_or_default();
+    assert!(e.contains("rod_pressures"), "{e}");
+    l.messages.pop();
+    let e = pc05_codec(&l).err().unwrap_or_default();
+    assert!(e.contains("has 9 messages, the layout 8"), "{e}");
 }

@@ -7,7 +7,7 @@ use can_dbc::{ByteOrder, Dbc, MessageId, NumericValue, ValueType};
 use excavator_can::codec::Codec;
 use excavator_can::dbc::{dbc, identifier};
 use excavator_can::frame::Frame;
-use excavator_sil::builtin::{Pc05Codec, pc05_spec};
+use excavator_sil::builtin::{pc05_codec, pc05_spec};
 use excavator_spec::ir::MachineSpec;
 use proptest::prelude::*;
 
@@ -105,7 +105,7 @@ proptest! {
         let frame = Frame::new(m.id, m.extended, data).unwrap();
         let d = &parsed.messages[message];
         let from_dbc: Vec<f64> = d.signals.iter().map(|s| decode_with_dbc(s, data)).collect();
-        match Pc05Codec::new(&spec.can).decode(&frame) {
+        match pc05_codec(&spec.can).unwrap().decode(&frame) {
             Ok(decoded) => prop_assert_eq!(decoded.values(), &from_dbc[..]),
             // Outside the declared range the generated decoder refuses the frame; the DBC
             // still gives the number, and it is the one the error reports.

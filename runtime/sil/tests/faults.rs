@@ -5,7 +5,7 @@
 use excavator_can::codec::{Codec, DecodeError};
 use excavator_can::frame::{Frame, Micros, micros};
 use excavator_can::pc::{Cause, timeout_us};
-use excavator_sil::builtin::{Pc05Codec, pc05_spec};
+use excavator_sil::builtin::{pc05_codec, pc05_spec};
 use excavator_sil::faults::{FaultKind, FaultPlan, Rule};
 use excavator_sil::sil::{self, Injection, SilOptions, SilRun};
 use excavator_sil::virtual_bus::Fault;
@@ -22,7 +22,7 @@ fn spec() -> MachineSpec {
 
 fn run(seconds: f64, options: SilOptions) -> SilRun {
     let spec = spec();
-    let codec = Pc05Codec::new(&spec.can);
+    let codec = pc05_codec(&spec.can).unwrap();
     let scenario = Scenario { duration: Some(seconds), ..Scenario::default() };
     sil::run(&pc05::Pc05, &spec, &scenario, &codec, SilOptions { timeout_samples: N, ..options }).unwrap()
 }
@@ -163,7 +163,7 @@ fn delayed_set_points_do_not_trip_the_axis_watchdog() {
 #[test]
 fn flipped_bits_trip_the_watchdog_at_the_first_frame_that_does_not_decode() {
     let spec = spec();
-    let codec = Pc05Codec::new(&spec.can);
+    let codec = pc05_codec(&spec.can).unwrap();
     for seed in [1, 7] {
         let rules = vec![Rule::always(&sensor_ids(&spec), FaultKind::FlipBit { probability: 0.03 })];
         let r = run(4.0, SilOptions { faults: Some(Box::new(FaultPlan::new(rules, seed))), ..SilOptions::default() });
@@ -288,7 +288,7 @@ fn a_nan_in_the_reference_puts_the_machine_in_the_safe_state() {
 fn a_decode_error_is_never_an_unknown_id_for_a_known_message() {
     // Guards the predicate the flip test relies on.
     let spec = spec();
-    let codec = Pc05Codec::new(&spec.can);
+    let codec = pc05_codec(&spec.can).unwrap();
     let f = Frame::new(0x181, false, &[0; 7]).unwrap();
     assert!(matches!(codec.decode(&f), Err(DecodeError::WrongLength { .. })));
 }

@@ -5,7 +5,7 @@
 use excavator_can::candump::parse_log;
 use excavator_can::codec::{Codec, LayoutCodec};
 use excavator_model::ReferenceModel;
-use excavator_sil::builtin::{Pc05Codec, pc05_spec};
+use excavator_sil::builtin::{pc05_codec, pc05_spec};
 use excavator_sil::sil::{self, SilOptions, SilRun};
 use excavator_sim::run::Recording;
 use excavator_sim::scenario::{Scenario, simulate};
@@ -21,7 +21,7 @@ fn tip_difference(sil: &SilRun, rec: &Recording) -> (f64, f64) {
 #[test]
 fn a_sil_dig_matches_the_in_process_run_to_the_quantisation() {
     let spec = pc05_spec().unwrap().spec;
-    let codec = Pc05Codec::new(&spec.can);
+    let codec = pc05_codec(&spec.can).unwrap();
     let scenario = Scenario::default();
     let sil = sil::run(&pc05::Pc05, &spec, &scenario, &codec, SilOptions::default()).unwrap();
     let rec = simulate(&pc05::Pc05, &spec, &scenario, |_| {}).unwrap();
@@ -45,7 +45,7 @@ fn a_sil_dig_matches_the_in_process_run_to_the_quantisation() {
 #[test]
 fn the_sil_difference_is_below_the_sensor_noise_effect() {
     let spec = pc05_spec().unwrap().spec;
-    let codec = Pc05Codec::new(&spec.can);
+    let codec = pc05_codec(&spec.can).unwrap();
     let scenario = Scenario { duration: Some(6.0), ..Scenario::default() };
     let sil = sil::run(&pc05::Pc05, &spec, &scenario, &codec, SilOptions::default()).unwrap();
     let rec = simulate(&pc05::Pc05, &spec, &scenario, |_| {}).unwrap();
@@ -69,7 +69,8 @@ fn the_layout_codec_runs_the_same_sil_as_the_generated_one() {
     // machine and its codec swapped for them, the run is the same to rounding.
     let spec = pc05_spec().unwrap().spec;
     let scenario = Scenario { duration: Some(3.0), ..Scenario::default() };
-    let generated = sil::run(&pc05::Pc05, &spec, &scenario, &Pc05Codec::new(&spec.can), SilOptions::default()).unwrap();
+    let generated =
+        sil::run(&pc05::Pc05, &spec, &scenario, &pc05_codec(&spec.can).unwrap(), SilOptions::default()).unwrap();
     let runtime = sil::run(&pc05::Pc05, &spec, &scenario, &LayoutCodec::new(&spec.can), SilOptions::default()).unwrap();
     assert_eq!(generated.samples, runtime.samples, "the two codecs give the same frames");
     let reference = ReferenceModel::new(&spec);
@@ -112,7 +113,7 @@ impl std::io::Write for SharedBuf {
 #[test]
 fn the_candump_log_has_every_frame_and_reads_back_with_socketcans_parser() {
     let spec = pc05_spec().unwrap().spec;
-    let codec = Pc05Codec::new(&spec.can);
+    let codec = pc05_codec(&spec.can).unwrap();
     let scenario = Scenario { duration: Some(1.0), ..Scenario::default() };
     let buf = SharedBuf(Default::default());
     let options = SilOptions { log: Some(Box::new(buf.clone())), interface: "vcan0".into(), ..SilOptions::default() };

@@ -3,7 +3,7 @@
 
 use excavator_can::pc::{AnyLaw, PcConfig, PcNode};
 use excavator_model::ReferenceModel;
-use excavator_sil::builtin::{Pc05Codec, pc05_spec};
+use excavator_sil::builtin::{Pc05Codec, pc05_codec, pc05_spec};
 use excavator_sil::machine::MachineNode;
 use excavator_sim::scenario::{Scenario, prepare};
 use excavator_sim::tasks::Task;
@@ -15,7 +15,7 @@ pub fn nodes() -> (Pc, Machine, Task) {
     let spec = pc05_spec().unwrap().spec;
     let scenario = Scenario::default();
     let p = prepare(&pc05::Pc05, &spec, &scenario).unwrap();
-    let codec = Pc05Codec::new(&spec.can);
+    let codec = pc05_codec(&spec.can).unwrap();
     let law = AnyLaw::new(scenario.controller, &p.gains).unwrap();
     let pc = PcNode::new(pc05::Pc05, law, &p.gains, codec.clone(), PcConfig::default()).unwrap();
     let machine =

@@ -9,7 +9,7 @@ pub mod machine {
     };
     use ::excavator::hydraulics::{self, ForceModel};
     use ::excavator::{
-        CylinderParameters, DynamicsTerms, HydraulicParameters, KinematicsError, Machine,
+        CylinderParameters, HydraulicParameters, KinematicsError, Machine, Terms,
         Matrix3, Parameters, Vector3,
     };
     /// 2 t mini excavator, eXact arm (xuexianlim/eXactMPC) with the paper's electrohydraulic retrofit; linkage from mini.urdf
@@ -260,6 +260,31 @@ pub mod machine {
             }
             let alpha = atan2(k_z, k_x - 1.05) - 1.6559557194146033;
             Ok(wrap_into(alpha, -2.7157, 0.7224))
+        }
+        /// The dynamics terms, and C and J̇ when `with_matrices`, from one set of sines and
+        /// cosines (the trait's `dynamics_terms` and `all_terms`).
+        #[inline(always)]
+        fn terms_of(
+            q: &Vector3<f64>,
+            qd: &Vector3<f64>,
+            out: &mut Terms,
+            with_matrices: bool,
+        ) {
+            let r = Self::relative_angles(q);
+            let a = Self::absolute_angles(q, &r);
+            let (l, symbols) = (Self::links(&a), Self::christoffel_symbols(&r));
+            let w = Self::rates(&l, qd);
+            (out.cylinder_positions, out.moment_arms) = Self::cylinders_of(&r, &a);
+            out.inertia = Self::inertia_of(&r);
+            out.coriolis = Self::coriolis_of(&symbols, qd);
+            out.gravity = Self::gravity_of(&a);
+            out.jacobian = Self::jacobian_of(&l);
+            out.tip = Self::tip_of(q, &l);
+            out.jacobian_derivative_times_velocity = Self::drift_of(&w);
+            if with_matrices {
+                out.coriolis_matrix = Self::coriolis_matrix_of(&symbols, qd);
+                out.jacobian_derivative = Self::jacobian_derivative_of(&w);
+            }
         }
         /// F = A₁P₁ − A₂P₂ (eq. 27) of cylinder `cylinder` (0 boom, 1 arm, 2 bucket), N.
         #[inline]
@@ -689,7 +714,8 @@ pub mod machine {
         }
         #[inline]
         fn cylinder_positions(&self, q: &Vector3<f64>) -> Vector3<f64> {
-            self.cylinder_kinematics(q).0
+            let r = Self::relative_angles(q);
+            Self::cylinders_of(&r, &Self::absolute_angles(q, &r)).0
         }
         #[inline]
         fn joint_angles(
@@ -706,25 +732,27 @@ pub mod machine {
         }
         #[inline]
         fn moment_arms(&self, q: &Vector3<f64>) -> Vector3<f64> {
-            self.cylinder_kinematics(q).1
+            let r = Self::relative_angles(q);
+            Self::cylinders_of(&r, &Self::absolute_angles(q, &r)).1
         }
         /// y = f(θ) and dy/dθ, each cylinder's trigonometry and pins evaluated once.
         #[inline]
-        fn cylinder_kinematics(&self, q: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-            let (y2, a2) = Self::boom_cylinder_kinematics(q[0]);
-            let (y3, a3) = Self::arm_cylinder_kinematics(q[1]);
-            let (y4, a4) = Self::bucket_cylinder_kinematics(q[2]);
-            (Vector3::new(y2, y3, y4), Vector3::new(a2, a3, a4))
+        fn cylinder_terms(&self, q: &Vector3<f64>, out: &mut Terms) {
+            let r = Self::relative_angles(q);
+            (out.cylinder_positions, out.moment_arms) = Self::cylinders_of(
+                &r,
+                &Self::absolute_angles(q, &r),
+            );
         }
         /// y, dy/dθ and D from one set of sines and cosines (the axis controllers' terms).
         #[inline]
-        fn cylinder_kinematics_and_inertia(
-            &self,
-            q: &Vector3<f64>,
-        ) -> (Vector3<f64>, Vector3<f64>, Matrix3<f64>) {
+        fn axis_terms(&self, q: &Vector3<f64>, out: &mut Terms) {
             let r = Self::relative_angles(q);
-            let (y, arms) = Self::cylinders_of(&r, &Self::absolute_angles(q, &r));
-            (y, arms, Self::inertia_of(&r))
+            (out.cylinder_positions, out.moment_arms) = Self::cylinders_of(
+                &r,
+                &Self::absolute_angles(q, &r),
+            );
+            out.inertia = Self::inertia_of(&r);
         }
         /// τ = Dθ̈ + Cθ̇ + G (eq. 1), sharing the trigonometry.
         #[inline]
@@ -739,39 +767,15 @@ pub mod machine {
             Self::inertia_of(&r) * qdd + coriolis
                 + Self::gravity_of(&Self::absolute_angles(q, &r))
         }
-        /// D, Cθ̇, G, J, x and J̇θ̇ from one set of sines and cosines (the matrices
-        /// beside them, unused, compile away).
+        /// y, dy/dθ, D, Cθ̇, G, J, x and J̇θ̇ from one set of sines and cosines.
         #[inline]
-        fn dynamics_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> DynamicsTerms {
-            self.dynamics_terms_and_matrices(q, qd).0
+        fn dynamics_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>, out: &mut Terms) {
+            Self::terms_of(q, qd, out, false);
         }
-        /// The terms with J̇ and C besides, from the same sines and cosines.
+        /// Every term, C and J̇ besides, from the same sines and cosines.
         #[inline]
-        fn dynamics_terms_and_matrices(
-            &self,
-            q: &Vector3<f64>,
-            qd: &Vector3<f64>,
-        ) -> (DynamicsTerms, Matrix3<f64>, Matrix3<f64>) {
-            let r = Self::relative_angles(q);
-            let a = Self::absolute_angles(q, &r);
-            let (l, symbols) = (Self::links(&a), Self::christoffel_symbols(&r));
-            let w = Self::rates(&l, qd);
-            let (cylinder_positions, moment_arms) = Self::cylinders_of(&r, &a);
-            let terms = DynamicsTerms {
-                cylinder_positions,
-                moment_arms,
-                inertia: Self::inertia_of(&r),
-                coriolis: Self::coriolis_of(&symbols, qd),
-                gravity: Self::gravity_of(&a),
-                jacobian: Self::jacobian_of(&l),
-                tip: Self::tip_of(q, &l),
-                jacobian_derivative_times_velocity: Self::drift_of(&w),
-            };
-            (
-                terms,
-                Self::jacobian_derivative_of(&w),
-                Self::coriolis_matrix_of(&symbols, qd),
-            )
+        fn all_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>, out: &mut Terms) {
+            Self::terms_of(q, qd, out, true);
         }
     }
 }

@@ -57,17 +57,19 @@ macro_rules! generated_allocation_tests {
                 let (n, acc) = allocations(|| {
                     let mut acc = 0.0;
                     for _ in 0..100 {
-                        let t = m.dynamics_terms(&q, &qd);
+                        let mut t = ::excavator::Terms::default();
+                        m.all_terms(&q, &qd, &mut t);
                         acc += t.inertia[(0, 0)] + t.coriolis[0] + t.gravity[0] + t.jacobian[(0, 0)] + t.tip[0];
                         acc += m.tip_pose(&q)[0] + m.jacobian(&q)[(1, 1)] + m.jacobian_derivative(&q, &qd)[(0, 1)];
                         acc += m.jacobian_derivative_times_velocity(&q, &qd)[1] + m.inertia_matrix(&q)[(1, 2)];
                         acc += m.coriolis_matrix(&q, &qd)[(0, 1)] + m.coriolis_vector(&q, &qd)[2];
                         acc += m.gravity_vector(&q)[1] + m.inverse_dynamics(&q, &qd, &qdd)[0];
                         acc += m.actuation_matrix(&q)[(2, 2)];
-                        let (t2, jdot, c) = m.dynamics_terms_and_matrices(&q, &qd);
-                        acc += t2.moment_arms[0] + jdot[(1, 0)] + c[(0, 2)];
-                        let (y, arms, d) = m.cylinder_kinematics_and_inertia(&q);
-                        acc += y[0] + arms[1] + d[(1, 1)];
+                        acc += t.moment_arms[0] + t.jacobian_derivative[(1, 0)] + t.coriolis_matrix[(0, 2)];
+                        let mut a = ::excavator::Terms::default();
+                        m.axis_terms(&q, &mut a);
+                        m.cylinder_terms(&q, &mut a);
+                        acc += a.cylinder_positions[0] + a.moment_arms[1] + a.inertia[(1, 1)];
                         acc += m.forward_dynamics(&q, &qd, &qdd).map_or(0.0, |a| a[0]);
                         acc += m.cartesian_dynamics(&q, &qd).map_or(0.0, |c| c.inertia[(0, 0)]);
                         acc += m.inverse_kinematics(&t.tip).map_or(0.0, |x| x[0]);

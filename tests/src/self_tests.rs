@@ -14,7 +14,8 @@ use std::path::Path;
 use excavator::can::CanError;
 use excavator::hydraulics::{self, ForceModel};
 use excavator::{
-    Cascade, ControllerGains, KinematicsError, Machine, Matrix3, Output, Parameters, Sensors, TipReference, Vector3,
+    Cascade, ControllerGains, KinematicsError, Machine, Matrix3, Output, Parameters, Sensors, Terms, TipReference,
+    Vector3,
 };
 use excavator_model::ReferenceModel;
 use excavator_spec::LoadedSpec;
@@ -157,15 +158,45 @@ impl<M: Machine> SelfTests<M> {
             assert!(close(&m.gravity_vector(&q), &r.gravity_vector(&q), RELATIVE), "{}", at("G"));
             assert!(close(&m.cylinder_positions(&q), &r.cylinder_positions(&q), RELATIVE), "{}", at("y"));
             assert!(close(&m.moment_arms(&q), &r.moment_arms(&q), RELATIVE), "{}", at("dy/dθ"));
-            // The fused map is the two separate ones, to the bit.
-            assert_eq!(m.cylinder_kinematics(&q), (m.cylinder_positions(&q), m.moment_arms(&q)), "{}", at("y, dy/dθ"));
-            let (y, arms, d) = m.cylinder_kinematics_and_inertia(&q);
-            assert_eq!((y, arms), m.cylinder_kinematics(&q), "{}", at("y, dy/dθ with D"));
-            assert!(close(&d, &r.inertia_matrix(&q), RELATIVE), "{}", at("D with y, dy/dθ"));
             assert!(close(&m.actuation_matrix(&q), &r.actuation_matrix(&q), RELATIVE), "{}", at("Ã"));
             let tau = (m.inverse_dynamics(&q, &qd, &qdd), r.inverse_dynamics(&q, &qd, &qdd));
             assert!(close(&tau.0, &tau.1, RELATIVE), "{}", at("τ"));
-            let (a, b) = (m.dynamics_terms(&q, &qd), r.dynamics_terms(&q, &qd));
+            // Each terms method fills its fields with the separate methods' values, to the bit,
+            // and leaves the others alone.
+            let untouched = Terms { tip: Vector3::repeat(7.0), ..Terms::default() };
+            let mut c = untouched;
+            m.cylinder_terms(&q, &mut c);
+            let cylinders =
+                Terms { cylinder_positions: m.cylinder_positions(&q), moment_arms: m.moment_arms(&q), ..untouched };
+            assert_eq!(c, cylinders, "{}", at("cylinder terms"));
+            let mut axis = untouched;
+            m.axis_terms(&q, &mut axis);
+            assert_eq!(axis, Terms { inertia: m.inertia_matrix(&q), ..cylinders }, "{}", at("axis terms"));
+            let mut a = untouched;
+            m.all_terms(&q, &qd, &mut a);
+            let separate = Terms {
+                cylinder_positions: m.cylinder_positions(&q),
+                moment_arms: m.moment_arms(&q),
+                inertia: m.inertia_matrix(&q),
+                coriolis: m.coriolis_vector(&q, &qd),
+                coriolis_matrix: m.coriolis_matrix(&q, &qd),
+                gravity: m.gravity_vector(&q),
+                jacobian: m.jacobian(&q),
+                jacobian_derivative: m.jacobian_derivative(&q, &qd),
+                tip: m.tip_pose(&q),
+                jacobian_derivative_times_velocity: m.jacobian_derivative_times_velocity(&q, &qd),
+            };
+            assert_eq!(a, separate, "{}", at("all terms"));
+            let mut dynamics = untouched;
+            m.dynamics_terms(&q, &qd, &mut dynamics);
+            let without_matrices = Terms {
+                coriolis_matrix: untouched.coriolis_matrix,
+                jacobian_derivative: untouched.jacobian_derivative,
+                ..separate
+            };
+            assert_eq!(dynamics, without_matrices, "{}", at("dynamics terms"));
+            let mut b = Terms::default();
+            r.all_terms(&q, &qd, &mut b);
             assert!(
                 close(&a.inertia, &b.inertia, RELATIVE) && close(&a.coriolis, &b.coriolis, RELATIVE),
                 "{}",
@@ -177,13 +208,8 @@ impl<M: Machine> SelfTests<M> {
                 at("terms")
             );
             assert!(close(&a.tip, &b.tip, RELATIVE), "{}", at("terms"));
-            assert_eq!((a.cylinder_positions, a.moment_arms), m.cylinder_kinematics(&q), "{}", at("terms: y, dy/dθ"));
             let drift = (a.jacobian_derivative_times_velocity, b.jacobian_derivative_times_velocity);
             assert!(close(&drift.0, &drift.1, RELATIVE), "{}", at("terms"));
-            // With J̇ and C from the same sines and cosines: the separate methods' values, to the bit.
-            let (t, jdot, c) = m.dynamics_terms_and_matrices(&q, &qd);
-            let separate = (a, m.jacobian_derivative(&q, &qd), m.coriolis_matrix(&q, &qd));
-            assert_eq!((t, jdot, c), separate, "{}", at("terms, J̇, C"));
             let (a, b) = (m.cartesian_dynamics(&q, &qd), r.cartesian_dynamics(&q, &qd));
             let (Some(a), Some(b)) = (a, b) else { panic!("{}", at("a singular J")) };
             assert!(

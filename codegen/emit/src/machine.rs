@@ -15,7 +15,7 @@ use crate::ik::inverse_kinematics;
 pub const IMPORTED: &[&str] = &[
     "Absolute",
     "CylinderParameters",
-    "DynamicsTerms",
+    "Terms",
     "ForceModel",
     "HydraulicParameters",
     "KinematicsError",
@@ -253,7 +253,6 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
     // Grouped by function, the three cylinders' side by side.
     let [boom, arm, bucket] = [0, 1, 2].map(|i| cylinder_functions(cx, i));
     let cylinders = (0..3).map(|k| [&boom[k], &arm[k], &bucket[k]]);
-    let [k2, k3, k4] = per_cylinder("cylinder_kinematics", "q");
     let [t2, t3, t4] = per_cylinder("joint_angle", "y");
     let doc = [
         format!(" {}", cx.spec.description),
@@ -270,7 +269,7 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
             };
             use ::excavator::hydraulics::{self, ForceModel};
             use ::excavator::{
-                CylinderParameters, DynamicsTerms, HydraulicParameters, KinematicsError, Machine,
+                CylinderParameters, HydraulicParameters, KinematicsError, Machine, Terms,
                 Matrix3, Parameters, Vector3,
             };
 
@@ -282,6 +281,27 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
                 #consts
 
                 #(#(#cylinders)*)*
+
+                /// The dynamics terms, and C and J̇ when `with_matrices`, from one set of sines and
+                /// cosines (the trait's `dynamics_terms` and `all_terms`).
+                #[inline(always)]
+                fn terms_of(q: &Vector3<f64>, qd: &Vector3<f64>, out: &mut Terms, with_matrices: bool) {
+                    let r = Self::relative_angles(q);
+                    let a = Self::absolute_angles(q, &r);
+                    let (l, symbols) = (Self::links(&a), Self::christoffel_symbols(&r));
+                    let w = Self::rates(&l, qd);
+                    (out.cylinder_positions, out.moment_arms) = Self::cylinders_of(&r, &a);
+                    out.inertia = Self::inertia_of(&r);
+                    out.coriolis = Self::coriolis_of(&symbols, qd);
+                    out.gravity = Self::gravity_of(&a);
+                    out.jacobian = Self::jacobian_of(&l);
+                    out.tip = Self::tip_of(q, &l);
+                    out.jacobian_derivative_times_velocity = Self::drift_of(&w);
+                    if with_matrices {
+                        out.coriolis_matrix = Self::coriolis_matrix_of(&symbols, qd);
+                        out.jacobian_derivative = Self::jacobian_derivative_of(&w);
+                    }
+                }
 
                 /// F = A₁P₁ − A₂P₂ (eq. 27) of cylinder `cylinder` (0 boom, 1 arm, 2 bucket), N.
                 #[inline]
@@ -366,7 +386,8 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
 
                 #[inline]
                 fn cylinder_positions(&self, q: &Vector3<f64>) -> Vector3<f64> {
-                    self.cylinder_kinematics(q).0
+                    let r = Self::relative_angles(q);
+                    Self::cylinders_of(&r, &Self::absolute_angles(q, &r)).0
                 }
 
                 #[inline]
@@ -376,24 +397,23 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
 
                 #[inline]
                 fn moment_arms(&self, q: &Vector3<f64>) -> Vector3<f64> {
-                    self.cylinder_kinematics(q).1
+                    let r = Self::relative_angles(q);
+                    Self::cylinders_of(&r, &Self::absolute_angles(q, &r)).1
                 }
 
                 /// y = f(θ) and dy/dθ, each cylinder's trigonometry and pins evaluated once.
                 #[inline]
-                fn cylinder_kinematics(&self, q: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-                    let (y2, a2) = #k2;
-                    let (y3, a3) = #k3;
-                    let (y4, a4) = #k4;
-                    (Vector3::new(y2, y3, y4), Vector3::new(a2, a3, a4))
+                fn cylinder_terms(&self, q: &Vector3<f64>, out: &mut Terms) {
+                    let r = Self::relative_angles(q);
+                    (out.cylinder_positions, out.moment_arms) = Self::cylinders_of(&r, &Self::absolute_angles(q, &r));
                 }
 
                 /// y, dy/dθ and D from one set of sines and cosines (the axis controllers' terms).
                 #[inline]
-                fn cylinder_kinematics_and_inertia(&self, q: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, Matrix3<f64>) {
+                fn axis_terms(&self, q: &Vector3<f64>, out: &mut Terms) {
                     let r = Self::relative_angles(q);
-                    let (y, arms) = Self::cylinders_of(&r, &Self::absolute_angles(q, &r));
-                    (y, arms, Self::inertia_of(&r))
+                    (out.cylinder_positions, out.moment_arms) = Self::cylinders_of(&r, &Self::absolute_angles(q, &r));
+                    out.inertia = Self::inertia_of(&r);
                 }
 
                 /// τ = Dθ̈ + Cθ̇ + G (eq. 1), sharing the trigonometry.
@@ -404,32 +424,16 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
                     Self::inertia_of(&r) * qdd + coriolis + Self::gravity_of(&Self::absolute_angles(q, &r))
                 }
 
-                /// D, Cθ̇, G, J, x and J̇θ̇ from one set of sines and cosines (the matrices
-                /// beside them, unused, compile away).
+                /// y, dy/dθ, D, Cθ̇, G, J, x and J̇θ̇ from one set of sines and cosines.
                 #[inline]
-                fn dynamics_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> DynamicsTerms {
-                    self.dynamics_terms_and_matrices(q, qd).0
+                fn dynamics_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>, out: &mut Terms) {
+                    Self::terms_of(q, qd, out, false);
                 }
 
-                /// The terms with J̇ and C besides, from the same sines and cosines.
+                /// Every term, C and J̇ besides, from the same sines and cosines.
                 #[inline]
-                fn dynamics_terms_and_matrices(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> (DynamicsTerms, Matrix3<f64>, Matrix3<f64>) {
-                    let r = Self::relative_angles(q);
-                    let a = Self::absolute_angles(q, &r);
-                    let (l, symbols) = (Self::links(&a), Self::christoffel_symbols(&r));
-                    let w = Self::rates(&l, qd);
-                    let (cylinder_positions, moment_arms) = Self::cylinders_of(&r, &a);
-                    let terms = DynamicsTerms {
-                        cylinder_positions,
-                        moment_arms,
-                        inertia: Self::inertia_of(&r),
-                        coriolis: Self::coriolis_of(&symbols, qd),
-                        gravity: Self::gravity_of(&a),
-                        jacobian: Self::jacobian_of(&l),
-                        tip: Self::tip_of(q, &l),
-                        jacobian_derivative_times_velocity: Self::drift_of(&w),
-                    };
-                    (terms, Self::jacobian_derivative_of(&w), Self::coriolis_matrix_of(&symbols, qd))
+                fn all_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>, out: &mut Terms) {
+                    Self::terms_of(q, qd, out, true);
                 }
             }
         }

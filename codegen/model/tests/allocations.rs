@@ -24,7 +24,8 @@ fn model_evaluation_does_not_allocate() {
     let (n, _) = allocations(|| {
         let mut acc = 0.0;
         for _ in 0..100 {
-            let t = m.dynamics_terms(&q, &qd);
+            let mut t = excavator_control::Terms::default();
+            m.all_terms(&q, &qd, &mut t);
             acc += t.inertia[(0, 0)] + t.coriolis[0] + t.gravity[0] + t.jacobian[(0, 0)] + t.tip[0];
             acc += m.coriolis_matrix(&q, &qd)[(0, 1)] + m.inverse_dynamics(&q, &qd, &qdd)[0];
             acc += m.forward_dynamics(&q, &qd, &qdd).map_or(0.0, |a| a[0]);

@@ -46,7 +46,8 @@ pub fn function<M: Machine>(name: &str) -> Call<M> {
         "actuation_matrix" => |m, q, _, _| first(m.actuation_matrix(q)),
         "inverse_kinematics" => |m, _, _, x| m.inverse_kinematics(x).map_or(f64::NAN, |q| q[0]),
         _ => |m, q, qd, _| {
-            let t = m.dynamics_terms(q, qd);
+            let mut t = excavator::Terms::default();
+            m.dynamics_terms(q, qd, &mut t);
             first(t.inertia)
                 + t.coriolis[0]
                 + t.gravity[0]

@@ -54,18 +54,19 @@ fn evaluate<M: Machine>(m: &M, line: &str) -> Result<String, String> {
     }
     let (q, qd) = (Vector3::from(input.q), Vector3::from(input.qd));
     let qdd = Vector3::from(input.qdd.unwrap_or([0.0; 3]));
-    let terms = m.dynamics_terms(&q, &qd);
+    let mut terms = excavator_control::Terms::default();
+    m.all_terms(&q, &qd, &mut terms);
     let out = Output {
         D: rows(&terms.inertia),
-        C: rows(&m.coriolis_matrix(&q, &qd)),
+        C: rows(&terms.coriolis_matrix),
         C_qd: arr(&terms.coriolis),
         G: arr(&terms.gravity),
         tau: arr(&m.inverse_dynamics(&q, &qd, &qdd)),
         tip: arr(&terms.tip),
         J: rows(&terms.jacobian),
         Jdot_qd: arr(&terms.jacobian_derivative_times_velocity),
-        y: arr(&m.cylinder_positions(&q)),
-        A: arr(&m.moment_arms(&q)),
+        y: arr(&terms.cylinder_positions),
+        A: arr(&terms.moment_arms),
         outside_limits: outside_limits(m, &q),
     };
     serde_json::to_string(&out).map_err(|e| e.to_string())

@@ -48,16 +48,17 @@ pub struct PoseTerms {
 
 impl PoseTerms {
     pub fn new<M: Machine>(m: &M, q: &Vector3<f64>, qd: &Vector3<f64>) -> PoseTerms {
-        let (t, jacobian_derivative, coriolis) = m.dynamics_terms_and_matrices(q, qd);
+        let mut t = crate::machine::Terms::default();
+        m.all_terms(q, qd, &mut t);
         let (jacobian_inverse, singular) = guarded_inverse(&t.jacobian);
         PoseTerms {
             tip: t.tip,
             jacobian: t.jacobian,
             jacobian_inverse,
             singular,
-            jacobian_derivative,
+            jacobian_derivative: t.jacobian_derivative,
             inertia: t.inertia,
-            coriolis,
+            coriolis: t.coriolis_matrix,
             gravity: t.gravity,
         }
     }

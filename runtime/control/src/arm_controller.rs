@@ -131,7 +131,9 @@ impl<L: OuterLaw> ArmController<L> {
         let command = self.law.command(m, &state, reference, &mut flags);
 
         // eq. 10 for the force, the cylinder map for the position.
-        let (y_c, arms_c) = m.cylinder_kinematics(&command.position);
+        let mut at_command = crate::machine::Terms::default();
+        m.cylinder_terms(&command.position, &mut at_command);
+        let (y_c, arms_c) = (at_command.cylinder_positions, at_command.moment_arms);
         let slopes = moment_arm_slopes(m, &command.position);
         let h = &p.hydraulics;
         let setpoints = [0, 1, 2].map(|i| {

@@ -173,7 +173,9 @@ impl AxisControllers {
     }
 
     fn measure_pose<M: Machine>(m: &M, joint_angles: &[f64; 3]) -> PoseMeasurement {
-        let (y, arms, d) = m.cylinder_kinematics_and_inertia(&nalgebra::Vector3::from(*joint_angles));
+        let mut t = crate::machine::Terms::default();
+        m.axis_terms(&nalgebra::Vector3::from(*joint_angles), &mut t);
+        let (y, arms, d) = (t.cylinder_positions, t.moment_arms, t.inertia);
         PoseMeasurement {
             joint_angles: *joint_angles,
             positions: y.into(),

@@ -35,6 +35,6 @@ pub use cascade::{
     Cascade, ControllerKind, HybridCascade, ImpedanceCascade, OuterLaw, Output, PositionCascade, Sensors,
 };
 pub use gains::{ControllerGains, HybridGains, HydraulicGains, ImpedanceGains, ObserverGains, PositionGains};
-pub use machine::{CartesianDynamics, DynamicsTerms, KinematicsError, Machine};
+pub use machine::{CartesianDynamics, KinematicsError, Machine, Terms};
 pub use nalgebra::{Matrix3, Vector3};
 pub use parameters::{CylinderParameters, HydraulicParameters, Parameters};

@@ -85,26 +85,52 @@ impl CartesianDynamics {
     }
 }
 
-/// The terms a controller needs each sample, computed together (generated code shares
-/// their common subexpressions).
+/// A machine's terms at one state, caller-owned and filled in place (Pinocchio's `Data`):
+/// [`Machine::cylinder_terms`], [`Machine::axis_terms`], [`Machine::dynamics_terms`] and
+/// [`Machine::all_terms`] each write the fields their docs name, from one set of sines and cosines in generated code,
+/// and leave the others as they were.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DynamicsTerms {
-    /// D(θ).
-    pub inertia: Matrix3<f64>,
-    /// C(θ, θ̇)θ̇.
-    pub coriolis: Vector3<f64>,
-    /// G(θ).
-    pub gravity: Vector3<f64>,
-    /// J(θ).
-    pub jacobian: Matrix3<f64>,
-    /// x = L(θ) = [x₄, z₄, θ_O4].
-    pub tip: Vector3<f64>,
-    /// J̇(θ, θ̇)θ̇.
-    pub jacobian_derivative_times_velocity: Vector3<f64>,
+pub struct Terms {
     /// y = f(θ), m.
     pub cylinder_positions: Vector3<f64>,
     /// dy/dθ, m/rad.
     pub moment_arms: Vector3<f64>,
+    /// D(θ), kg·m².
+    pub inertia: Matrix3<f64>,
+    /// C(θ, θ̇)θ̇, N·m.
+    pub coriolis: Vector3<f64>,
+    /// C(θ, θ̇).
+    pub coriolis_matrix: Matrix3<f64>,
+    /// G(θ), N·m.
+    pub gravity: Vector3<f64>,
+    /// J(θ).
+    pub jacobian: Matrix3<f64>,
+    /// J̇(θ, θ̇).
+    pub jacobian_derivative: Matrix3<f64>,
+    /// x = L(θ) = [x₄, z₄, θ_O4].
+    pub tip: Vector3<f64>,
+    /// J̇(θ, θ̇)θ̇.
+    pub jacobian_derivative_times_velocity: Vector3<f64>,
+}
+
+impl Default for Terms {
+    /// Zeros; inline, so that the zeros a fill overwrites (or nobody reads) cost nothing.
+    #[inline]
+    fn default() -> Terms {
+        let (v, m) = (Vector3::zeros(), Matrix3::zeros());
+        Terms {
+            cylinder_positions: v,
+            moment_arms: v,
+            inertia: m,
+            coriolis: v,
+            coriolis_matrix: m,
+            gravity: v,
+            jacobian: m,
+            jacobian_derivative: m,
+            tip: v,
+            jacobian_derivative_times_velocity: v,
+        }
+    }
 }
 
 /// A machine as controllers, the simulator and the tests see it. All functions are pure,
@@ -144,17 +170,38 @@ pub trait Machine {
     /// dy/dθ of each cylinder with respect to its own joint, m/rad.
     fn moment_arms(&self, q: &Vector3<f64>) -> Vector3<f64>;
 
-    /// y = f(θ), m, and dy/dθ, m/rad, together: generated code shares their sines,
-    /// cosines and pin geometry (the axis controllers and the plant need both every sample).
-    fn cylinder_kinematics(&self, q: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        (self.cylinder_positions(q), self.moment_arms(q))
+    /// Fills `out.cylinder_positions` and `out.moment_arms` (generated code shares their
+    /// sines, cosines and pin geometry).
+    fn cylinder_terms(&self, q: &Vector3<f64>, out: &mut Terms) {
+        out.cylinder_positions = self.cylinder_positions(q);
+        out.moment_arms = self.moment_arms(q);
     }
 
-    /// y = f(θ), dy/dθ and D(θ): what the axis controllers need every sample (the masses
-    /// D_ii/(dy/dθ)² reflected to the cylinders); generated code shares their trigonometry.
-    fn cylinder_kinematics_and_inertia(&self, q: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, Matrix3<f64>) {
-        let (y, arms) = self.cylinder_kinematics(q);
-        (y, arms, self.inertia_matrix(q))
+    /// Fills y, dy/dθ and D: what the axis controllers need every sample (the masses
+    /// D_ii/(dy/dθ)² reflected to the cylinders).
+    fn axis_terms(&self, q: &Vector3<f64>, out: &mut Terms) {
+        self.cylinder_terms(q, out);
+        out.inertia = self.inertia_matrix(q);
+    }
+
+    /// Fills every field but the two matrices of velocity (C and J̇): y, dy/dθ, D, Cθ̇, G,
+    /// J, x and J̇θ̇, what the plant needs each step.
+    fn dynamics_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>, out: &mut Terms) {
+        self.axis_terms(q, out);
+        out.coriolis = self.coriolis_vector(q, qd);
+        out.gravity = self.gravity_vector(q);
+        out.jacobian = self.jacobian(q);
+        out.tip = self.tip_pose(q);
+        out.jacobian_derivative_times_velocity = self.jacobian_derivative_times_velocity(q, qd);
+    }
+
+    /// Fills every field: the dynamics terms and C and J̇ besides, what the outer law needs
+    /// at the measured pose (eq. 6). Generated code takes them all from one set of sines and
+    /// cosines, bit for bit the separate methods' values.
+    fn all_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>, out: &mut Terms) {
+        self.dynamics_terms(q, qd, out);
+        out.coriolis_matrix = self.coriolis_matrix(q, qd);
+        out.jacobian_derivative = self.jacobian_derivative(q, qd);
     }
 
     /// C(θ, θ̇)θ̇.
@@ -184,13 +231,19 @@ pub trait Machine {
         self.inertia_matrix(q).cholesky().map(|c| c.solve(&rhs))
     }
 
-    /// H, C_x, G_x of eq. 6; `None` at a singular pose. From
-    /// [`Machine::dynamics_terms_and_matrices`], so generated code takes them from one set
-    /// of sines and cosines.
+    /// H, C_x, G_x of eq. 6; `None` at a singular pose. From [`Machine::all_terms`], so
+    /// generated code takes them from one set of sines and cosines.
     fn cartesian_dynamics(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> Option<CartesianDynamics> {
-        let (t, j_dot, c) = self.dynamics_terms_and_matrices(q, qd);
+        let mut t = Terms::default();
+        self.all_terms(q, qd, &mut t);
         let j_inv = t.jacobian.try_inverse()?;
-        Some(CartesianDynamics::from_joint_space(&j_inv, &t.inertia, &c, &j_dot, &t.gravity))
+        Some(CartesianDynamics::from_joint_space(
+            &j_inv,
+            &t.inertia,
+            &t.coriolis_matrix,
+            &t.jacobian_derivative,
+            &t.gravity,
+        ))
     }
 
     /// T_L = Jᵀ F_e (eqs. 1 and 5): the joint load torques of the generalised force F_e =
@@ -198,32 +251,6 @@ pub trait Machine {
     /// reaction on the tip; see [`soil_load`]). Eq. 1 subtracts T_L from ÃF.
     fn load_torques(&self, q: &Vector3<f64>, f_e: &Vector3<f64>) -> Vector3<f64> {
         self.jacobian(q).transpose() * f_e
-    }
-
-    /// Every term a control step needs, at once.
-    fn dynamics_terms(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> DynamicsTerms {
-        let (cylinder_positions, moment_arms) = self.cylinder_kinematics(q);
-        DynamicsTerms {
-            cylinder_positions,
-            moment_arms,
-            inertia: self.inertia_matrix(q),
-            coriolis: self.coriolis_vector(q, qd),
-            gravity: self.gravity_vector(q),
-            jacobian: self.jacobian(q),
-            tip: self.tip_pose(q),
-            jacobian_derivative_times_velocity: self.jacobian_derivative_times_velocity(q, qd),
-        }
-    }
-
-    /// [`Machine::dynamics_terms`] with J̇ and C(θ, θ̇) as matrices besides, `(terms, J̇, C)`:
-    /// what the outer law needs at the measured pose (eq. 6). Generated code takes all
-    /// three from one set of sines and cosines, bit for bit the separate methods' values.
-    fn dynamics_terms_and_matrices(
-        &self,
-        q: &Vector3<f64>,
-        qd: &Vector3<f64>,
-    ) -> (DynamicsTerms, Matrix3<f64>, Matrix3<f64>) {
-        (self.dynamics_terms(q, qd), self.jacobian_derivative(q, qd), self.coriolis_matrix(q, qd))
     }
 }
 

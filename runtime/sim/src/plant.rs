@@ -377,7 +377,8 @@ impl<M: Machine> Plant<M> {
         let m = &self.machine;
         let qd = self.state.qd;
         let q = self.state.q + qd * (0.5 * hold);
-        let terms = m.dynamics_terms(&q, &qd);
+        let mut terms = excavator_control::Terms::default();
+        m.dynamics_terms(&q, &qd, &mut terms);
         let mut d = terms.inertia;
         let mut bias = terms.coriolis + terms.gravity;
         let mut gravity = terms.gravity;

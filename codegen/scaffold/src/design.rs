@@ -149,20 +149,6 @@ pub(crate) struct Notes {
     pub(crate) turn_deg: [f64; 3],
 }
 
-/// Rounds up to 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 times a power of ten.
-pub(crate) fn nice_up(x: f64) -> f64 {
-    if !(x.is_finite() && x > 0.0) {
-        return 1.0;
-    }
-    let decade = 10f64.powf(x.log10().floor());
-    for m in [1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0] {
-        if m * decade >= x * (1.0 - 1e-12) {
-            return m * decade;
-        }
-    }
-    10.0 * decade
-}
-
 pub(crate) fn floor_to(x: f64, step: f64) -> f64 {
     (x / step).floor() * step
 }

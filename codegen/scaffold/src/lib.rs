@@ -28,12 +28,14 @@ mod design;
 mod overrides;
 mod render;
 mod templates;
+pub mod text;
 mod urdf;
 mod workspace;
 
 use crate::design::{Chords, Notes, Values, design};
-use crate::render::{LinkageText, n4, render, yaml_linkage};
+use crate::render::{LinkageText, render, yaml_linkage};
 use crate::templates::crate_files;
+use crate::text::n4;
 use crate::urdf::{UrdfSource, read_urdf};
 use crate::workspace::{add_member, check_name, parse_manifest, read_text, workspace_root};
 
@@ -298,6 +300,7 @@ mod tests {
     use super::*;
     use crate::design::*;
     use crate::render::*;
+    use crate::text::*;
     use crate::workspace::*;
 
     fn repository() -> PathBuf {
@@ -510,9 +513,12 @@ mod tests {
 
     #[test]
     fn comments_line_up() {
-        assert_eq!(align("a: 1\u{1}why\nb\n"), format!("a: 1{}# why\nb\n", " ".repeat(COMMENT_COLUMN - 4)));
+        assert_eq!(
+            align("a: 1\u{1}why\nb\n", COMMENT_COLUMN),
+            format!("a: 1{}# why\nb\n", " ".repeat(COMMENT_COLUMN - 4))
+        );
         let long = "x".repeat(COMMENT_COLUMN + 3);
-        assert_eq!(align(&format!("{long}\u{1}c")), format!("{long}  # c"));
+        assert_eq!(align(&format!("{long}\u{1}c"), COMMENT_COLUMN), format!("{long}  # c"));
     }
 
     #[test]

@@ -3,28 +3,19 @@
 
 use std::fmt::Write as _;
 
-use excavator_spec::ir::{Body, CylinderLinkage, MachineSpec, Pin, Vec2, round_sig};
+use excavator_spec::ir::{Body, CylinderLinkage, Pin, Vec2, round_sig};
 
 use crate::design::*;
 use crate::overrides::Overrides;
+use crate::text::{align, can_section, n4, quoted, valve};
 use crate::urdf::*;
 
 /// Where the comments of the scaffolded spec start.
 pub(crate) const COMMENT_COLUMN: usize = 40;
 
-/// A YAML string (JSON's double-quoted strings are YAML's).
-pub(crate) fn quoted(s: &str) -> String {
-    serde_json::to_string(s).unwrap_or_else(|_| format!("{s:?}"))
-}
-
 /// A length in mm to 0.1 mm.
 pub(crate) fn mm(x: f64) -> String {
     format!("{} mm", (x * 1e4).round() / 10.0)
-}
-
-/// A number to 4 significant digits, in Rust's shortest form.
-pub(crate) fn n4(x: f64) -> String {
-    format!("{}", round_sig(x))
 }
 
 /// A pin position, m, to 0.1 mm.
@@ -217,7 +208,7 @@ pub(crate) fn render(name: &str, from: &str, linkage: &LinkageText, v: &Values, 
         let _ = writeln!(o, "      breakaway: {} N\u{1}{ph}: as coulomb", n4(c.friction.breakaway));
         let _ = writeln!(o, "      breakaway_velocity: {} m/s\u{1}{ph}: the PC05's", n4(c.friction.breakaway_velocity));
         let _ = writeln!(o, "    load_pin: {}\u{1}{ph}: the PC05's (load pins at the rod eyes)", c.load_pin);
-        render_valve(&mut o, "    valve:", &c.valve, "the PC05's rated flow × head-area ratio × √λ");
+        valve(&mut o, "    valve:", &c.valve, "PLACEHOLDER: the PC05's rated flow × head-area ratio × √λ");
     }
     let h = &s.hydraulics;
     let bar = |p: f64| format!("{} bar", n4(p / 1e5));
@@ -236,7 +227,7 @@ pub(crate) fn render(name: &str, from: &str, linkage: &LinkageText, v: &Values, 
         n4(h.bulk_modulus / 1e9),
         round_sig(h.internal_leakage)
     );
-    render_valve(&mut o, "  valve:", &s.cylinders[1].valve, "the default valve: the arm cylinder's");
+    valve(&mut o, "  valve:", &s.cylinders[1].valve, "PLACEHOLDER: the default valve: the arm cylinder's");
     let c = &s.controller;
     let i = &c.impedance;
     let diag = |m: &[[f64; 3]; 3]| format!("[{}, {}, {}]", n4(m[0][0]), n4(m[1][1]), n4(m[2][2]));
@@ -304,8 +295,8 @@ controller:\u{1}{ph}: the PC05's gains, scaled (header)
         n4(c.hybrid.force_integral_gain),
         n4(c.hybrid.force_damping),
     );
-    render_can(&mut o, s);
-    align(&o)
+    can_section(&mut o, s, "PLACEHOLDER: the PC05's layout; your machine's bus decides");
+    align(&o, COMMENT_COLUMN)
 }
 
 /// The sidecar entries that replace the URDF's placeholders (see `urdf_overrides`).
@@ -343,173 +334,6 @@ pub(crate) fn render_overrides(o: &mut String, v: &Overrides) {
             }
         }
     }
-}
-
-/// Lines written `text\u{1}comment` as `text`, padded to a column, `# comment`.
-pub(crate) fn align(text: &str) -> String {
-    let mut out = String::with_capacity(text.len() + 1024);
-    for line in text.split_inclusive('\n') {
-        match line.split_once('\u{1}') {
-            Some((value, comment)) => {
-                let width = value.chars().count();
-                out.push_str(value);
-                out.push_str(&" ".repeat(if width < COMMENT_COLUMN { COMMENT_COLUMN - width } else { 2 }));
-                out.push_str("# ");
-                out.push_str(comment);
-            }
-            None => out.push_str(line),
-        }
-    }
-    out
-}
-
-pub(crate) fn render_valve(o: &mut String, header: &str, v: &excavator_spec::ir::Valve, how: &str) {
-    let pad = " ".repeat(header.len() - header.trim_start().len() + 2);
-    let _ = writeln!(o, "{header}\u{1}PLACEHOLDER: {how}");
-    match &v.rating {
-        Some(r) => {
-            let _ = writeln!(o, "{pad}rated_flow: {} L/min", n4(r.flow * 60_000.0));
-            let _ = writeln!(o, "{pad}rated_pressure_drop: {} bar", n4(r.pressure_drop / 1e5));
-            let _ = writeln!(o, "{pad}rated_voltage: {} V", n4(r.voltage));
-        }
-        None => {
-            let _ = writeln!(o, "{pad}flow_gain: {} m^3/(s V Pa^0.5)", v.flow_gain);
-        }
-    }
-    let _ = writeln!(o, "{pad}voltage_range: [{} V, {} V]", n4(v.voltage_min), n4(v.voltage_max));
-    if let Some(t) = v.spool_time_constant {
-        let _ = writeln!(o, "{pad}spool_time_constant: {} ms", n4(t * 1e3));
-    }
-}
-
-/// The PC05's CAN layout with ranges for this machine: forces up to A1 at the relief
-/// pressure, positions over the longest stroke, pressures above the relief pressure.
-pub(crate) fn render_can(o: &mut String, s: &MachineSpec) {
-    let relief = s.hydraulics.relief_pressure;
-    let force = nice_up(1.1 * s.cylinders.iter().map(|c| c.head_area() * relief).fold(0.0, f64::max));
-    let force_scale = nice_up(force / 32_000.0);
-    let stroke = nice_up(1.2 * s.cylinders.iter().map(|c| c.stroke).fold(0.0, f64::max));
-    let stroke_scale = nice_up(stroke / 65_000.0);
-    let pressure = nice_up(1.2 * relief / 1e5);
-    let pressure_scale = nice_up(pressure / 65_000.0);
-    let angle = if s.linkage.joints.iter().any(|j| j.lower.abs() > 3.0 || j.upper.abs() > 3.0) { 3.2 } else { 3.0 };
-    let kn = |f: f64| format!("{} kN", n4(f / 1e3));
-    let _ = write!(
-        o,
-        "
-can:\u{1}PLACEHOLDER: the PC05's layout; your machine's bus decides
-  bitrate: 250 kbit/s
-  # Ranges: ±{} covers A1 at the relief pressure on the largest cylinder; positions 0-{} m the longest stroke.
-  messages:
-",
-        kn(force),
-        n4(stroke)
-    );
-    let signal = |name: &str, carries: &str, start: u32, signed: bool, scale: &str, range: &str| {
-        format!(
-            "        - {{ name: {name}, carries: {carries}, start_bit: {start}, length: 16, byte_order: little_endian, signed: {signed}, scale: {scale}, range: {range} }}\n"
-        )
-    };
-    let force_range = format!("[-{}, {}]", kn(force), kn(force));
-    let force_scale = format!("{} N", n4(force_scale));
-    let pressure_range = format!("[0 bar, {} bar]", n4(pressure));
-    let pressure_scale = format!("{} bar", n4(pressure_scale));
-    let message = |o: &mut String, name: &str, id: u32, length: u32, cycle: &str, direction: &str| {
-        let _ = write!(
-            o,
-            "    - name: {name}\n      id: 0x{id:03x}\n      length: {length}\n      cycle_time: {cycle}\n      direction: {direction}\n      signals:\n"
-        );
-    };
-    for (k, axis) in ["boom", "arm", "bucket"].iter().enumerate() {
-        message(o, &format!("{axis}_status"), 0x181 + k as u32, 8, "10 ms", "sensor");
-        o.push_str(&signal(
-            &format!("{axis}_angle"),
-            &format!("joint_angle.{axis}"),
-            0,
-            true,
-            "0.0001 rad",
-            &format!("[-{angle} rad, {angle} rad]"),
-        ));
-        o.push_str(&signal(
-            &format!("{axis}_ram_force"),
-            &format!("ram_force.{axis}"),
-            16,
-            true,
-            &force_scale,
-            &force_range,
-        ));
-        o.push_str(&signal(
-            &format!("{axis}_piston_velocity"),
-            &format!("piston_velocity.{axis}"),
-            32,
-            true,
-            "0.0001 m/s",
-            "[-3 m/s, 3 m/s]",
-        ));
-        o.push_str(&signal(
-            &format!("{axis}_head_pressure"),
-            &format!("head_pressure.{axis}"),
-            48,
-            false,
-            &pressure_scale,
-            &pressure_range,
-        ));
-    }
-    message(o, "rod_pressures", 0x184, 8, "10 ms", "sensor");
-    for (k, axis) in ["boom", "arm", "bucket"].iter().enumerate() {
-        o.push_str(&signal(
-            &format!("{axis}_rod_pressure"),
-            &format!("rod_pressure.{axis}"),
-            16 * k as u32,
-            false,
-            &pressure_scale,
-            &pressure_range,
-        ));
-    }
-    o.push_str(&signal("supply", "supply_pressure", 48, false, &pressure_scale, &pressure_range));
-    message(o, "axis_command", 0x200, 1, "10 ms", "command");
-    o.push_str(
-        "        - { name: enable, carries: axis_enable, start_bit: 0, length: 1, byte_order: little_endian, signed: false, scale: 1, range: [0, 1] }\n",
-    );
-    for (k, axis) in ["boom", "arm", "bucket"].iter().enumerate() {
-        message(o, &format!("{axis}_setpoint"), 0x201 + k as u32, 8, "10 ms", "command");
-        o.push_str(&signal(
-            &format!("{axis}_position_setpoint"),
-            &format!("position_setpoint.{axis}"),
-            0,
-            false,
-            &format!("{} m", n4(stroke_scale)),
-            &format!("[0 m, {} m]", n4(stroke)),
-        ));
-        o.push_str(&signal(
-            &format!("{axis}_velocity_setpoint"),
-            &format!("velocity_setpoint.{axis}"),
-            16,
-            true,
-            "0.0001 m/s",
-            "[-3 m/s, 3 m/s]",
-        ));
-        o.push_str(&signal(
-            &format!("{axis}_acceleration_setpoint"),
-            &format!("acceleration_setpoint.{axis}"),
-            32,
-            true,
-            "0.001 m/s^2",
-            "[-30 m/s^2, 30 m/s^2]",
-        ));
-        o.push_str(&signal(
-            &format!("{axis}_force_setpoint"),
-            &format!("force_setpoint.{axis}"),
-            48,
-            true,
-            &force_scale,
-            &force_range,
-        ));
-    }
-    message(o, "emergency_stop", 0x080, 1, "100 ms", "sensor");
-    o.push_str(
-        "        - { name: stop, carries: emergency_stop, start_bit: 0, length: 1, byte_order: little_endian, signed: false, scale: 1, range: [0, 1] }\n",
-    );
 }
 
 /// The prototype's linkage section as written in its spec (between `linkage:` and

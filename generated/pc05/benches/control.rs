@@ -9,7 +9,7 @@
 
 use divan::{Bencher, black_box};
 use excavator::arm_controller::ArmMeasurement;
-use excavator::axis::AxisControllers;
+use excavator::axis::AxisOutput;
 use excavator::{Cascade, ControllerGains, ImpedanceCascade, Machine, Sensors, TipReference, Vector3};
 use excavator_model::ReferenceModel;
 
@@ -59,12 +59,15 @@ fn outer_law<M: Machine>(b: Bencher, m: &M, gains: &ControllerGains) {
 }
 
 fn axis_controllers<M: Machine>(b: Bencher, m: &M, gains: &ControllerGains) {
-    let (c, _, s) = warm(m, gains);
-    // As the cascade runs them: one measurement for both halves of the sample.
+    let (c, _, mut s) = warm(m, gains);
+    // A pose the warm state has not measured, so that the pose is measured afresh (with the
+    // warm one the axis controllers reuse their last measurement of it).
+    s.joint_angles[0] += 1e-9;
     b.with_inputs(|| c).bench_local_refs(|c| {
-        let measured = AxisControllers::measure(black_box(m), black_box(&s));
-        c.axes.observe_measured(m, &measured);
-        c.axes.control_measured(&s, &measured)
+        c.axes.observe(black_box(m), black_box(&s));
+        let mut out = AxisOutput::default();
+        c.axes.control(&s, &mut out);
+        out
     });
 }
 

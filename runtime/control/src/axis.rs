@@ -81,6 +81,9 @@ pub struct AxisControllers {
     force_sum: [f64; 3],
     force_samples: u32,
     last_pose: Option<PoseMeasurement>,
+    /// The last [`AxisControllers::observe`]'s measurement, for the sample's
+    /// [`AxisControllers::control`].
+    measured: Option<Measurement>,
 }
 
 impl AxisControllers {
@@ -97,6 +100,7 @@ impl AxisControllers {
             force_sum: [0.0; 3],
             force_samples: 0,
             last_pose: None,
+            measured: None,
         }
     }
 
@@ -106,6 +110,7 @@ impl AxisControllers {
         self.force_sum = [0.0; 3];
         self.force_samples = 0;
         self.last_pose = None;
+        self.measured = None;
     }
 
     /// The mean ram force since the last call (or, before any sample, zero), N; starts the
@@ -160,7 +165,7 @@ impl AxisControllers {
 
     /// [`AxisControllers::measure`], with the pose-dependent part taken over from the last
     /// call when the encoders read the same angles (bit for bit the same result).
-    pub fn measure_reusing<M: Machine>(&mut self, m: &M, sensors: &Sensors) -> Measurement {
+    fn measure_reusing<M: Machine>(&mut self, m: &M, sensors: &Sensors) -> Measurement {
         let pose = match self.last_pose {
             Some(last) if last.joint_angles == sensors.joint_angles => last,
             _ => {
@@ -204,16 +209,17 @@ impl AxisControllers {
         }
     }
 
-    /// The observers' half of a sample: the equivalent masses from the pose, and one update
-    /// with the measurements.
-    pub fn observe<M: Machine>(&mut self, m: &M, sensors: &Sensors) {
+    /// The first half of an axis sample: the sample's measurement (kept for
+    /// [`AxisControllers::control`], and returned: the cascade's outer law takes its moment
+    /// arms), the equivalent masses from the pose, and one observer update.
+    pub fn observe<M: Machine>(&mut self, m: &M, sensors: &Sensors) -> Measurement {
         let measured = self.measure_reusing(m, sensors);
-        self.observe_measured(m, &measured);
+        self.measured = Some(measured);
+        self.update_observers(m, &measured);
+        measured
     }
 
-    /// [`AxisControllers::observe`] with the sample's [`AxisControllers::measure`] already
-    /// taken (the cascade takes it once for both halves of the sample).
-    pub fn observe_measured<M: Machine>(&mut self, m: &M, measured: &Measurement) {
+    fn update_observers<M: Machine>(&mut self, m: &M, measured: &Measurement) {
         let p = m.parameters();
         let Measurement { positions: y, forces: force, moment_arms: arms, joint_inertias: d } = *measured;
         if !self.started {
@@ -236,44 +242,21 @@ impl AxisControllers {
         self.force_samples += 1;
     }
 
-    /// The controllers' half of a sample: the valve commands for the current set-points
-    /// (moved on since they arrived). Without set-points yet, the valves stay closed.
-    pub fn control<M: Machine>(&mut self, m: &M, sensors: &Sensors) -> AxisOutput {
-        let measured = self.measure_reusing(m, sensors);
-        self.control_measured(sensors, &measured)
-    }
-
-    /// [`AxisControllers::control`] with the sample's [`AxisControllers::measure`] already
-    /// taken.
-    pub fn control_measured(&mut self, sensors: &Sensors, measured: &Measurement) -> AxisOutput {
-        let mut out = AxisOutput::default();
-        let AxisOutput { voltages, references, states, commands } = &mut out;
-        self.control_into(sensors, measured, voltages, references, states, commands);
-        out
-    }
-
-    /// [`AxisControllers::control_measured`], writing each part of its output where the
-    /// caller keeps it (the cascade's output holds them apart, and copying a whole
-    /// [`AxisOutput`] into it was a twentieth of a simulated sample).
+    /// The second half of an axis sample: the valve commands for the current set-points
+    /// (moved on since they arrived), from the last [`AxisControllers::observe`]'s
+    /// measurement, into `out`. Without set-points or a measurement yet, the valves stay
+    /// closed.
     #[inline]
-    pub fn control_into(
-        &mut self,
-        sensors: &Sensors,
-        measured: &Measurement,
-        voltages: &mut [f64; 3],
-        references: &mut [CylinderReference; 3],
-        states: &mut [CylinderState; 3],
-        commands: &mut [CylinderCommand; 3],
-    ) {
-        let Measurement { positions: y, forces: force, .. } = *measured;
-        let Some(current) = self.references.as_mut() else {
-            // Without set-points the valves stay closed.
+    pub fn control(&mut self, sensors: &Sensors, out: &mut AxisOutput) {
+        let AxisOutput { voltages, references, states, commands } = out;
+        let (Some(measured), Some(current)) = (self.measured, self.references.as_mut()) else {
             *voltages = [0.0; 3];
             *references = Default::default();
             *states = Default::default();
             *commands = Default::default();
             return;
         };
+        let Measurement { positions: y, forces: force, .. } = measured;
         *references = *current;
         for i in 0..3 {
             states[i] = CylinderState {

@@ -16,8 +16,8 @@ use nalgebra::Vector3;
 use crate::arm::{Flags, JointCommand, TipReference};
 pub use crate::arm_controller::OuterLaw;
 use crate::arm_controller::{ArmController, ArmDecision, ArmMeasurement};
-use crate::axis::AxisControllers;
-use crate::cylinder_control::{CylinderCommand, CylinderReference, CylinderState};
+use crate::axis::{AxisControllers, AxisOutput};
+
 use crate::gains::ControllerGains;
 use crate::hybrid::HybridLaw;
 use crate::impedance::ImpedanceLaw;
@@ -73,10 +73,9 @@ pub struct Diagnostics {
     pub joint_velocities: Vector3<f64>,
     /// What the outer law asked of the joints.
     pub joint_command: JointCommand,
-    /// Per cylinder: its references, its state (measured and estimated) and its command.
-    pub references: [CylinderReference; 3],
-    pub states: [CylinderState; 3],
-    pub commands: [CylinderCommand; 3],
+    /// Per cylinder: its references, its state (measured and estimated), its command and
+    /// valve voltage, as the axis controllers wrote them.
+    pub axes: AxisOutput,
     pub flags: Flags,
 }
 
@@ -178,8 +177,7 @@ impl<L: OuterLaw> Cascade<L> {
             *out = Self::safe_output(Flags { invalid_sensor: true, ..Flags::default() });
             return;
         }
-        let measured = self.axes.measure_reusing(m, sensors);
-        self.axes.observe_measured(m, &measured);
+        let measured = self.axes.observe(m, sensors);
         let outer_due = self.last.is_none() || self.axis_samples.is_multiple_of(self.outer_period);
         self.axis_samples = self.axis_samples.wrapping_add(1);
         if outer_due {
@@ -196,21 +194,15 @@ impl<L: OuterLaw> Cascade<L> {
             self.last = Some(decision);
         }
         let d = &mut out.diagnostics;
-        self.axes.control_into(
-            sensors,
-            &measured,
-            &mut out.valve_voltages,
-            &mut d.references,
-            &mut d.states,
-            &mut d.commands,
-        );
+        self.axes.control(sensors, &mut d.axes);
+        out.valve_voltages = d.axes.voltages;
         let Some(decision) = &self.last else {
             *out = Self::safe_output(Flags::default());
             return;
         };
         let mut flags = decision.flags;
         for i in 0..3 {
-            flags.valve_saturated[i] = d.commands[i].saturated;
+            flags.valve_saturated[i] = d.axes.commands[i].saturated;
         }
         let saturated = flags.force_saturated.iter().any(|s| *s) || flags.valve_saturated.iter().any(|s| *s);
         self.arm.law.saturation_feedback(saturated);

@@ -154,13 +154,13 @@ fn the_reused_pose_measurement_is_the_fresh_one() {
     loaded.ram_forces = [1e4, -2e3, 5e2];
     let other = static_sensors(&m, &Vector3::new(0.2, -1.0, -1.4));
     for (k, s) in [base, base, ulp, nudged, nudged, loaded, other, base, other, other].iter().enumerate() {
-        let reused = axes.measure_reusing(&m, s);
+        let reused = axes.observe(&m, s);
         assert_eq!(reused, AxisControllers::measure(&m, s), "sample {k}");
     }
     // The nudge moves y: a reuse keyed on anything coarser than the angles would fail above.
     assert_ne!(AxisControllers::measure(&m, &nudged).positions, AxisControllers::measure(&m, &base).positions);
     axes.reset();
-    assert_eq!(axes.measure_reusing(&m, &loaded), AxisControllers::measure(&m, &loaded));
+    assert_eq!(axes.observe(&m, &loaded), AxisControllers::measure(&m, &loaded));
 }
 
 /// An output with every number NaN and every flag set: what a field `step_into` forgot to
@@ -177,24 +177,28 @@ fn stale_output() -> excavator_control::Output {
             tip_force: v,
             joint_velocities: v,
             joint_command: excavator_control::JointCommand { torque: v, position: v, velocity: v, acceleration: v },
-            references: [CylinderReference { position: x, velocity: x, acceleration: x, force: x, force_rate: x }; 3],
-            states: [CylinderState {
-                position: x,
-                force: x,
-                head_pressure: x,
-                rod_pressure: x,
-                velocity: x,
-                load_force: x,
-            }; 3],
-            commands: [CylinderCommand {
-                voltage: x,
-                surface: x,
-                equivalent: x,
-                switching: x,
-                fuzzy: x,
-                saturated: true,
-                degenerate: true,
-            }; 3],
+            axes: excavator_control::axis::AxisOutput {
+                voltages: [x; 3],
+                references: [CylinderReference { position: x, velocity: x, acceleration: x, force: x, force_rate: x };
+                    3],
+                states: [CylinderState {
+                    position: x,
+                    force: x,
+                    head_pressure: x,
+                    rod_pressure: x,
+                    velocity: x,
+                    load_force: x,
+                }; 3],
+                commands: [CylinderCommand {
+                    voltage: x,
+                    surface: x,
+                    equivalent: x,
+                    switching: x,
+                    fuzzy: x,
+                    saturated: true,
+                    degenerate: true,
+                }; 3],
+            },
             flags: excavator_control::Flags {
                 singular_pose: true,
                 reference_unreachable: true,

@@ -385,10 +385,10 @@ impl<P: Machine, A: Machine, C: Codec> MachineNode<P, A, C> {
             self.events.push(now, Source::Machine, "axis_watchdog", text);
             self.hold = hold;
         }
-        let axis = match &self.sensors {
-            Some(s) => self.axes.control(&self.axis_machine, s),
-            None => AxisOutput::default(),
-        };
+        let mut axis = AxisOutput::default();
+        if let Some(s) = &self.sensors {
+            self.axes.control(s, &mut axis);
+        }
         let voltages = if hold.is_some() || self.sensors.is_none() {
             self.counters.safe_samples += 1;
             [0.0; 3]

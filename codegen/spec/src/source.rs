@@ -35,10 +35,22 @@ fn file_error(display: &str, message: String) -> Diagnostic {
 }
 
 /// Reads `path` as UTF-8 text; `display` is the name diagnostics use.
+///
+/// Only regular files are read: a device (`/dev/zero`) never ends and a FIFO blocks until
+/// someone writes, and neither has a size to check first. The read itself stops one byte past
+/// the limit, so a file that grows after the check cannot make it unbounded either.
 pub fn read_source(path: &Path, display: &str) -> Result<SourceFile, Diagnostic> {
+    use std::io::Read;
     let meta = std::fs::metadata(path).map_err(|e| file_error(display, format!("cannot read the file: {e}")))?;
     if meta.is_dir() {
         return Err(file_error(display, "is a directory, not a file".into()));
+    }
+    if !meta.is_file() {
+        return Err(file_error(
+            display,
+            "is not a regular file (a device, a pipe or a socket), so it has no end to read to: give a spec file"
+                .into(),
+        ));
     }
     if meta.len() > MAX_FILE_BYTES {
         return Err(file_error(
@@ -46,7 +58,11 @@ pub fn read_source(path: &Path, display: &str) -> Result<SourceFile, Diagnostic>
             format!("the file is {} bytes; a spec file may have at most {MAX_FILE_BYTES} bytes", meta.len()),
         ));
     }
-    let bytes = std::fs::read(path).map_err(|e| file_error(display, format!("cannot read the file: {e}")))?;
+    let file = std::fs::File::open(path).map_err(|e| file_error(display, format!("cannot read the file: {e}")))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| file_error(display, format!("cannot read the file: {e}")))?;
     source_from_bytes(display, path, bytes)
 }
 
@@ -75,5 +91,36 @@ pub fn source_from_bytes(display: &str, path: &Path, bytes: Vec<u8>) -> Result<S
                 ),
             })
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[cfg(unix)]
+    #[test]
+    fn devices_and_pipes_are_refused_before_they_are_read() {
+        let e = read_source(Path::new("/dev/zero"), "/dev/zero").err().map(|d| d.message).unwrap_or_default();
+        assert!(e.starts_with("is not a regular file"), "{e}");
+        let dir = std::env::temp_dir().join(format!("excavator-fifo-{}", std::process::id()));
+        let _ = std::fs::create_dir_all(&dir);
+        let fifo = dir.join("spec.yaml");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success());
+        if made {
+            // Opening a FIFO to read would block until a writer came; it is never opened.
+            let e = read_source(&fifo, "spec.yaml").err().map(|d| d.message).unwrap_or_default();
+            assert!(e.starts_with("is not a regular file"), "{e}");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_directory_and_a_missing_file_are_errors() {
+        let e = read_source(&std::env::temp_dir(), "tmp").err().map(|d| d.message).unwrap_or_default();
+        assert_eq!(e, "is a directory, not a file");
+        let missing = Path::new("/nonexistent-excavator-dir/spec.yaml");
+        let e = read_source(missing, "spec.yaml").err().map(|d| d.message).unwrap_or_default();
+        assert!(e.starts_with("cannot read the file:"), "{e}");
     }
 }

@@ -19,6 +19,11 @@ pub fn load(spec: Option<&Path>) -> Result<(LoadedSpec, Margins), Failure> {
                 Ok(m) if m.is_dir() => {
                     return Err(Failure::Usage(format!("{display}: is a directory, not a spec file")));
                 }
+                Ok(m) if !m.is_file() => {
+                    return Err(Failure::Usage(format!(
+                        "{display}: is not a regular file (a device, a pipe or a socket), not a spec file"
+                    )));
+                }
                 Ok(_) => {}
             }
             excavator_spec::load(path, &display)

@@ -208,6 +208,24 @@ fn eval_flags_states_outside_the_joint_limits() {
     assert_eq!(lines[1]["outside_limits"], serde_json::json!(["boom", "arm"]));
 }
 
+/// A device never ends and a FIFO blocks until someone writes: neither is read.
+#[cfg(unix)]
+#[test]
+fn a_device_or_a_pipe_as_a_spec_is_a_usage_error_not_a_hang() {
+    let o = excavator(&["check", "/dev/zero"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("/dev/zero: is not a regular file"), "{}", stderr(&o));
+    let dir = std::env::temp_dir().join(format!("excavator-cli-fifo-{}", std::process::id()));
+    let _ = std::fs::create_dir_all(&dir);
+    let fifo = dir.join("spec.yaml");
+    if std::process::Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success()) {
+        let o = excavator(&["check", &fifo.to_string_lossy()]);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn eval_needs_a_valid_spec() {
     let o = excavator_with_stdin(&["eval", "--spec", "tests/corpus/invalid/negative_mass.yaml"], "");

@@ -1,0 +1,13 @@
+//! The hostile-input suite: the `excavator` binary run on inputs built to break it, each
+//! under a wall-clock timeout and a memory limit, in a temporary directory of its own.
+//!
+//! Every case asserts its exit code, that nothing panicked or was killed, that its message
+//! says what is wrong (and where, when there is a file), and that the run left exactly the
+//! files it may leave in its directory. One module per class of issue 18; each class is one
+//! test that runs all its cases and reports every failure at once.
+
+// Each class uses the builders and checks it needs, not all of them.
+#[allow(dead_code)]
+mod harness;
+
+mod readers;

@@ -181,6 +181,15 @@ const CASES: &[Case] = &[
     urdf("urdf_inertia_not_physical", &[("ixx=\"1.79\"", "ixx=\"40\"")]),
     urdf("urdf_malformed_xml", &[("  <link name=\"bucket_tip\"/>\n", "  <link name=\"bucket_tip\">\n")]),
     urdf("urdf_broken_chain", &[("<parent link=\"arm_link\"/>", "<parent link=\"boom_link\"/>")]),
+    // Nested deeper than any URDF (urdf-rs recurses: some tens of thousands of levels
+    // overflowed the stack); 64 levels under <robot> are one too many.
+    urdf(
+        "urdf_nested_too_deep",
+        &[(
+            "</robot>",
+            "<a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></robot>",
+        )],
+    ),
     // URDFs as new users meet them: placeholders, each refused with the sidecar key that
     // replaces it.
     urdf("urdf_placeholder_limits", &[("lower=\"-2.553417\" upper=\"-0.542797\"", "lower=\"-1e6\" upper=\"1e6\"")]),

@@ -307,6 +307,29 @@ mod tests {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
     }
 
+    /// Class 1 (readers) of issue 18: the workspace's Cargo.toml is read as a spec is, so a
+    /// FIFO (which would block) or a link to /dev/zero (which never ends) is no workspace.
+    #[cfg(unix)]
+    #[test]
+    fn readers_a_manifest_that_is_a_fifo_or_a_device_is_not_read() {
+        let dir = std::env::temp_dir().join(format!("excavator-scaffold-manifest-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("machine-specs")).unwrap_or_else(|e| panic!("{e}"));
+        let manifest = dir.join("Cargo.toml");
+        let fifo = std::process::Command::new("mkfifo").arg(&manifest).status().is_ok_and(|s| s.success());
+        if fifo {
+            let e = read_text(&manifest, "Cargo.toml").err().map(|f| f.to_string()).unwrap_or_default();
+            assert!(e.contains("is not a regular file"), "{e}");
+            assert!(workspace_root(&dir).is_err());
+            let _ = std::fs::remove_file(&manifest);
+        }
+        std::os::unix::fs::symlink("/dev/zero", &manifest).unwrap_or_else(|e| panic!("{e}"));
+        let e = read_text(&manifest, "Cargo.toml").err().map(|f| f.to_string()).unwrap_or_default();
+        assert!(e.contains("is not a regular file"), "{e}");
+        assert!(workspace_root(&dir).is_err());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
     fn pc05() -> LoadedSpec {
         super::pc05().unwrap_or_else(|e| panic!("{e}"))
     }

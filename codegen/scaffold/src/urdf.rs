@@ -48,6 +48,11 @@ pub(crate) fn read_urdf(path: &Path) -> Result<UrdfSource, Failure> {
     match std::fs::metadata(path) {
         Err(e) => return Err(Failure::Usage(format!("{display}: cannot read the URDF: {e}"))),
         Ok(m) if m.is_dir() => return Err(Failure::Usage(format!("{display}: is a directory, not a URDF file"))),
+        Ok(m) if !m.is_file() => {
+            return Err(Failure::Usage(format!(
+                "{display}: is not a regular file (a device, a pipe or a socket), so it has no end to read to: give a URDF file"
+            )));
+        }
         Ok(_) => {}
     }
     let source = excavator_spec::source::read_source(path, &display).map_err(|d| Failure::Usage(d.to_string()))?;

@@ -5,8 +5,12 @@ use std::path::{Path, PathBuf};
 
 use crate::Failure;
 
+/// A text file of the workspace, read as specs are: a regular file of at most 4 MiB (a
+/// Cargo.toml that is a FIFO or a link to /dev/zero must neither hang nor exhaust memory).
 pub(crate) fn read_text(path: &Path, display: &str) -> Result<String, Failure> {
-    std::fs::read_to_string(path).map_err(|e| Failure::Usage(format!("cannot read {display}: {e}")))
+    excavator_spec::source::read_source(path, display)
+        .map(|s| s.text)
+        .map_err(|d| Failure::Usage(format!("cannot read {display}: {}", d.message)))
 }
 
 /// The nearest directory at or above `from` with a Cargo.toml that has a `[workspace]` and
@@ -15,7 +19,7 @@ pub(crate) fn workspace_root(from: &Path) -> Result<PathBuf, Failure> {
     for dir in from.ancestors() {
         let manifest = dir.join("Cargo.toml");
         if dir.join("machine-specs").is_dir()
-            && std::fs::read_to_string(&manifest).is_ok_and(|t| t.lines().any(|l| l.trim() == "[workspace]"))
+            && read_text(&manifest, "Cargo.toml").is_ok_and(|t| t.lines().any(|l| l.trim() == "[workspace]"))
         {
             return Ok(dir.to_path_buf());
         }
@@ -143,7 +147,7 @@ pub(crate) fn check_name(name: &str, root: &Path, manifest: &toml_edit::Document
         .ok_or_else(|| Failure::Usage("Cargo.toml has no `members = [...]` array in [workspace]".into()))?;
     for m in &members {
         if let Some(package) =
-            std::fs::read_to_string(root.join(m).join("Cargo.toml")).ok().and_then(|t| package_name(&t))
+            read_text(&root.join(m).join("Cargo.toml"), "Cargo.toml").ok().and_then(|t| package_name(&t))
             && taken(&package)
             && m != &format!("generated/{name}")
         {

@@ -186,6 +186,37 @@ mod tests {
         assert!(text.contains("not well-formed XML"), "{text}");
     }
 
+    /// Class 1 (readers) of issue 18: a URDF nested far deeper than any URDF is refused at
+    /// the element where it goes too deep, before urdf-rs (which recurses) sees it; the
+    /// 2 MiB stack of a test thread overflowed at some tens of thousands of levels.
+    #[test]
+    fn readers_a_deeply_nested_urdf_is_refused_with_its_position() {
+        for levels in [crate::urdf::MAX_XML_DEPTH, 200_000] {
+            let deep = format!("{}{}", "<a>".repeat(levels), "</a>".repeat(levels));
+            let text = MINI_URDF.replacen("</robot>", &format!("\n{deep}</robot>"), 1);
+            // The line the first <a> is on.
+            let line = text[..text.find("<a>").unwrap_or(0)].lines().count() + 1;
+            let urdf = SourceFile::in_memory("mini.urdf", format!("{NOWHERE}/mini.urdf"), text);
+            let result = load_source_with(mini(), &[urdf]);
+            if levels == crate::urdf::MAX_XML_DEPTH {
+                // The root and these levels: one too many.
+                let text = result.err().map(|d| d.to_string()).unwrap_or_default();
+                assert!(text.contains("elements nested 65 deep here"), "{text}");
+            } else {
+                let text = result.err().map(|d| d.to_string()).unwrap_or_default();
+                // Under the root, the 64th <a> is the 65th level.
+                let column = 3 * 63 + 1;
+                assert!(text.starts_with(&format!("machine-specs/mini.urdf:{line}:{column}: ")), "{text}");
+                assert!(text.contains("at most 64"), "{text}");
+            }
+        }
+        // 63 levels under the root are a URDF (its extra elements are only ignored).
+        let deep = format!("{}{}", "<a>".repeat(63), "</a>".repeat(63));
+        let text = MINI_URDF.replacen("</robot>", &format!("{deep}</robot>"), 1);
+        let urdf = SourceFile::in_memory("mini.urdf", format!("{NOWHERE}/mini.urdf"), text);
+        assert!(load_source_with(mini(), &[urdf]).is_ok());
+    }
+
     #[test]
     fn positions_are_stripped_wherever_they_stand() {
         assert_eq!(strip_position("bad at line 4 column 8, while parsing"), "bad, while parsing");

@@ -426,6 +426,31 @@ fn ignored_elements(
     }
 }
 
+/// The deepest nesting of elements a URDF may have. A URDF nests about 5 deep (robot, link,
+/// visual, geometry, mesh; Gazebo extensions a few more); urdf-rs walks the tree
+/// recursively, so some tens of thousands of levels would overflow the stack (of `check`,
+/// `new --urdf` and the `machine!` macro alike). roxmltree itself parses without recursion.
+pub const MAX_XML_DEPTH: usize = 64;
+
+/// The first element nested deeper than [`MAX_XML_DEPTH`], and its depth (the root element
+/// is 1). Without recursion: the nodes come in document order, each after its parent.
+fn too_deep<'a, 'i>(doc: &'a roxmltree::Document<'i>) -> Option<(roxmltree::Node<'a, 'i>, usize)> {
+    let mut depth: Vec<u32> = Vec::new();
+    for node in doc.descendants() {
+        let id = node.id().get_usize();
+        if depth.len() <= id {
+            depth.resize(id + 1, 0);
+        }
+        let parent = node.parent().map_or(0, |p| depth.get(p.id().get_usize()).copied().unwrap_or(0));
+        let d = if node.is_element() { parent + 1 } else { parent };
+        depth[id] = d;
+        if d as usize > MAX_XML_DEPTH {
+            return Some((node, d as usize));
+        }
+    }
+    None
+}
+
 /// A URDF file read: well-formed XML (with positions, for diagnostics on its elements) whose
 /// root is `<robot>` and which urdf-rs accepts; or the first reason it is not, positioned.
 /// The one reader of URDFs: the linkage of a spec and `excavator new` both use it.
@@ -438,6 +463,16 @@ pub fn read(source: &SourceFile) -> Result<(roxmltree::Document<'_>, urdf_rs::Ro
             format!("not well-formed XML: {}", strip_xml_position(&e.to_string())),
         )
     })?;
+    if let Some((node, depth)) = too_deep(&doc) {
+        let p = doc.text_pos_at(node.range().start);
+        return Err(source.error(
+            Location { line: p.row as usize, column: p.col as usize },
+            "",
+            format!(
+                "elements nested {depth} deep here; a URDF needs about 5 levels (robot, link, visual, geometry, mesh) and this reader takes at most {MAX_XML_DEPTH}"
+            ),
+        ));
+    }
     let root = doc.root_element();
     let p = doc.text_pos_at(root.range().start);
     let at = Location { line: p.row as usize, column: p.col as usize };

@@ -6,7 +6,8 @@
 //! the in-process bus, fault injection and software in the loop are `excavator-sil`.
 //!
 //! - [`bus::CanBus`], the seam, and its implementation [`socketcan_bus::SocketCanBus`], and
-//!   [`candump`] logs (writer and replay); [`replay`] decodes a log back into signals.
+//!   [`candump`] logs (writer and replay); [`replay`] decodes a log back into signals;
+//!   [`lines`] reads line-oriented input with every line bounded.
 //! - [`codec::Codec`]: the spec's layout as frames ⇄ SI values ([`codec::LayoutCodec`] from
 //!   the IR); [`dbc`] writes it as a DBC file.
 //! - [`pc::PcNode`]: the controller (the arm controller of `excavator-control` and the
@@ -20,6 +21,7 @@ pub mod candump;
 pub mod codec;
 pub mod dbc;
 pub mod frame;
+pub mod lines;
 pub mod meter;
 pub mod pc;
 pub mod realtime;

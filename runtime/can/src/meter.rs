@@ -100,10 +100,13 @@ impl BusMeter {
     }
 
     /// The measured load over `duration` seconds at `bitrate` bit/s: (actual stuffing,
-    /// worst-case stuffing).
-    pub fn load(&self, duration: f64, bitrate: f64) -> (f64, f64) {
+    /// worst-case stuffing). `duration` is the time the bus was actually watched (a run
+    /// stopped early is measured over what it ran, not what was asked); `None` over no time,
+    /// where a load is not a number.
+    pub fn load(&self, duration: f64, bitrate: f64) -> Option<(f64, f64)> {
         let capacity = duration * bitrate;
-        (self.wire_bits as f64 / capacity, self.worst_case_bits as f64 / capacity)
+        (capacity.is_finite() && capacity > 0.0)
+            .then(|| (self.wire_bits as f64 / capacity, self.worst_case_bits as f64 / capacity))
     }
 
     pub fn frames_of(&self, id: u32, extended: bool) -> u64 {

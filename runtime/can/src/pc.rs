@@ -179,6 +179,46 @@ pub fn timeout_us(n: u32, cycle: f64) -> Micros {
     micros((f64::from(n) - 0.5).max(0.5) * cycle)
 }
 
+/// The smallest N with which the watchdogs can hold on a bus without faults, and why it is
+/// that, from the layout's cycle times and the controller sample `sample_time` (s).
+///
+/// A message is late when its age exceeds (N − ½)·max(cycle, T) (see [`timeout_us`]), and a
+/// message heard once a cycle is a whole cycle old just before its next frame: N must give
+/// (N − ½)·max(cycle, T) ≥ cycle for every sensor message. The axis controllers hear the
+/// set-points once a controller sample T and check them every axis sample against
+/// (N − ½)·T, which needs N ≥ 2 in the same way. With N = 1 every message is late half a
+/// cycle after each of its frames: the run always trips (on the slowest message first,
+/// the 100 ms e-stop message of the built-in machines).
+pub fn minimum_timeout_samples(layout: &excavator_ir::ir::CanLayout, sample_time: f64) -> (u32, String) {
+    let t = sample_time * 1e3;
+    let mut n = 2;
+    let mut reason = format!(
+        "the axis controllers hear the set-points once a controller sample ({t} ms), so they are {t} ms old just before each new one, and N = 1 counts them late after {} ms",
+        t / 2.0
+    );
+    // The sensor message that needs the largest N; of equals, the slowest.
+    let worst = layout
+        .messages
+        .iter()
+        .filter(|m| m.direction == excavator_ir::ir::Direction::Sensor)
+        .map(|m| {
+            // The smallest whole N with (N − ½)·max(cycle, T) ≥ cycle.
+            let need = (0.5 + m.cycle_time / m.cycle_time.max(sample_time) - 1e-9).ceil().max(1.0) as u32;
+            (need, m.cycle_time, m.name.as_str())
+        })
+        .max_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    if let Some((need, cycle, name)) = worst
+        && need >= n
+    {
+        n = need;
+        let c = cycle * 1e3;
+        reason = format!(
+            "a message counts as late when it is older than (N - 1/2) of its cycle, and {name} (cycle {c} ms) is {c} ms old just before each of its frames"
+        );
+    }
+    (n, reason)
+}
+
 pub struct PcNode<M, C> {
     machine: M,
     controller: ArmController<AnyLaw>,

@@ -44,7 +44,9 @@ pub struct ScenarioArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// N of the watchdogs: a sensor (or, on the machine, a set-point) not heard for N
-    /// controller samples puts the machine in the safe state.
+    /// controller samples puts the machine in the safe state. At least 2 (the minimum is
+    /// derived from the spec's cycle times: with 1 every message is late half a cycle after
+    /// each of its frames).
     #[arg(long, default_value_t = DEFAULT_TIMEOUT_SAMPLES, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub timeout_samples: u32,
 }
@@ -98,8 +100,10 @@ pub enum CanCommand {
     SimMachine(RealtimeArgs),
     /// Decode a candump log with the machine's layout into a CSV time series (a header of
     /// `signal [unit]` columns, one row per instant at which frames arrived, each signal its
-    /// latest value) and plots of the decoded signals. Malformed lines and frames that do
-    /// not decode are reported with file:line and never used.
+    /// latest value) and plots of the decoded signals. Malformed lines (binary junk, a line
+    /// over 1024 bytes) and frames that do not decode are reported with file:line and never
+    /// used. Frames that go back in time are counted and sorted by time; a log of several
+    /// interfaces needs --interface.
     Replay {
         /// The candump log (`candump -l` format).
         log: PathBuf,
@@ -111,6 +115,10 @@ pub enum CanCommand {
         /// Skip the figures.
         #[arg(long)]
         no_plots: bool,
+        /// Replay only the frames of this interface (as the log names it: can0, vcan0,
+        /// virtual). Needed when the log has frames from more than one.
+        #[arg(long, value_name = "IFACE")]
+        interface: Option<String>,
     },
 }
 
@@ -120,7 +128,9 @@ pub fn run(command: CanCommand) -> Result<(), Failure> {
         CanCommand::Sil { machine, scenario, log } => run_sil(&machine, &scenario, &log),
         CanCommand::Run(args) => run_realtime(args, Side::Pc),
         CanCommand::SimMachine(args) => run_realtime(args, Side::Machine),
-        CanCommand::Replay { log, machine, out, no_plots } => replay(&log, &machine, &out, no_plots),
+        CanCommand::Replay { log, machine, out, no_plots, interface } => {
+            replay(&log, &machine, &out, no_plots, interface.as_deref())
+        }
     }
 }
 
@@ -139,6 +149,19 @@ fn load_machine(arg: &MachineArg) -> Result<(Option<String>, LoadedSpec), Failur
             Ok((Some(name.to_owned()), loaded))
         }
     }
+}
+
+/// `--timeout-samples`, checked against the machine's cycle times: a value with which the
+/// watchdog trips in every run, faults or not, is a usage error with the reason.
+fn timeout_arg(n: u32, spec: &MachineSpec) -> Result<(), Failure> {
+    let (least, why) = excavator_can::pc::minimum_timeout_samples(&spec.can, spec.controller.sample_time);
+    if n < least {
+        return Err(Failure::Usage(format!(
+            "--timeout-samples {n}: the watchdog would put the machine in the safe state in every run: {why}; {} needs at least {least}",
+            spec.name
+        )));
+    }
+    Ok(())
 }
 
 fn scenario_of(args: &ScenarioArgs) -> Result<Scenario, Failure> {
@@ -181,6 +204,7 @@ fn run_sil(arg: &MachineArg, scenario_args: &ScenarioArgs, log: &Path) -> Result
     let s = scenario_of(scenario_args)?;
     let (name, loaded) = load_machine(arg)?;
     let spec = &loaded.spec;
+    timeout_arg(scenario_args.timeout_samples, spec)?;
     let codec = codec_of(name.as_deref(), &spec.can)?;
     let file = create(log, "candump log")?;
     let options = SilOptions {
@@ -200,13 +224,14 @@ fn run_sil(arg: &MachineArg, scenario_args: &ScenarioArgs, log: &Path) -> Result
     let events_path = beside(log, "events");
     write_events(&events_path, &run.events)?;
     let mut text = sil_summary(name.as_deref().unwrap_or(&spec.name), &codec, &run);
-    let (max, rms) = tip_difference(&run, &reference);
-    text.push_str(&format!(
-        "SIL vs in-process simulation: tip differs by {:.3} mm at most, {:.3} mm RMS, over {} axis samples\n",
-        max * 1e3,
-        rms * 1e3,
-        run.samples.len().min(reference.samples.len())
-    ));
+    text.push_str(&match tip_difference(&run, &reference) {
+        Some((max, rms, n)) => format!(
+            "SIL vs in-process simulation: tip differs by {:.3} mm at most, {:.3} mm RMS, over {n} axis samples\n",
+            max * 1e3,
+            rms * 1e3,
+        ),
+        None => "SIL vs in-process simulation: n/a (no axis samples to compare)\n".to_owned(),
+    });
     for (path, what) in [(log, "candump log"), (&dbc_path, "DBC"), (&events_path, "events")] {
         text.push_str(&format!("wrote {} ({what})\n", path.display()));
     }
@@ -239,19 +264,28 @@ fn sil_and_reference<M: Machine + Clone>(
     Ok((run, reference))
 }
 
-fn tip_difference(run: &SilRun, rec: &excavator_sim::run::Recording) -> (f64, f64) {
+/// The largest and the RMS tip difference and the samples they are over; `None` when there
+/// are none to compare.
+fn tip_difference(run: &SilRun, rec: &excavator_sim::run::Recording) -> Option<(f64, f64, usize)> {
     let d: Vec<f64> =
         run.samples.iter().zip(&rec.samples).map(|(a, b)| (a.tip - b.tip).fixed_rows::<2>(0).norm()).collect();
+    if d.is_empty() {
+        return None;
+    }
     let max = d.iter().copied().fold(0.0, f64::max);
-    (max, (d.iter().map(|x| x * x).sum::<f64>() / d.len().max(1) as f64).sqrt())
+    Some((max, (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt(), d.len()))
 }
 
 fn sil_summary(machine: &str, codec: &AnyCodec, run: &SilRun) -> String {
-    let (actual, worst) = run.measured_load();
+    // Over the time simulated, which is less than asked when the plant stopped early.
+    let simulated = if run.duration < run.requested - 0.5 * run.axis_sample_time {
+        format!("{:.3} s simulated of {:.1} s asked", run.duration, run.requested)
+    } else {
+        format!("{:.1} s simulated", run.duration)
+    };
     let mut t = format!(
-        "{machine}: software in the loop on the virtual bus with {}; {:.1} s simulated, axis sample {} ms, controller sample {} ms\n",
+        "{machine}: software in the loop on the virtual bus with {}; {simulated}, axis sample {} ms, controller sample {} ms\n",
         codec.describe(),
-        run.duration,
         run.axis_sample_time * 1e3,
         run.controller_sample_time * 1e3
     );
@@ -259,13 +293,19 @@ fn sil_summary(machine: &str, codec: &AnyCodec, run: &SilRun) -> String {
         "frames on the bus: {} ({} from the machine, {} from the controller)\n",
         run.meter.frames, run.machine.frames_sent, run.pc.frames_sent
     ));
-    t.push_str(&format!(
-        "bus load at {} kbit/s: measured {:.1} % (actual stuff bits), {:.1} % (worst-case stuffing); the validator predicts {:.1} %\n",
-        run.bitrate / 1e3,
-        actual * 100.0,
-        worst * 100.0,
-        run.predicted_load * 100.0
-    ));
+    let predicted = run.predicted_load * 100.0;
+    t.push_str(&match run.measured_load() {
+        Some((actual, worst)) => format!(
+            "bus load at {} kbit/s: measured {:.1} % (actual stuff bits), {:.1} % (worst-case stuffing); the validator predicts {predicted:.1} %\n",
+            run.bitrate / 1e3,
+            actual * 100.0,
+            worst * 100.0,
+        ),
+        None => format!(
+            "bus load at {} kbit/s: measured n/a (no time simulated); the validator predicts {predicted:.1} %\n",
+            run.bitrate / 1e3
+        ),
+    });
     t.push_str(&format!(
         "controller: {} samples, {} bad frames, {} unknown IDs, {} set-points clamped; machine: {} bad frames, {} samples with the valves held at zero\n",
         run.pc.samples, run.pc.bad_frames, run.pc.unknown_ids, run.pc.clamped, run.machine.bad_frames, run.machine.safe_samples
@@ -290,6 +330,7 @@ fn run_realtime(a: RealtimeArgs, side: Side) -> Result<(), Failure> {
     let s = scenario_of(args)?;
     let (name, loaded) = load_machine(&a.machine)?;
     let spec = &loaded.spec;
+    timeout_arg(args.timeout_samples, spec)?;
     let codec = codec_of(name.as_deref(), &spec.can)?;
     let bus = if can == "virtual" {
         None
@@ -345,37 +386,133 @@ fn session_failure(e: SessionError) -> Failure {
     }
 }
 
-fn replay(log: &Path, arg: &MachineArg, out_dir: &Path, no_plots: bool) -> Result<(), Failure> {
+/// Rows at most the figures of a replay show: a longer log is plotted every k-th row (the
+/// CSV has them all).
+const MAX_PLOTTED_ROWS: usize = 50_000;
+/// Malformed lines and unused frames reported one by one, each; the rest are counted.
+const MAX_REPORTED: usize = 100;
+
+/// Opens a log to read: a regular file (a device or a pipe never ends, or blocks) of at most
+/// `MAX_LOG_BYTES`.
+fn open_log(log: &Path, display: &str) -> Result<std::io::BufReader<std::fs::File>, Failure> {
+    use excavator_can::candump::MAX_LOG_BYTES;
+    let meta = std::fs::metadata(log).map_err(|e| Failure::Usage(format!("{display}: cannot read the log: {e}")))?;
+    if meta.is_dir() {
+        return Err(Failure::Usage(format!("{display}: is a directory, not a candump log")));
+    }
+    if !meta.is_file() {
+        return Err(Failure::Usage(format!(
+            "{display}: is not a regular file (a device, a pipe or a socket), so it has no end to read to: give a candump log file"
+        )));
+    }
+    if meta.len() > MAX_LOG_BYTES {
+        return Err(Failure::Usage(format!(
+            "{display}: the log is {} bytes; replay reads at most {MAX_LOG_BYTES} bytes (256 MiB): split it at a line (split -l) and replay the parts",
+            meta.len()
+        )));
+    }
+    let file = std::fs::File::open(log).map_err(|e| Failure::Usage(format!("{display}: cannot read the log: {e}")))?;
+    Ok(std::io::BufReader::new(file))
+}
+
+fn report_lines(display: &str, what: &str, errors: &[excavator_can::candump::LogError]) {
+    let mut err = std::io::stderr().lock();
+    for e in errors.iter().take(MAX_REPORTED) {
+        let _ = writeln!(err, "{display}:{}: {}", e.line, e.message);
+    }
+    if errors.len() > MAX_REPORTED {
+        let _ = writeln!(err, "{display}: … and {} more {what} (not shown)", errors.len() - MAX_REPORTED);
+    }
+}
+
+fn replay(
+    log: &Path,
+    arg: &MachineArg,
+    out_dir: &Path,
+    no_plots: bool,
+    interface: Option<&str>,
+) -> Result<(), Failure> {
     let (name, loaded) = load_machine(arg)?;
     let spec = &loaded.spec;
     let codec = codec_of(name.as_deref(), &spec.can)?;
     let display = log.display().to_string();
-    let text =
-        std::fs::read_to_string(log).map_err(|e| Failure::Usage(format!("{display}: cannot read the log: {e}")))?;
-    let r = replay::decode(&text, &codec, codec.layout());
-    for e in r.malformed.iter().chain(&r.unused) {
-        eprintln!("{display}:{}: {}", e.line, e.message);
+    let reader = open_log(log, &display)?;
+    let mut parsed = excavator_can::candump::read_log(reader)
+        .map_err(|e| Failure::Usage(format!("{display}: cannot read the log: {e}")))?;
+    if parsed.truncated {
+        return Err(Failure::Usage(format!(
+            "{display}: the log grew past {} bytes while it was read",
+            excavator_can::candump::MAX_LOG_BYTES
+        )));
     }
+    let (other_interfaces, out_of_order) =
+        replay::prepare(&mut parsed, interface).map_err(|e| Failure::Usage(format!("{display}: {e}")))?;
+    // Nothing is written before the log is known to be replayable.
     std::fs::create_dir_all(out_dir)
         .map_err(|e| Failure::Usage(format!("{}: cannot create the output directory: {e}", out_dir.display())))?;
     let csv_path = out_dir.join("replay.csv");
-    write_text(&csv_path, "CSV", &r.csv(codec.layout()))?;
+    let every = parsed.records.len().div_ceil(MAX_PLOTTED_ROWS).max(1);
+    let mut csv = create(&csv_path, "CSV")?;
+    let layout = codec.layout();
+    let mut written = csv.write_all(replay::csv_header(layout, &replay::columns(layout)).as_bytes());
+    let mut plotted: Vec<(u64, Vec<Option<f64>>)> = Vec::new();
+    let mut line = String::new();
+    let mut k = 0usize;
+    let mut r = replay::decode_log(parsed, &codec, layout, |t, values| {
+        line.clear();
+        replay::csv_row(&mut line, t, values);
+        if written.is_ok() {
+            written = csv.write_all(line.as_bytes());
+        }
+        if !no_plots && k.is_multiple_of(every) {
+            plotted.push((t, values.to_vec()));
+        }
+        k += 1;
+    });
+    written
+        .and_then(|()| csv.flush())
+        .map_err(|e| Failure::Usage(format!("{}: cannot write the CSV: {e}", csv_path.display())))?;
+    drop(csv);
+    r.out_of_order = out_of_order;
+    r.other_interfaces = other_interfaces;
+    report_lines(&display, "malformed lines", &r.malformed);
+    report_lines(&display, "frames not used", &r.unused);
+    if let Some((line, t, before_line, before)) = r.out_of_order.first {
+        eprintln!(
+            "{display}:{line}: note: {} frame{} earlier than a frame before {} (this one at {} s, line {before_line} at {} s); the frames were replayed sorted by time",
+            r.out_of_order.frames,
+            if r.out_of_order.frames == 1 { " is" } else { "s are" },
+            if r.out_of_order.frames == 1 { "it" } else { "them" },
+            Timestamp(t),
+            Timestamp(before)
+        );
+    }
     let mut files = vec![csv_path];
-    if !no_plots && !r.rows.is_empty() {
+    if !no_plots && !plotted.is_empty() {
         files.extend(
-            excavator_sim::report::plots::write(&replay_figures(spec, &r.columns, &r.rows), out_dir)
+            excavator_sim::report::plots::write(&replay_figures(spec, &r.columns, &plotted), out_dir)
                 .map_err(Failure::Run)?,
         );
     }
     let mut summary = format!(
-        "{display}: {} frames in {} lines, {} rows decoded with {}; {} malformed lines, {} frames not used\n",
+        "{display}: {} frames in {} lines, {} rows decoded with {}; {} malformed lines, {} frames not used",
         r.frames,
-        text.lines().count(),
-        r.rows.len(),
+        r.lines,
+        r.row_count,
         codec.describe(),
         r.malformed.len(),
         r.unused.len()
     );
+    if r.out_of_order.frames > 0 {
+        summary.push_str(&format!("; {} frames out of time order (sorted)", r.out_of_order.frames));
+    }
+    if let Some(i) = interface {
+        summary.push_str(&format!("; interface {i}, {} frames of other interfaces not used", r.other_interfaces));
+    }
+    summary.push('\n');
+    if every > 1 && !no_plots {
+        summary.push_str(&format!("the figures show one row in {every} (replay.csv has them all)\n"));
+    }
     for f in &files {
         summary.push_str(&format!("wrote {}\n", f.display()));
     }

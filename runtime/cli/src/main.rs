@@ -33,8 +33,11 @@ enum Command {
         spec: Option<PathBuf>,
     },
     /// Evaluate the model on JSON lines from stdin: each line {"q": [θ2, θ3, θ4], "qd":
-    /// [...], "qdd": [...]} (qdd optional, zero if absent) gives one line of D, C, C_qd, G,
-    /// tau, tip, J, Jdot_qd, y and A (the moment arms, the diagonal of Ã).
+    /// [...], "qdd": [...], "id": ...} (qdd optional, zero if absent; id optional, any JSON
+    /// value) gives one line of "line" (the input's line number), "id" (echoed, if given),
+    /// D, C, C_qd, G, tau, tip, J, Jdot_qd, y and A (the moment arms, the diagonal of Ã).
+    /// A malformed line (or one over 64 KiB) and a state at which the model is not finite
+    /// are reported on stderr with their line number and give no output; exit 1 at the end.
     #[command(group = clap::ArgGroup::new("model").required(true).args(["spec", "machine"]))]
     Eval {
         /// The spec, evaluated by the reference model.

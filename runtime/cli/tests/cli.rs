@@ -175,14 +175,67 @@ fn eval_prints_one_json_line_per_input_line_and_reports_bad_lines() {
             assert!(l.contains(key), "{key} missing from {l}");
         }
     }
-    // The first line's D₁₁ is the PC05 value at this pose (see the model's tests).
-    assert!(lines[0].starts_with("{\"D\":[[809.15"), "{}", lines[0]);
+    // The first line's D₁₁ is the PC05 value at this pose (see the model's tests); each
+    // output line starts with the number of the input line it answers.
+    assert!(lines[0].starts_with("{\"line\":1,\"D\":[[809.15"), "{}", lines[0]);
+    assert!(lines[1].starts_with("{\"line\":6,\"D\":"), "{}", lines[1]);
     let err = stderr(&o);
     for n in ["line 2:", "line 4:", "line 5:"] {
         assert!(err.contains(n), "{n} not reported in\n{err}");
     }
     assert!(!err.contains("line 3:") && !err.contains("line 6:"), "{err}");
     assert!(err.contains("3 input lines could not be evaluated"), "{err}");
+}
+
+/// Class 7 (`eval`) of issue 18: a state at which the model overflows is an error of its
+/// line (JSON has no infinity: it would print as null), and the answers stay aligned with
+/// the questions by line number and echoed id.
+#[test]
+fn eval_non_finite_results_are_errors_and_outputs_carry_their_line_and_id() {
+    let input = "{\"q\":[0,-1,-1],\"qd\":[0,0,0],\"id\":\"first\"}\n\
+                 {\"q\":[0,-1,-1],\"qd\":[1e200,0,0],\"id\":2}\n\
+                 {\"q\":[0,-1,-1],\"qd\":[0,0,0],\"id\":{\"run\":7,\"k\":[1,2]}}\n\
+                 {\"q\":[0,-1,-1],\"qd\":[0,0,0],\"id\":null}\n";
+    let runs: [&[&str]; 2] = [&["eval", "--spec", "machine-specs/pc05.yaml"], &["eval", "--machine", "pc05"]];
+    for args in runs {
+        let o = excavator_with_stdin(args, input);
+        no_panic(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert!(err.contains("line 2: the model is not finite at this state (C_qd["), "{err}");
+        assert!(err.contains("1 input line could not be evaluated"), "{err}");
+        let out: Vec<serde_json::Value> =
+            stdout(&o).lines().map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}"))).collect();
+        assert_eq!(out.iter().map(|v| v["line"].clone()).collect::<Vec<_>>(), [1, 3, 4].map(serde_json::Value::from));
+        assert_eq!(out[0]["id"], "first");
+        assert_eq!(out[1]["id"], serde_json::json!({"run": 7, "k": [1, 2]}));
+        assert!(out[2].get("id").is_some_and(serde_json::Value::is_null), "{}", out[2]);
+        assert!(!stdout(&o).replace("\"id\":null", "").contains("null"), "{}", stdout(&o));
+    }
+    // Without an id there is no id key.
+    let o = excavator_with_stdin(&["eval", "--machine", "pc05"], "{\"q\":[0,-1,-1],\"qd\":[0,0,0]}\n");
+    assert!(stdout(&o).starts_with("{\"line\":1,\"D\":"), "{}", stdout(&o));
+}
+
+/// Class 1 (readers) of issue 18: a line far longer than any state, without a newline, is
+/// one bad line quoted in part, not an abort; the lines after it are evaluated.
+#[test]
+fn readers_eval_bounds_its_lines() {
+    let mut input = "x".repeat(20 << 20);
+    input.push_str("\n\u{0}{\n{\"q\":[0,-1,-1],\"qd\":[0,0,0]}\n");
+    input.push_str(&format!("{{\"q\":[0,-1,-1],\"qd\":[0,0,0],\"{}\":1}}\n", "k".repeat(10_000)));
+    input.push_str(&"y".repeat(1 << 20));
+    let o = excavator_with_stdin(&["eval", "--machine", "pc05"], &input);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("line 1: the line is 20971520 bytes long, more than the 65536"), "{err}");
+    assert!(err.contains("line 5: the line is 1048576 bytes long"), "{err}");
+    assert!(err.contains("line 2: "), "{err}");
+    assert!(err.contains("line 4: unknown field"), "{err}");
+    assert!(err.len() < 2000, "stderr echoes the input: {} bytes", err.len());
+    assert!(stdout(&o).starts_with("{\"line\":3,"), "{}", stdout(&o));
+    assert!(err.contains("4 input lines could not be evaluated"), "{err}");
 }
 
 #[test]

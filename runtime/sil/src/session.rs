@@ -95,6 +95,10 @@ impl Realtime<'_> {
         };
         let mut text = String::new();
         let mut events = EventLog::default();
+        // The bus load is over the time the loop actually ran: SIGINT, the safe state or a
+        // failed plant end it before `duration`.
+        let began = std::time::Instant::now();
+        let ran: f64;
         let (end, meter) = match (self.bus, self.side) {
             (None, _) => {
                 let mut pc = make_pc(law)?;
@@ -103,6 +107,7 @@ impl Realtime<'_> {
                 bus.set_recorder(self.recorder);
                 let (pc_timing, tick, end) =
                     crate::realtime::run_both(&mut pc, &mut machine, &bus, &reference, duration);
+                ran = began.elapsed().as_secs_f64();
                 text.push_str(&format!(
                     "controller and virtual machine on the in-process virtual bus, in real time ({})\n",
                     self.codec.describe()
@@ -120,6 +125,7 @@ impl Realtime<'_> {
                 let mut pc = make_pc(law)?;
                 let mut bus = Recorded { bus, recorder: self.recorder };
                 let (timing, end) = realtime::run_pc(&mut pc, &mut bus, &reference, duration);
+                ran = began.elapsed().as_secs_f64();
                 text.push_str(&timing_line(&timing, "controller"));
                 text.push_str(&counters(&pc, None));
                 events = pc.events.clone();
@@ -129,6 +135,7 @@ impl Realtime<'_> {
                 let mut machine = make_machine()?;
                 let mut bus = Recorded { bus, recorder: self.recorder };
                 let (timing, end) = crate::realtime::run_machine(&mut machine, &mut bus, duration, &self.interrupt);
+                ran = began.elapsed().as_secs_f64();
                 text.push_str(&timing_line(&timing, "virtual machine"));
                 text.push_str(&format!(
                     "machine: {} frames received, {} bad, {} unknown IDs; {} axis samples with the valves held at zero\n",
@@ -139,13 +146,17 @@ impl Realtime<'_> {
             }
         };
         if let Some(meter) = meter {
-            let (actual, worst) = meter.load(duration, self.spec.can.bitrate);
-            text.push_str(&format!(
-                "bus load (frames this node saw): {:.1} % measured, {:.1} % worst-case stuffing; predicted {:.1} %\n",
-                actual * 100.0,
-                worst * 100.0,
-                excavator_spec::can::bus_load(&self.spec.can) * 100.0
-            ));
+            let predicted = excavator_spec::can::bus_load(&self.spec.can) * 100.0;
+            match meter.load(ran, self.spec.can.bitrate) {
+                Some((actual, worst)) => text.push_str(&format!(
+                    "bus load (frames this node saw) over the {ran:.2} s run: {:.1} % measured, {:.1} % worst-case stuffing; predicted {predicted:.1} %\n",
+                    actual * 100.0,
+                    worst * 100.0,
+                )),
+                None => text.push_str(&format!(
+                    "bus load (frames this node saw): n/a (the run took no time); predicted {predicted:.1} %\n"
+                )),
+            }
         }
         events.events.sort_by_key(|e| e.time);
         Ok(RealtimeReport { text, end, events })

@@ -106,7 +106,10 @@ pub struct SilRun {
     pub samples: Vec<SilSample>,
     pub axis_sample_time: f64,
     pub controller_sample_time: f64,
+    /// The simulated time the run covered, s: `requested` unless the plant stopped early.
     pub duration: f64,
+    /// The run's length as asked (the scenario's or the task's), s.
+    pub requested: f64,
     pub pc: PcCounters,
     pub machine: MachineCounters,
     pub trip: Option<Trip>,
@@ -132,8 +135,9 @@ impl SilRun {
         self.samples.iter().find(|s| micros(s.time) >= time && s.voltages == [0.0; 3])
     }
 
-    /// Measured bus load over the run: (actual stuffing, worst-case stuffing).
-    pub fn measured_load(&self) -> (f64, f64) {
+    /// Measured bus load over the time the run covered: (actual stuffing, worst-case
+    /// stuffing); `None` for a run of no samples.
+    pub fn measured_load(&self) -> Option<(f64, f64)> {
         self.meter.load(self.duration, self.bitrate)
     }
 }
@@ -277,11 +281,13 @@ pub fn run<M: Machine + Clone, C: Codec + Clone>(
         events.extend(f.events());
     }
     events.sort_by_key(|e| e.time);
+    let covered = samples.len() as f64 * gains.axis_sample_time;
     Ok(SilRun {
         samples,
         axis_sample_time: gains.axis_sample_time,
         controller_sample_time: gains.sample_time,
-        duration: prepared.duration,
+        duration: covered,
+        requested: prepared.duration,
         pc: pc.counters,
         machine: machine.counters,
         trip: pc.trip().cloned(),

@@ -292,3 +292,21 @@ fn a_decode_error_is_never_an_unknown_id_for_a_known_message() {
     let f = Frame::new(0x181, false, &[0; 7]).unwrap();
     assert!(matches!(codec.decode(&f), Err(DecodeError::WrongLength { .. })));
 }
+
+/// Class 8 (summaries never mislead) of issue 18: the least N `minimum_timeout_samples`
+/// derives from the cycle times holds a clean run, and one less trips every run (which is
+/// why the command line refuses it).
+#[test]
+fn summaries_the_least_timeout_holds_and_one_less_always_trips() {
+    let spec = spec();
+    let codec = pc05_codec(&spec.can).unwrap();
+    let (least, why) = excavator_can::pc::minimum_timeout_samples(&spec.can, spec.controller.sample_time);
+    assert_eq!(least, 2, "{why}");
+    assert!(why.contains("emergency_stop (cycle 100 ms)"), "{why}");
+    let scenario = Scenario { duration: Some(2.0), ..Scenario::default() };
+    for (n, trips) in [(least, false), (least - 1, true)] {
+        let options = SilOptions { timeout_samples: n, ..SilOptions::default() };
+        let run = sil::run(&pc05::Pc05, &spec, &scenario, &codec, options).unwrap();
+        assert_eq!(run.trip.is_some(), trips, "N = {n}: {:?}", run.trip);
+    }
+}

@@ -85,7 +85,7 @@ fn the_bus_load_measured_is_the_validators_prediction() {
     let codec = LayoutCodec::new(&spec.can);
     let scenario = Scenario { duration: Some(2.0), ..Scenario::default() };
     let run = sil::run(&pc05::Pc05, &spec, &scenario, &codec, SilOptions::default()).unwrap();
-    let (actual, worst) = run.measured_load();
+    let (actual, worst) = run.measured_load().unwrap();
     // Every message at its cycle time, with worst-case stuffing, is the prediction.
     assert!((worst - run.predicted_load).abs() < 1e-9, "{worst} vs {}", run.predicted_load);
     // Real payloads need fewer stuff bits.

@@ -14,6 +14,11 @@ const MEMORY_LIMIT_KIB: u64 = 2_000_000;
 /// Wall-clock limit for one run: the slowest good case (a short simulation) takes seconds.
 const TIMEOUT: Duration = Duration::from_secs(60);
 
+/// Prepares a case's directory beyond its files.
+pub type Setup = fn(&Path) -> Result<(), String>;
+/// Checks a run beyond the shared checks.
+pub type Check = fn(&Ran) -> Result<(), String>;
+
 /// One hostile input and what the binary must do with it.
 #[derive(Clone, Debug)]
 pub struct Case {
@@ -40,6 +45,11 @@ pub struct Case {
     /// Input files that must be byte-for-byte unchanged afterwards (all inputs when empty
     /// is not assumed: list them, since some cases legitimately overwrite an output).
     pub unchanged: Vec<String>,
+    /// Run in the case's directory after its files are written, before the binary: for
+    /// what bytes cannot make (a FIFO, a symlink, a sparse file).
+    pub setup: Option<Setup>,
+    /// A check of the run beyond the shared ones (an output's content, stderr's length).
+    pub check: Option<Check>,
 }
 
 impl Case {
@@ -55,7 +65,17 @@ impl Case {
             may_create: Vec::new(),
             must_create: Vec::new(),
             unchanged: Vec::new(),
+            setup: None,
+            check: None,
         }
+    }
+    pub fn setup(mut self, f: Setup) -> Case {
+        self.setup = Some(f);
+        self
+    }
+    pub fn check(mut self, f: Check) -> Case {
+        self.check = Some(f);
+        self
     }
     pub fn file(mut self, path: &str, bytes: impl Into<Vec<u8>>) -> Case {
         self.files.push((path.to_owned(), bytes.into()));
@@ -235,6 +255,9 @@ pub fn run_case(class: &str, case: &Case) -> Result<Ran, String> {
         }
         std::fs::write(&path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
+    if let Some(setup) = case.setup {
+        setup(&dir).map_err(|e| format!("setup: {e}"))?;
+    }
     let before = tree(&dir);
     let ran = run_in(&dir, &case.args, case.stdin.as_deref())?;
     let context = || format!("exit {:?}\nstderr:\n{}\nstdout:\n{}", ran.code, clip(&ran.stderr), clip(&ran.stdout));
@@ -270,6 +293,9 @@ pub fn run_case(class: &str, case: &Case) -> Result<Ran, String> {
         if original != now.as_deref() {
             return Err(format!("{path} was changed or removed\n{}", context()));
         }
+    }
+    if let Some(check) = case.check {
+        check(&ran).map_err(|e| format!("{e}\n{}", context()))?;
     }
     Ok(ran)
 }

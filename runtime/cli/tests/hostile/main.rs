@@ -10,4 +10,7 @@
 #[allow(dead_code)]
 mod harness;
 
+mod eval;
+mod logs;
 mod readers;
+mod summaries;

@@ -38,12 +38,21 @@ pub struct ContactTransient {
     pub peak_joint_acceleration: [f64; 3],
     /// RMS of the high-pass-filtered joint velocity in the window, rad/s.
     pub oscillation: [f64; 3],
+    /// Samples in the window (fewer than `TRANSIENT_WINDOW` holds when the run ends first).
+    pub window_samples: usize,
+    /// Samples of the following window the settled force is the mean of (0: the run ended
+    /// within the window, and the overshoot has nothing to be measured against).
+    pub settle_samples: usize,
+    /// Joint accelerations (differences of consecutive velocities) in the window.
+    pub acceleration_samples: usize,
 }
 
 /// The summary of one run.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Summary {
     pub duration: f64,
+    /// The samples the run recorded (0: every figure below has nothing to be computed over).
+    pub samples: usize,
     /// Out of the soil (after the first second, when the plant has settled on its start).
     pub free: Tracking,
     /// In the soil.
@@ -115,7 +124,13 @@ fn transient(rec: &Recording, start: usize) -> ContactTransient {
     let end = (start + window).min(s.len());
     let after_end = (end + window).min(s.len());
     let before_start = start.saturating_sub((0.2 / dt).round() as usize);
-    let mut t = ContactTransient { time: s[start].time, ..ContactTransient::default() };
+    let mut t = ContactTransient {
+        time: s[start].time,
+        window_samples: end - start,
+        settle_samples: after_end - end,
+        acceleration_samples: end.saturating_sub(start.max(1)),
+        ..ContactTransient::default()
+    };
     for i in 0..3 {
         let force = |k: usize| s[k].ram_forces[i];
         let before = mean((before_start..start).map(force)).unwrap_or(force(start));
@@ -147,7 +162,7 @@ fn transient(rec: &Recording, start: usize) -> ContactTransient {
 pub fn summarize(rec: &Recording) -> Summary {
     let s = &rec.samples;
     let dt = rec.sample_time;
-    let mut summary = Summary { duration: s.len() as f64 * dt, ..Summary::default() };
+    let mut summary = Summary { duration: s.len() as f64 * dt, samples: s.len(), ..Summary::default() };
     if s.is_empty() {
         return summary;
     }

@@ -1,0 +1,3 @@
+excavator::machine!("../../tests/corpus/invalid/urdf_nested_too_deep.yaml");
+
+fn main() {}

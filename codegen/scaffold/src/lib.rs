@@ -65,7 +65,7 @@ fn pc05() -> Result<LoadedSpec, Failure> {
         .map_err(|d| Failure::Internal(format!("the built-in PC05 does not load: {d}")))
 }
 
-/// A machine planned in memory: what `write` will create, and what to tell the user.
+/// A machine planned in memory: the files to create, and what to tell the user.
 pub struct Plan {
     root: PathBuf,
     name: String,
@@ -132,22 +132,21 @@ impl Plan {
         &self.name
     }
 
-    /// Writes every file (the manifest last, so that an interrupted write leaves no member
-    /// without its crate) and returns the report for the user.
-    pub fn write(&self) -> Result<&str, Failure> {
-        let mut written: Vec<&str> = Vec::new();
-        for (relative, text) in &self.files {
-            let path = self.root.join(relative);
-            if let Some(dir) = path.parent() {
-                std::fs::create_dir_all(dir)
-                    .map_err(|e| Failure::Usage(format!("cannot create {}: {e}", dir.display())))?;
-            }
-            std::fs::write(&path, text).map_err(|e| {
-                Failure::Usage(format!("cannot write {relative}: {e} (already written: {})", written.join(", ")))
-            })?;
-            written.push(relative);
-        }
-        Ok(&self.report)
+    /// The workspace's root, which every file's path is relative to.
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    /// Every file to write, `(path relative to the root, text)`, in the order to write
+    /// them: the workspace manifest last, so that an interrupted write leaves no member
+    /// without its crate. Writing is the caller's (the command line's safe writer).
+    pub fn files(&self) -> impl Iterator<Item = (&str, &str)> {
+        self.files.iter().map(|(p, t)| (p.as_str(), t.as_str()))
+    }
+
+    /// What to tell the user once every file is written.
+    pub fn report(&self) -> &str {
+        &self.report
     }
 }
 

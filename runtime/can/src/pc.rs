@@ -6,13 +6,10 @@
 //! controllers command every valve to zero — in the same sample in which it notices:
 //! a sensor message not heard for N samples, a frame with a bad length or an out-of-range
 //! value, a value that is not a number (in a reference or a set-point), an e-stop frame,
-//! SIGINT, or a failing bus. The safe state latches until the program is restarted. Bad
-//! frames are counted and never used; frames with identifiers the layout does not know are
-//! counted and ignored (another node's traffic is no fault). Every event is logged with
-//! its cause.
-
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+//! a signal (SIGINT, SIGTERM, SIGHUP), or a failing bus. The safe state latches until the
+//! program is restarted. Bad frames are counted and never used; frames with identifiers
+//! the layout does not know are counted and ignored (another node's traffic is no fault).
+//! Every event is logged with its cause.
 
 use excavator_control::arm::{ArmState, Flags, JointCommand, TipReference};
 use excavator_control::arm_controller::{ArmController, ArmDecision, ArmMeasurement, OuterLaw};
@@ -27,6 +24,7 @@ use crate::codec::{Codec, MAX_SIGNALS};
 use crate::frame::{Micros, micros};
 use crate::record::{EventLog, Source, Unused, clip, decode_or_count, encode_and_send, next_frame};
 use crate::roles::{Roles, Slot, setpoint_fields};
+use crate::stop::{Signal, StopFlag};
 
 /// Any of the three outer laws, chosen at run time.
 #[derive(Clone, Copy, Debug)]
@@ -86,7 +84,8 @@ pub enum Cause {
     /// A value that is not a number.
     NotANumber(String),
     EmergencyStop,
-    Interrupted,
+    /// A signal asked the run to stop (SIGINT, SIGTERM, SIGHUP).
+    Interrupted(Signal),
     /// The bus failed.
     Bus(String),
 }
@@ -98,7 +97,7 @@ impl std::fmt::Display for Cause {
             Cause::BadFrame(m) => write!(f, "bad frame: {m}"),
             Cause::NotANumber(m) => write!(f, "not a number: {m}"),
             Cause::EmergencyStop => write!(f, "emergency stop frame"),
-            Cause::Interrupted => write!(f, "interrupted (SIGINT)"),
+            Cause::Interrupted(s) => write!(f, "interrupted ({})", s.name()),
             Cause::Bus(m) => write!(f, "bus error: {m}"),
         }
     }
@@ -112,7 +111,7 @@ impl Cause {
             Cause::BadFrame(_) => "bad_frame",
             Cause::NotANumber(_) => "not_a_number",
             Cause::EmergencyStop => "emergency_stop",
-            Cause::Interrupted => "interrupted",
+            Cause::Interrupted(_) => "interrupted",
             Cause::Bus(_) => "bus_error",
         }
     }
@@ -159,8 +158,8 @@ pub struct PcConfig {
     /// N: a sensor message not heard for N controller samples (or N of its own cycles, if
     /// slower) trips the watchdog.
     pub timeout_samples: u32,
-    /// Set by a SIGINT handler.
-    pub interrupt: Option<Arc<AtomicBool>>,
+    /// Raised by a signal handler (SIGINT, SIGTERM, SIGHUP).
+    pub interrupt: Option<StopFlag>,
 }
 
 impl Default for PcConfig {
@@ -393,8 +392,10 @@ impl<M: Machine, C: Codec> PcNode<M, C> {
             let message = self.codec.layout().messages[m].name.clone();
             self.go_safe(now, Cause::SilentSensor { message, samples: self.config.timeout_samples });
         }
-        if self.trip.is_none() && self.config.interrupt.as_ref().is_some_and(|f| f.load(Ordering::Relaxed)) {
-            self.go_safe(now, Cause::Interrupted);
+        if self.trip.is_none()
+            && let Some(signal) = self.config.interrupt.as_ref().and_then(StopFlag::raised)
+        {
+            self.go_safe(now, Cause::Interrupted(signal));
         }
         let hold = self.last_setpoints;
         if self.trip.is_some() {

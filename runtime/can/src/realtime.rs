@@ -133,7 +133,7 @@ impl<B: CanBus> CanBus for Recorded<B> {
 pub enum End {
     /// The run's duration was reached.
     Done,
-    /// Stopped: SIGINT, or the safe state (after it was held for a few samples).
+    /// Stopped: a signal, or the safe state (after it was held for a few samples).
     Stopped(String),
     /// A node on this side of the bus could not go on (a simulated plant that diverged).
     Failed(String),
@@ -143,9 +143,9 @@ pub enum End {
 pub const SAFE_STATE_SAMPLES: u64 = 10;
 
 /// The PC alone: every controller sample period a sample at the wall clock's time;
-/// `reference` gives the tip reference at a time since the start, s. SIGINT reaches it
-/// through its [`PcConfig::interrupt`](crate::pc::PcConfig) and ends the loop once the safe
-/// state has been sent for [`SAFE_STATE_SAMPLES`].
+/// `reference` gives the tip reference at a time since the start, s. A signal (SIGINT,
+/// SIGTERM, SIGHUP) reaches it through its [`PcConfig::interrupt`](crate::pc::PcConfig)
+/// and ends the loop once the safe state has been sent for [`SAFE_STATE_SAMPLES`].
 pub fn run_pc<M: Machine, C: Codec, B: CanBus>(
     pc: &mut PcNode<M, C>,
     bus: &mut B,

@@ -3,6 +3,7 @@
 
 use std::fmt;
 use std::io::{self, Write};
+use std::sync::{Arc, Mutex};
 
 use excavator_ir::ir::Signal;
 
@@ -83,15 +84,42 @@ impl fmt::Display for Event {
     }
 }
 
-/// The run's events, in order.
+/// Events a log keeps in memory (for the summary, tests and tools): the first of the
+/// run. A busy bus can make many more (every unknown frame is one); those go only to the
+/// [`EventSink`], so memory stays bounded however long the run.
+pub const MEMORY_EVENTS: usize = 4096;
+
+/// A node's events: the first [`MEMORY_EVENTS`] kept in memory, every one streamed to the
+/// sink (the `.events` file) as it happens, when there is one.
 #[derive(Clone, Debug, Default)]
 pub struct EventLog {
+    /// The first [`MEMORY_EVENTS`] events, in order.
     pub events: Vec<Event>,
+    /// Events beyond those (in the sink only, if there is one).
+    pub not_kept: u64,
+    sink: Option<EventSink>,
 }
 
 impl EventLog {
+    /// A log that streams every event to `sink` as well.
+    pub fn streaming(sink: EventSink) -> EventLog {
+        EventLog { sink: Some(sink), ..EventLog::default() }
+    }
+
     pub fn push(&mut self, time: Micros, source: Source, kind: &'static str, detail: String) {
-        self.events.push(Event { time, source, kind, detail });
+        self.keep(Event { time, source, kind, detail });
+    }
+
+    /// Adds an event made elsewhere (another node's, the fault injector's).
+    pub fn keep(&mut self, event: Event) {
+        if let Some(sink) = &self.sink {
+            sink.write(&event);
+        }
+        if self.events.len() < MEMORY_EVENTS {
+            self.events.push(event);
+        } else {
+            self.not_kept += 1;
+        }
     }
 
     pub fn of_kind<'a>(&'a self, kind: &'a str) -> impl Iterator<Item = &'a Event> + 'a {
@@ -103,6 +131,57 @@ impl EventLog {
             writeln!(out, "{e}")?;
         }
         out.flush()
+    }
+}
+
+/// Where a run's events go as they happen, shared by its nodes: each event is written to
+/// the file at once, as one whole line (the buffer holds that line only), so that a run
+/// that is stopped or killed keeps every event up to its end, and the first write error is
+/// kept for the end of the run.
+#[derive(Clone)]
+pub struct EventSink(Arc<Mutex<SinkState>>);
+
+struct SinkState {
+    out: Box<dyn Write + Send>,
+    line: String,
+    written: u64,
+    error: Option<io::Error>,
+}
+
+impl fmt::Debug for EventSink {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("EventSink")
+    }
+}
+
+impl EventSink {
+    pub fn new(out: Box<dyn Write + Send>) -> EventSink {
+        EventSink(Arc::new(Mutex::new(SinkState { out, line: String::new(), written: 0, error: None })))
+    }
+
+    fn write(&self, e: &Event) {
+        let Ok(mut s) = self.0.lock() else { return };
+        if s.error.is_some() {
+            return;
+        }
+        let s = &mut *s;
+        s.line.clear();
+        use std::fmt::Write as _;
+        let _ = writeln!(s.line, "{e}");
+        match s.out.write_all(s.line.as_bytes()).and_then(|()| s.out.flush()) {
+            Ok(()) => s.written += 1,
+            Err(e) => s.error = Some(e),
+        }
+    }
+
+    /// The events written, or the first write error of the run.
+    pub fn finish(&self) -> io::Result<u64> {
+        let mut s = self.0.lock().map_err(|_| io::Error::other("the events log's lock was poisoned"))?;
+        if let Some(e) = s.error.take() {
+            return Err(e);
+        }
+        s.out.flush()?;
+        Ok(s.written)
     }
 }
 
@@ -209,4 +288,66 @@ pub fn decode_or_count(
             Unused::Bad(text)
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A file stand-in whose contents the test can read while the sink holds it.
+    #[derive(Clone, Default)]
+    struct Shared(Arc<Mutex<Vec<u8>>>);
+
+    impl Write for Shared {
+        fn write(&mut self, data: &[u8]) -> io::Result<usize> {
+            self.0.lock().map_err(|_| io::Error::other("poisoned"))?.extend_from_slice(data);
+            Ok(data.len())
+        }
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn signals_events_reach_the_sink_as_they_happen_and_memory_stays_bounded() {
+        let file = Shared::default();
+        let sink = EventSink::new(Box::new(file.clone()));
+        let (mut pc, mut machine) = (EventLog::streaming(sink.clone()), EventLog::streaming(sink.clone()));
+        pc.push(1, Source::Pc, "safe_state", "interrupted (SIGTERM)".into());
+        // On disk before the run ends: a kill after this keeps it.
+        let text = String::from_utf8(file.0.lock().unwrap().clone()).unwrap();
+        assert_eq!(text, "(0.000001) pc safe_state: interrupted (SIGTERM)\n");
+        let n = MEMORY_EVENTS as u64 + 10;
+        for k in 0..n {
+            machine.push(2 + k, Source::Machine, "unknown_id", format!("frame {k}"));
+        }
+        assert_eq!(machine.events.len(), MEMORY_EVENTS);
+        assert_eq!(machine.not_kept, 10);
+        assert_eq!(sink.finish().unwrap(), n + 1);
+        let text = String::from_utf8(file.0.lock().unwrap().clone()).unwrap();
+        assert_eq!(text.lines().count() as u64, n + 1);
+        assert!(text.ends_with(&format!("frame {}\n", n - 1)));
+    }
+
+    /// A file on a full disk.
+    struct Full;
+
+    impl Write for Full {
+        fn write(&mut self, _: &[u8]) -> io::Result<usize> {
+            Err(io::Error::from(io::ErrorKind::StorageFull))
+        }
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn outputs_the_first_write_error_of_the_events_is_kept_for_the_end() {
+        let sink = EventSink::new(Box::new(Full));
+        let mut log = EventLog::streaming(sink.clone());
+        log.push(1, Source::Pc, "bad_frame", "x".into());
+        log.push(2, Source::Pc, "bad_frame", "y".into());
+        assert_eq!(log.events.len(), 2, "memory keeps them all the same");
+        assert_eq!(sink.finish().map_err(|e| e.kind()), Err(io::ErrorKind::StorageFull));
+    }
 }

@@ -4,16 +4,15 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
 
 use clap::{Args, Subcommand};
 use excavator_can::candump::CandumpWriter;
 use excavator_can::codec::Codec;
 use excavator_can::frame::Timestamp;
+use excavator_can::lines::{LOG_BUFFER, WholeLines};
 use excavator_can::pc::DEFAULT_TIMEOUT_SAMPLES;
 use excavator_can::realtime::{self, End};
-use excavator_can::record::{EventLog, Recorder};
+use excavator_can::record::{EventSink, Recorder};
 use excavator_can::replay;
 use excavator_can::socketcan_bus::SocketCanBus;
 use excavator_control::Machine;
@@ -26,6 +25,8 @@ use excavator_spec::ir::{Direction, MachineSpec};
 
 use crate::Failure;
 use crate::machines::with_machine;
+use crate::output::log::LogFiles;
+use crate::output::{Outputs, write_failure};
 use crate::simulate::MachineArg;
 
 /// The scenario of a run on the bus (the machine side's world, the PC's task).
@@ -59,7 +60,7 @@ pub struct RealtimeArgs {
     pub can: String,
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// The candump log to write (default: excavator-<command>-<unix time>.log).
+    /// The candump log to write (default: excavator-<command>-<unix time>-<pid>.log).
     #[arg(long, value_name = "FILE")]
     pub log: Option<PathBuf>,
 }
@@ -147,34 +148,21 @@ fn scenario_of(args: &ScenarioArgs) -> Result<Scenario, Failure> {
     Ok(Scenario { task: args.task.clone(), soil, duration, seed: args.seed, ..Scenario::default() })
 }
 
-/// `<log>.<extension>` beside the log.
-fn beside(log: &Path, extension: &str) -> PathBuf {
-    let mut name = log.as_os_str().to_owned();
-    name.push(".");
-    name.push(extension);
-    PathBuf::from(name)
-}
-
-fn create(path: &Path, what: &str) -> Result<std::io::BufWriter<std::fs::File>, Failure> {
-    std::fs::File::create(path)
-        .map(std::io::BufWriter::new)
-        .map_err(|e| Failure::Usage(format!("{}: cannot write the {what}: {e}", path.display())))
-}
-
-fn write_text(path: &Path, what: &str, text: &str) -> Result<(), Failure> {
-    let mut w = create(path, what)?;
-    w.write_all(text.as_bytes())
-        .and_then(|()| w.flush())
-        .map_err(|e| Failure::Usage(format!("{}: cannot write the {what}: {e}", path.display())))
-}
-
-fn write_events(path: &Path, events: &EventLog) -> Result<(), Failure> {
-    let w = create(path, "events")?;
-    events.write_to(w).map_err(|e| Failure::Usage(format!("{}: cannot write the events: {e}", path.display())))
-}
-
 fn out(text: &str) -> Result<(), Failure> {
-    std::io::stdout().lock().write_all(text.as_bytes()).map_err(Failure::Output)
+    let mut stdout = std::io::stdout().lock();
+    stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()).map_err(Failure::Output)
+}
+
+/// The events written so far, or the first error writing them.
+fn finish_events(events: Option<&EventSink>, files: &LogFiles) -> Result<(), Failure> {
+    match events.map(EventSink::finish) {
+        Some(Err(e)) => {
+            let mut path = files.log_path().into_os_string();
+            path.push(".events");
+            Err(write_failure(Path::new(&path), "events", &e))
+        }
+        _ => Ok(()),
+    }
 }
 
 fn run_sil(arg: &MachineArg, scenario_args: &ScenarioArgs, log: &Path) -> Result<(), Failure> {
@@ -182,23 +170,31 @@ fn run_sil(arg: &MachineArg, scenario_args: &ScenarioArgs, log: &Path) -> Result
     let (name, loaded) = load_machine(arg)?;
     let spec = &loaded.spec;
     let codec = codec_of(name.as_deref(), &spec.can)?;
-    let file = create(log, "candump log")?;
-    let options = SilOptions {
-        timeout_samples: scenario_args.timeout_samples,
-        log: Some(Box::new(file)),
-        ..SilOptions::default()
+    // The log and its side files are checked now, and created only once the run is known
+    // to fit (after the reference run): an existing log stays as it was until then.
+    let mut files = LogFiles::new(log)?;
+    let stop = crate::signals::stop_on_signals()?;
+    let mut events = None;
+    let mut options = || -> Result<SilOptions, Failure> {
+        let out = files.open_log()?;
+        events = files.open_events()?;
+        Ok(SilOptions {
+            timeout_samples: scenario_args.timeout_samples,
+            log: Some(Box::new(WholeLines::new(out, LOG_BUFFER))),
+            stop: Some(stop.clone()),
+            events: events.clone(),
+            ..SilOptions::default()
+        })
     };
     let (run, reference) = match &name {
-        Some(n) => with_machine!(n.as_str(), |m| sil_and_reference(m, spec, &s, &codec, options))?,
-        None => sil_and_reference(&excavator_model::ReferenceModel::new(spec), spec, &s, &codec, options)?,
+        Some(n) => with_machine!(n.as_str(), |m| sil_and_reference(m, spec, &s, &codec, &mut options))?,
+        None => sil_and_reference(&excavator_model::ReferenceModel::new(spec), spec, &s, &codec, &mut options)?,
     };
     if let Some(e) = &run.log_error {
-        return Err(Failure::Usage(format!("{}: cannot write the candump log: {e}", log.display())));
+        return Err(write_failure(log, "candump log", e));
     }
-    let dbc_path = beside(log, "dbc");
-    write_text(&dbc_path, "DBC", &excavator_can::dbc::dbc(spec))?;
-    let events_path = beside(log, "events");
-    write_events(&events_path, &run.events)?;
+    finish_events(events.as_ref(), &files)?;
+    files.write_side("dbc", "DBC", &excavator_can::dbc::dbc(spec))?;
     let mut text = sil_summary(name.as_deref().unwrap_or(&spec.name), &codec, &run);
     let (max, rms) = tip_difference(&run, &reference);
     text.push_str(&format!(
@@ -207,12 +203,14 @@ fn run_sil(arg: &MachineArg, scenario_args: &ScenarioArgs, log: &Path) -> Result
         rms * 1e3,
         run.samples.len().min(reference.samples.len())
     ));
-    for (path, what) in [(log, "candump log"), (&dbc_path, "DBC"), (&events_path, "events")] {
-        text.push_str(&format!("wrote {} ({what})\n", path.display()));
+    if let Some(signal) = run.stopped_by {
+        text.push_str(&format!("stopped early by {} through the safe state\n", signal.name()));
     }
+    text.push_str(&files.commit()?);
     out(&text)?;
     match (&run.plant_error, &run.trip) {
         (Some(e), _) => Err(Failure::Run(format!("the plant stopped: {e}"))),
+        (None, Some(_)) if run.stopped_by.is_some() => Ok(()),
         (None, Some(t)) => Err(Failure::Run(format!(
             "the watchdog put the machine in the safe state at {} s: {}",
             Timestamp(t.time),
@@ -227,12 +225,13 @@ fn sil_and_reference<M: Machine + Clone>(
     spec: &MachineSpec,
     s: &Scenario,
     codec: &AnyCodec,
-    options: SilOptions,
+    options: &mut dyn FnMut() -> Result<SilOptions, Failure>,
 ) -> Result<(SilRun, excavator_sim::run::Recording), Failure> {
     // The in-process reference first: it is the quicker of the two, and its recording the
-    // larger, so a run too long to record is refused before the SIL run, not after it.
+    // larger, so a run too long to record is refused before the SIL run (and before its
+    // files are created), not after it.
     let reference = scenario::simulate(m, spec, s, |_| {}).map_err(crate::simulate::scenario_failure)?;
-    let run = sil::run(m, spec, s, codec, options).map_err(|e| match e {
+    let run = sil::run(m, spec, s, codec, options()?).map_err(|e| match e {
         sil::SilError::Scenario(e) => crate::simulate::scenario_failure(e),
         e => Failure::Run(e.to_string()),
     })?;
@@ -277,16 +276,8 @@ fn sil_summary(machine: &str, codec: &AnyCodec, run: &SilRun) -> String {
     t
 }
 
-fn default_log(side: Side) -> PathBuf {
-    let name = match side {
-        Side::Pc => "run",
-        Side::Machine => "sim-machine",
-    };
-    PathBuf::from(format!("excavator-{name}-{}.log", realtime::epoch_us() / 1_000_000))
-}
-
 fn run_realtime(a: RealtimeArgs, side: Side) -> Result<(), Failure> {
-    let (can, args, log) = (a.can.as_str(), &a.scenario, a.log.clone());
+    let (can, args) = (a.can.as_str(), &a.scenario);
     let s = scenario_of(args)?;
     let (name, loaded) = load_machine(&a.machine)?;
     let spec = &loaded.spec;
@@ -296,24 +287,41 @@ fn run_realtime(a: RealtimeArgs, side: Side) -> Result<(), Failure> {
     } else {
         Some(SocketCanBus::open(can).map_err(|e| Failure::Usage(format!("--can {can}: {e}")))?)
     };
-    let log = log.unwrap_or_else(|| default_log(side));
-    let interrupt = Arc::new(AtomicBool::new(false));
-    signal_hook::flag::register(signal_hook::consts::SIGINT, Arc::clone(&interrupt))
-        .map_err(|e| Failure::Internal(format!("cannot install the SIGINT handler: {e}")))?;
-    let recorder = Recorder::new(Some(CandumpWriter::new(Box::new(create(&log, "candump log")?), can)));
-    let job = Realtime { spec, scenario: &s, codec, bus, recorder, interrupt, side, timeout: args.timeout_samples };
+    let command = match side {
+        Side::Pc => "run",
+        Side::Machine => "sim-machine",
+    };
+    let log =
+        a.log.clone().unwrap_or_else(|| crate::output::log::default_log(command, realtime::epoch_us() / 1_000_000));
+    let mut files = LogFiles::new(&log)?;
+    // The handlers first: a signal from here on ends the run through the safe state.
+    let interrupt = crate::signals::stop_on_signals()?;
+    let recorder =
+        Recorder::new(Some(CandumpWriter::new(Box::new(WholeLines::new(files.open_log()?, LOG_BUFFER)), can)));
+    let events = files.open_events()?;
+    let job = Realtime {
+        spec,
+        scenario: &s,
+        codec,
+        bus,
+        recorder,
+        events: events.clone(),
+        interrupt: interrupt.clone(),
+        side,
+        timeout: args.timeout_samples,
+    };
     let report = match &name {
-        Some(n) => with_machine!(n.as_str(), |m| job.go(m).map_err(session_failure)),
-        None => job.go(&excavator_model::ReferenceModel::new(spec)).map_err(session_failure),
+        Some(n) => with_machine!(n.as_str(), |m| job.go(m).map_err(|e| session_failure(e, &log))),
+        None => job.go(&excavator_model::ReferenceModel::new(spec)).map_err(|e| session_failure(e, &log)),
     }?;
-    let events_path = beside(&log, "events");
-    write_events(&events_path, &report.events)?;
+    finish_events(events.as_ref(), &files)?;
     let mut text = report.text;
-    text.push_str(&format!("wrote {} (candump log)\nwrote {} (events)\n", log.display(), events_path.display()));
+    text.push_str(&files.commit()?);
     out(&text)?;
     match report.end {
         End::Done => Ok(()),
-        End::Stopped(cause) if cause.contains("SIGINT") => Ok(()),
+        // Asked to stop, and stopped through the safe state: what the signal asked for.
+        End::Stopped(_) if interrupt.raised().is_some() => Ok(()),
         End::Stopped(cause) => Err(Failure::Run(format!("the watchdog put the machine in the safe state: {cause}"))),
         End::Failed(why) => Err(Failure::Run(why)),
     }
@@ -337,11 +345,11 @@ fn codec_of(name: Option<&str>, layout: &excavator_spec::ir::CanLayout) -> Resul
     }
 }
 
-fn session_failure(e: SessionError) -> Failure {
+fn session_failure(e: SessionError, log: &Path) -> Failure {
     match e {
         SessionError::Scenario(e) => crate::simulate::scenario_failure(e),
         SessionError::Run(m) => Failure::Run(m),
-        SessionError::Output(m) => Failure::Usage(m),
+        SessionError::Output(e) => write_failure(log, "candump log", &e),
     }
 }
 
@@ -356,17 +364,12 @@ fn replay(log: &Path, arg: &MachineArg, out_dir: &Path, no_plots: bool) -> Resul
     for e in r.malformed.iter().chain(&r.unused) {
         eprintln!("{display}:{}: {}", e.line, e.message);
     }
-    std::fs::create_dir_all(out_dir)
-        .map_err(|e| Failure::Usage(format!("{}: cannot create the output directory: {e}", out_dir.display())))?;
-    let csv_path = out_dir.join("replay.csv");
-    write_text(&csv_path, "CSV", &r.csv(codec.layout()))?;
-    let mut files = vec![csv_path];
+    let mut outputs = Outputs::in_dir(out_dir)?;
+    outputs.write("replay.csv", "CSV", r.csv(codec.layout()).as_bytes())?;
     if !no_plots && !r.rows.is_empty() {
-        files.extend(
-            excavator_sim::report::plots::write(&replay_figures(spec, &r.columns, &r.rows), out_dir)
-                .map_err(Failure::Run)?,
-        );
+        crate::simulate::write_figures(&mut outputs, &replay_figures(spec, &r.columns, &r.rows))?;
     }
+    let files = outputs.commit()?;
     let mut summary = format!(
         "{display}: {} frames in {} lines, {} rows decoded with {}; {} malformed lines, {} frames not used\n",
         r.frames,

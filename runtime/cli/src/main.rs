@@ -8,6 +8,8 @@ mod eval;
 mod expand;
 mod machines;
 mod new_machine;
+mod output;
+mod signals;
 mod simulate;
 mod spec_arg;
 
@@ -84,7 +86,7 @@ pub enum Failure {
     BadLines(usize),
     /// The command line is wrong, or names something that is not a readable file: exit 2.
     Usage(String),
-    /// Writing the output failed (a closed pipe): exit 1.
+    /// Writing standard output failed (a closed pipe, a full disk): exit 1.
     Output(std::io::Error),
     /// A simulation could not run (a task that does not fit the machine, a plant that
     /// diverged) or its figures could not be drawn: exit 1.
@@ -108,6 +110,9 @@ fn main() -> ExitCode {
         Some(Command::Sim(command)) => simulate::run(command),
         Some(Command::Can(command)) => can_commands::run(command),
     };
+    // What is still buffered for stdout goes now, so that a failure to write it is reported
+    // rather than lost at exit.
+    let result = result.and_then(|()| std::io::Write::flush(&mut std::io::stdout()).map_err(Failure::Output));
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Invalid(d)) => {
@@ -124,7 +129,7 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
         Err(Failure::Output(e)) => {
-            eprintln!("error: cannot write the output: {e}");
+            eprintln!("error: cannot write the output: {}", output::reason(&e));
             ExitCode::from(1)
         }
         Err(Failure::Run(m)) => {

@@ -2,7 +2,7 @@
 //! built-in plant simulator.
 
 use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 use excavator_control::Machine;
@@ -14,6 +14,7 @@ use excavator_spec::ir::MachineSpec;
 
 use crate::Failure;
 use crate::machines::with_machine;
+use crate::output::Outputs;
 
 /// Which machine runs: a built-in one (its generated code) or any spec (its reference model).
 #[derive(Args, Debug, Clone)]
@@ -239,32 +240,21 @@ pub(crate) fn scenario_failure(e: scenario::ScenarioError) -> Failure {
     }
 }
 
-fn create_dir(dir: &Path) -> Result<(), Failure> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| Failure::Usage(format!("{}: cannot create the output directory: {e}", dir.display())))
-}
-
-fn write_file(
-    path: &Path,
-    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
-) -> Result<(), Failure> {
-    let file =
-        std::fs::File::create(path).map_err(|e| Failure::Usage(format!("{}: cannot write: {e}", path.display())))?;
-    let mut w = std::io::BufWriter::new(file);
-    write(&mut w).and_then(|()| w.flush()).map_err(|e| Failure::Usage(format!("{}: cannot write: {e}", path.display())))
-}
-
-/// Writes a recording's CSV (and figures) into `dir`; returns the files written.
-fn write_recording(rec: &Recording, dir: &Path, stem: &str, with_plots: bool) -> Result<Vec<PathBuf>, Failure> {
-    create_dir(dir)?;
-    let csv = dir.join(format!("{stem}.csv"));
-    write_file(&csv, |w| report::csv::write(rec, w).map(|_| ()))?;
-    let mut files = vec![csv];
-    if with_plots {
-        let figures = plots::figures(rec);
-        files.extend(plots::write(&figures, dir).map_err(Failure::Run)?);
+/// Stages every figure (PNG and SVG, drawn in memory) with the run's other files.
+pub(crate) fn write_figures(outputs: &mut Outputs, figures: &[plots::Figure]) -> Result<(), Failure> {
+    for (name, bytes) in plots::render(figures).map_err(Failure::Run)? {
+        outputs.write(&name, "figure", &bytes)?;
     }
-    Ok(files)
+    Ok(())
+}
+
+/// Stages a recording's CSV (and figures).
+fn write_recording(rec: &Recording, outputs: &mut Outputs, stem: &str, with_plots: bool) -> Result<(), Failure> {
+    outputs.write_with(&format!("{stem}.csv"), "CSV", |mut w| report::csv::write(rec, &mut w).map(drop))?;
+    if with_plots {
+        write_figures(outputs, &plots::figures(rec))?;
+    }
+    Ok(())
 }
 
 fn describe(machine: &str, args: &RunArgs, s: &Scenario, rec: &Recording) -> String {
@@ -284,20 +274,24 @@ fn describe(machine: &str, args: &RunArgs, s: &Scenario, rec: &Recording) -> Str
 
 fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
     let s = scenario(args, kind)?;
+    // Where the files go is checked before the run; they are written after it.
+    let mut outputs = Outputs::in_dir(&args.out)?;
+    outputs.check("simulation.csv", "CSV")?;
+    outputs.check("summary.txt", "summary")?;
     let (machine, mut recordings, wall) = run_all(args, std::slice::from_ref(&s))?;
     let rec = recordings.pop().ok_or_else(|| Failure::Internal("no recording".into()))?;
     let summary = metrics::summarize(&rec);
     let mut text = describe(&machine, args, &s, &rec);
     text.push_str(&tables::summary(&summary));
-    let files = write_recording(&rec, &args.out, "simulation", !args.no_plots)?;
-    let summary_path = args.out.join("summary.txt");
-    write_file(&summary_path, |w| w.write_all(text.as_bytes()))?;
+    write_recording(&rec, &mut outputs, "simulation", !args.no_plots)?;
+    outputs.write("summary.txt", "summary", text.as_bytes())?;
+    let files = outputs.commit()?;
     let mut out = std::io::stdout().lock();
     let simulated = rec.samples.len() as f64 * rec.sample_time;
     write!(out, "{text}").map_err(Failure::Output)?;
     writeln!(out, "simulation wall clock {:.1} ms (real-time factor {:.0}×)", wall * 1e3, simulated / wall)
         .map_err(Failure::Output)?;
-    for f in files.iter().chain([&summary_path]) {
+    for f in &files {
         writeln!(out, "wrote {}", f.display()).map_err(Failure::Output)?;
     }
     Ok(())
@@ -305,6 +299,8 @@ fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
 
 fn compare(args: &RunArgs) -> Result<(), Failure> {
     let scenarios = ControllerKind::ALL.map(|k| scenario(args, k)).into_iter().collect::<Result<Vec<_>, _>>()?;
+    let mut outputs = Outputs::in_subdir(&args.out, &format!("compare-{}", args.task))?;
+    outputs.check("comparison.txt", "comparison")?;
     let (machine, recordings, _) = run_all(args, &scenarios)?;
     let summaries: Vec<(String, metrics::Summary)> =
         recordings.iter().map(|r| (r.controller.name().to_string(), metrics::summarize(r))).collect();
@@ -314,19 +310,17 @@ fn compare(args: &RunArgs) -> Result<(), Failure> {
         args.task, args.soil, first.perturbation, first.seed
     );
     text.push_str(&tables::comparison(&summaries));
-    let dir = args.out.join(format!("compare-{}", args.task));
-    let mut files = Vec::new();
     for rec in &recordings {
-        files.extend(write_recording(rec, &dir, rec.controller.name(), false)?);
+        write_recording(rec, &mut outputs, rec.controller.name(), false)?;
     }
     if !args.no_plots {
-        files.extend(plots::write(&plots::comparison_figures(&recordings), &dir).map_err(Failure::Run)?);
+        write_figures(&mut outputs, &plots::comparison_figures(&recordings))?;
     }
-    let table = dir.join("comparison.txt");
-    write_file(&table, |w| w.write_all(text.as_bytes()))?;
+    outputs.write("comparison.txt", "comparison", text.as_bytes())?;
+    let files = outputs.commit()?;
     let mut out = std::io::stdout().lock();
     write!(out, "{text}").map_err(Failure::Output)?;
-    for f in files.iter().chain([&table]) {
+    for f in &files {
         writeln!(out, "wrote {}", f.display()).map_err(Failure::Output)?;
     }
     Ok(())

@@ -152,9 +152,16 @@ fn run_and_sim_machine_on_the_virtual_bus_report_their_timing() {
     }
 }
 
-fn wait_for_lines(path: &Path, n: usize) -> bool {
+/// Waits until the log being written as `name` (a temporary `.<name>.<pid>-<n>.partial`
+/// beside it until the run ends) has `n` lines.
+fn wait_for_lines(dir: &Path, name: &str, n: usize) -> bool {
+    let partial = |e: &std::fs::DirEntry| {
+        let f = e.file_name().to_string_lossy().into_owned();
+        f.starts_with(&format!(".{name}.")) && f.ends_with(".partial")
+    };
     for _ in 0..200 {
-        if std::fs::read_to_string(path).is_ok_and(|t| t.lines().count() >= n) {
+        let logs = std::fs::read_dir(dir).into_iter().flatten().flatten().filter(partial);
+        if logs.into_iter().any(|e| std::fs::read_to_string(e.path()).is_ok_and(|t| t.lines().count() >= n)) {
             return true;
         }
         std::thread::sleep(std::time::Duration::from_millis(50));
@@ -173,7 +180,7 @@ fn sigint_puts_the_machine_in_the_safe_state_and_is_logged() {
         .spawn()
         .unwrap();
     // The log is buffered: wait until the run has written some of it.
-    let started = wait_for_lines(&log, 1);
+    let started = wait_for_lines(&dir, "run.log", 1);
     let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
     let o = child.wait_with_output().unwrap();
     assert!(started, "the run never wrote its log");

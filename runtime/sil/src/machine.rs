@@ -56,6 +56,8 @@ pub enum Hold {
     Disabled,
     Stale,
     EmergencyStop,
+    /// The machine node was asked to stop (a signal): latched.
+    Stopped,
 }
 
 impl Hold {
@@ -65,6 +67,7 @@ impl Hold {
             Hold::Disabled => "disabled",
             Hold::Stale => "stale_setpoints",
             Hold::EmergencyStop => "emergency_stop",
+            Hold::Stopped => "stopped",
         }
     }
 }
@@ -97,6 +100,8 @@ pub struct MachineNode<P, A, C> {
     estop_heard: bool,
     /// The machine's own e-stop button (see [`MachineNode::press_estop`]).
     estop_pressed: bool,
+    /// Asked to stop (see [`MachineNode::stop`]).
+    stopped: bool,
     sensors: Option<Sensors>,
     hold: Option<Hold>,
     /// The environment's script (when to dump the bucket): the simulator's world, not
@@ -139,6 +144,7 @@ impl<P: Machine, A: Machine, C: Codec> MachineNode<P, A, C> {
             enable: None,
             estop_heard: false,
             estop_pressed: false,
+            stopped: false,
             sensors: None,
             hold: Some(Hold::NotStarted),
             world,
@@ -156,6 +162,15 @@ impl<P: Machine, A: Machine, C: Codec> MachineNode<P, A, C> {
             if let Some((m, _)) = self.roles.emergency_stop {
                 self.next_send[m] = now;
             }
+        }
+    }
+
+    /// The node is going away (`sim-machine` got a signal): every valve to zero from this
+    /// axis sample on, latched, so the plant is left still; `why` is logged.
+    pub fn stop(&mut self, now: Micros, why: &str) {
+        if !self.stopped {
+            self.stopped = true;
+            self.events.push(now, Source::Machine, "stopped", format!("{why}: valves to zero (latched)"));
         }
     }
 
@@ -352,6 +367,9 @@ impl<P: Machine, A: Machine, C: Codec> MachineNode<P, A, C> {
 
     /// Why the valves must be held at zero now, if they must.
     fn watchdog(&self, now: Micros) -> Option<Hold> {
+        if self.stopped {
+            return Some(Hold::Stopped);
+        }
         if self.estop_heard || self.estop_pressed {
             return Some(Hold::EmergencyStop);
         }

@@ -2,34 +2,44 @@
 //! a bus (`sim-machine`), or beside the PC on the in-process bus on one thread (`run --can
 //! virtual`).
 
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use excavator_can::bus::CanBus;
 use excavator_can::codec::Codec;
 use excavator_can::pc::PcNode;
 use excavator_can::realtime::{End, SAFE_STATE_SAMPLES, Timing, epoch_us, wait_until};
+use excavator_can::stop::StopFlag;
 use excavator_control::{Machine, TipReference};
 
 use crate::machine::MachineNode;
 use crate::virtual_bus::VirtualBus;
 
-/// The virtual machine alone: every axis sample, sense then actuate.
+/// The virtual machine alone: every axis sample, sense then actuate. A signal on `stop`
+/// holds every valve at zero ([`MachineNode::stop`]) and ends the loop
+/// [`SAFE_STATE_SAMPLES`] axis samples later, so that the status frames of the still plant
+/// have gone out.
 pub fn run_machine<P: Machine, A: Machine, C: Codec, B: CanBus>(
     machine: &mut MachineNode<P, A, C>,
     bus: &mut B,
     duration: f64,
-    stop: &Arc<AtomicBool>,
+    stop: &StopFlag,
 ) -> (Timing, End) {
     let ta = machine.axis_sample_time().max(1);
     let period = Duration::from_micros(ta);
     let mut timing = Timing { period_us: ta, ..Timing::default() };
     let start = Instant::now();
     let n = (duration * 1e6 / ta as f64).round() as u64;
+    let mut stopped_for = 0;
     for k in 0..n {
-        if stop.load(Ordering::Relaxed) {
-            return (timing, End::Stopped("interrupted (SIGINT)".into()));
+        if let Some(signal) = stop.raised() {
+            let why = format!("interrupted ({})", signal.name());
+            if stopped_for == 0 {
+                machine.stop(epoch_us(), &why);
+            }
+            stopped_for += 1;
+            if stopped_for > SAFE_STATE_SAMPLES {
+                return (timing, End::Stopped(why));
+            }
         }
         let deadline = start + period * k as u32;
         timing.lateness.record(wait_until(deadline));

@@ -3,15 +3,13 @@
 //! candump log and what happened reported. The task comes from the simulator's planner,
 //! so this lives beside the virtual machine rather than in the deployable crate.
 
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
-
 use excavator_can::codec::Codec;
 use excavator_can::frame::Timestamp;
 use excavator_can::pc::{AnyLaw, PcConfig, PcNode};
 use excavator_can::realtime::{self, End, Recorded, Timing};
-use excavator_can::record::{EventLog, Recorder};
+use excavator_can::record::{EventLog, EventSink, Recorder};
 use excavator_can::socketcan_bus::SocketCanBus;
+use excavator_can::stop::StopFlag;
 use excavator_control::{ControllerKind, Machine, TipReference};
 use excavator_sim::scenario::{self, Prepared, Scenario, ScenarioError};
 use excavator_spec::ir::MachineSpec;
@@ -36,8 +34,8 @@ pub enum SessionError {
     Scenario(ScenarioError),
     /// The controller or the layout cannot be built.
     Run(String),
-    /// The log could not be written.
-    Output(String),
+    /// The candump log could not be written.
+    Output(std::io::Error),
 }
 
 pub struct Realtime<'a> {
@@ -47,7 +45,10 @@ pub struct Realtime<'a> {
     /// `None`: both nodes on the in-process virtual bus.
     pub bus: Option<SocketCanBus>,
     pub recorder: Recorder,
-    pub interrupt: Arc<AtomicBool>,
+    /// Where every event goes as it happens (the `.events` file), if anywhere.
+    pub events: Option<EventSink>,
+    /// Raised by the signal handlers: the run ends through the safe state.
+    pub interrupt: StopFlag,
     pub side: Side,
     /// The watchdog's silence limit, controller samples.
     pub timeout: u32,
@@ -57,7 +58,8 @@ pub struct RealtimeReport {
     /// What to tell the user: timing, counters, the bus load.
     pub text: String,
     pub end: End,
-    /// Both nodes' events, by time.
+    /// Both nodes' events, by time: the first of each node's (see
+    /// [`MEMORY_EVENTS`](excavator_can::record::MEMORY_EVENTS)); all of them went to the sink.
     pub events: EventLog,
 }
 
@@ -70,8 +72,13 @@ impl Realtime<'_> {
         let law = AnyLaw::new(self.scenario.controller, &gains)
             .ok_or_else(|| SessionError::Run("the controller cannot be built from the spec's gains".into()))?;
         let layout_error = |p: Vec<String>| SessionError::Run(format!("the CAN layout does not fit: {}", p.join("; ")));
-        let config = PcConfig { timeout_samples: self.timeout, interrupt: Some(Arc::clone(&self.interrupt)) };
-        let make_pc = |law| PcNode::new(m.clone(), law, &gains, self.codec.clone(), config).map_err(layout_error);
+        let config = PcConfig { timeout_samples: self.timeout, interrupt: Some(self.interrupt.clone()) };
+        let stream = || self.events.clone().map(EventLog::streaming).unwrap_or_default();
+        let make_pc = |law| {
+            let mut pc = PcNode::new(m.clone(), law, &gains, self.codec.clone(), config).map_err(layout_error)?;
+            pc.events = stream();
+            Ok(pc)
+        };
         let make_machine = || {
             MachineNode::new(
                 plant.clone(),
@@ -83,6 +90,10 @@ impl Realtime<'_> {
                 self.timeout,
                 Some(task.clone()),
             )
+            .map(|mut machine| {
+                machine.events = stream();
+                machine
+            })
             .map_err(layout_error)
         };
         let hybrid = self.scenario.controller == ControllerKind::Hybrid;
@@ -160,7 +171,7 @@ fn timing_line(t: &Timing, what: &str) -> String {
 fn finish(rec: &mut Option<Recorder>) -> Result<Option<excavator_can::meter::BusMeter>, SessionError> {
     match rec.take() {
         Some(mut r) => {
-            r.finish().map_err(|e| SessionError::Output(format!("cannot write the candump log: {e}")))?;
+            r.finish().map_err(SessionError::Output)?;
             Ok(Some(r.meter))
         }
         None => Ok(None),

@@ -12,8 +12,6 @@
 //! (SIGINT at the PC, the machine's e-stop button).
 
 use std::io::Write;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use excavator_control::ControllerKind;
 use excavator_control::{Machine, TipReference, Vector3};
@@ -30,7 +28,9 @@ use excavator_can::codec::Codec;
 use excavator_can::frame::{Frame, Micros, micros};
 use excavator_can::meter::BusMeter;
 use excavator_can::pc::{AnyLaw, DEFAULT_TIMEOUT_SAMPLES, PcConfig, PcCounters, PcNode, PcStatus, Trip};
-use excavator_can::record::{Event, EventLog, Recorder, Source};
+use excavator_can::realtime::SAFE_STATE_SAMPLES;
+use excavator_can::record::{EventLog, EventSink, Recorder, Source};
+use excavator_can::stop::{Signal, StopFlag};
 
 /// A frame a third node puts on the bus at a given time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -48,6 +48,11 @@ pub struct SilOptions {
     pub injections: Vec<Injection>,
     /// SIGINT reaches the PC at this time.
     pub interrupt_at: Option<Micros>,
+    /// Raised by the signal handlers of `excavator sil`: the PC goes to the safe state and
+    /// the run ends [`SAFE_STATE_SAMPLES`] controller samples later, as a real-time run does.
+    pub stop: Option<StopFlag>,
+    /// Where every event goes as it happens (the `.events` file), if anywhere.
+    pub events: Option<EventSink>,
     /// The machine's e-stop button is pressed at this time.
     pub estop_at: Option<Micros>,
     /// The candump log, and the interface name written in it.
@@ -67,6 +72,8 @@ impl Default for SilOptions {
             faults: None,
             injections: Vec::new(),
             interrupt_at: None,
+            stop: None,
+            events: None,
             estop_at: None,
             log: None,
             interface: "virtual".into(),
@@ -110,8 +117,12 @@ pub struct SilRun {
     pub pc: PcCounters,
     pub machine: MachineCounters,
     pub trip: Option<Trip>,
-    /// The PC's, the machine's and the injector's events, in time order.
+    /// The PC's, the machine's and the injector's events, in time order: the first of each
+    /// (see [`MEMORY_EVENTS`](excavator_can::record::MEMORY_EVENTS)); all of them went to
+    /// [`SilOptions::events`].
     pub events: EventLog,
+    /// The signal that ended the run early, if one did.
+    pub stopped_by: Option<Signal>,
     pub meter: BusMeter,
     pub bitrate: f64,
     /// The validator's prediction (worst-case stuffing, every message at its cycle time).
@@ -119,7 +130,7 @@ pub struct SilRun {
     /// Frames lost to full receive queues (PC, machine, injector) and the delay line.
     pub overruns: (Vec<u64>, u64),
     /// The log's first write error.
-    pub log_error: Option<String>,
+    pub log_error: Option<std::io::Error>,
     /// Why the plant stopped early, if it did.
     pub plant_error: Option<PlantError>,
     /// The fault injector, handed back to be asked what it did.
@@ -175,10 +186,12 @@ pub fn run<M: Machine + Clone, C: Codec + Clone>(
     let task = prepared.task;
     let law = AnyLaw::new(scenario.controller, &gains)
         .ok_or_else(|| SilError::Controller("the target impedance's M_t is singular".into()))?;
-    let interrupt = Arc::new(AtomicBool::new(false));
-    let config = PcConfig { timeout_samples: options.timeout_samples, interrupt: Some(Arc::clone(&interrupt)) };
+    let interrupt = options.stop.take().unwrap_or_default();
+    let config = PcConfig { timeout_samples: options.timeout_samples, interrupt: Some(interrupt.clone()) };
+    let stream = || options.events.clone().map(EventLog::streaming).unwrap_or_default();
     let mut pc =
         PcNode::new(controller_machine.clone(), law, &gains, codec.clone(), config).map_err(SilError::Layout)?;
+    pc.events = stream();
     let mut machine = MachineNode::new(
         prepared.plant,
         scenario.sensors,
@@ -190,6 +203,7 @@ pub fn run<M: Machine + Clone, C: Codec + Clone>(
         Some(task.clone()),
     )
     .map_err(SilError::Layout)?;
+    machine.events = stream();
 
     let bus = VirtualBus::new(options.queue_capacity);
     let mut pc_end = bus.endpoint();
@@ -205,15 +219,17 @@ pub fn run<M: Machine + Clone, C: Codec + Clone>(
     let outer = ((gains.sample_time / gains.axis_sample_time).round() as u64).max(1);
     let n = (prepared.duration / gains.axis_sample_time).round() as u64;
     let mut samples = Vec::with_capacity(n as usize);
-    let mut injector_events = EventLog::default();
+    let mut injector_events = stream();
     let mut next_injection = 0;
     let mut plant_error = None;
+    let mut stopped_for = 0;
+    let mut stopped_by = None;
     for k in 0..n {
         let now = k * ta;
         let time = now as f64 * 1e-6;
         bus.set_time(now);
-        if options.interrupt_at.is_some_and(|t| now >= t) {
-            interrupt.store(true, Ordering::Relaxed);
+        if options.interrupt_at.is_some_and(|t| now >= t) && interrupt.raised().is_none() {
+            interrupt.raise(Signal::Interrupt);
         }
         if options.estop_at.is_some_and(|t| now >= t) {
             machine.press_estop(now);
@@ -236,6 +252,16 @@ pub fn run<M: Machine + Clone, C: Codec + Clone>(
             reference = hook(time, reference);
         }
         let pc_state = if k % outer == 0 {
+            if options.interrupt_at.is_none()
+                && let Some(signal) = interrupt.raised()
+            {
+                // A signal from outside (not the scripted one): end as a real-time run does.
+                stopped_for += 1;
+                if stopped_for > SAFE_STATE_SAMPLES {
+                    stopped_by = Some(signal);
+                    break;
+                }
+            }
             Some(match pc.step(now, &reference, &mut pc_end) {
                 PcStatus::Running(_) => PcState::Running,
                 PcStatus::Waiting => PcState::Waiting,
@@ -267,16 +293,19 @@ pub fn run<M: Machine + Clone, C: Codec + Clone>(
         });
     }
     let mut recorder = bus.take_recorder();
-    let log_error = recorder.as_mut().and_then(|r| r.finish().err()).map(|e| e.to_string());
+    let log_error = recorder.as_mut().and_then(|r| r.finish().err());
     let meter = recorder.map(|r| r.meter).unwrap_or_default();
-    let mut events: Vec<Event> = pc.events.events.clone();
-    events.extend(machine.events.events.iter().cloned());
-    events.extend(injector_events.events);
     let faults = bus.take_faults();
     if let Some(f) = &faults {
-        events.extend(f.events());
+        // The injector reports what it did at the end: into the sink after the rest.
+        f.events().into_iter().for_each(|e| injector_events.keep(e));
     }
-    events.sort_by_key(|e| e.time);
+    let mut events = std::mem::take(&mut pc.events);
+    for e in machine.events.events.into_iter().chain(injector_events.events) {
+        events.events.push(e);
+    }
+    events.not_kept += machine.events.not_kept + injector_events.not_kept;
+    events.events.sort_by_key(|e| e.time);
     Ok(SilRun {
         samples,
         axis_sample_time: gains.axis_sample_time,
@@ -285,7 +314,8 @@ pub fn run<M: Machine + Clone, C: Codec + Clone>(
         pc: pc.counters,
         machine: machine.counters,
         trip: pc.trip().cloned(),
-        events: EventLog { events },
+        events,
+        stopped_by,
         meter,
         bitrate: spec.can.bitrate,
         predicted_load: excavator_spec::can::bus_load(&spec.can),

@@ -7,8 +7,6 @@
 //! what a figure shows is testable without looking at pixels. Text is drawn with DejaVu
 //! Sans compiled in (the `ab_glyph` backend): no system fonts or libraries are needed.
 
-use std::path::{Path, PathBuf};
-
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -242,19 +240,33 @@ fn register_font() -> Result<(), String> {
         .map_err(|_| "the compiled-in DejaVu Sans font could not be loaded".to_string())
 }
 
-/// Writes `<dir>/<name>.png` and `<dir>/<name>.svg` for every figure; returns the paths.
-pub fn write(figures: &[Figure], dir: &Path) -> Result<Vec<PathBuf>, String> {
+/// Every figure drawn in memory as `(<name>.png, bytes)` and `(<name>.svg, bytes)`: the
+/// caller decides where and how they are written (the command line stages them with the
+/// rest of a run's files and puts them in place together).
+pub fn render(figures: &[Figure]) -> Result<Vec<(String, Vec<u8>)>, String> {
     register_font()?;
-    let mut written = Vec::new();
+    let mut rendered = Vec::new();
     for f in figures {
-        let size = (960, 300 * f.panels.len() as u32 + 40);
-        let png = dir.join(format!("{}.png", f.name));
-        draw(BitMapBackend::new(&png, size).into_drawing_area(), f).map_err(|e| format!("{}: {e}", png.display()))?;
-        let svg = dir.join(format!("{}.svg", f.name));
-        draw(SVGBackend::new(&svg, size).into_drawing_area(), f).map_err(|e| format!("{}: {e}", svg.display()))?;
-        written.extend([png, svg]);
+        let (w, h) = (960, 300 * f.panels.len() as u32 + 40);
+        let mut rgb = vec![0u8; w as usize * h as usize * 3];
+        draw(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(), f)
+            .map_err(|e| format!("{}.png: {e}", f.name))?;
+        let mut png = Vec::new();
+        image::ImageEncoder::write_image(
+            image::codecs::png::PngEncoder::new(&mut png),
+            &rgb,
+            w,
+            h,
+            image::ColorType::Rgb8,
+        )
+        .map_err(|e| format!("{}.png: {e}", f.name))?;
+        let mut svg = String::new();
+        draw(SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area(), f)
+            .map_err(|e| format!("{}.svg: {e}", f.name))?;
+        rendered.push((format!("{}.png", f.name), png));
+        rendered.push((format!("{}.svg", f.name), svg.into_bytes()));
     }
-    Ok(written)
+    Ok(rendered)
 }
 
 /// Several controllers on one task, overlaid: the tip error over the run, and the bucket

@@ -1,0 +1,218 @@
+//! Where the tool's files go, written so that a failed, refused or killed run never leaves
+//! new and stale files mixed in a way that looks complete:
+//!
+//! - every target is checked before the run and again before it is written
+//!   ([`target`]): a symbolic link, a directory or a device is refused, never followed,
+//!   and nothing is written into /dev, /proc or /sys;
+//! - each file is written to a temporary file beside its target, `.<name>.<pid>-<n>.partial`
+//!   (a killed run leaves only those), and renamed over it when every file of the run is
+//!   complete ([`Outputs::commit`]);
+//! - the manifest ([`manifest`]) is removed before the first rename and written last: the
+//!   files of the last complete run with their sizes and the command line. Files that the
+//!   previous manifest listed and this run did not write (the figures of a run before one
+//!   with `--no-plots`) are removed with it.
+//!
+//! Files are not synced to the disk before the rename: a killed process is covered, a
+//! power cut is not.
+
+pub mod failure;
+pub mod log;
+pub mod manifest;
+pub mod target;
+
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use crate::Failure;
+pub use failure::{open_failure, reason, write_failure};
+use manifest::{Entry, Manifest};
+
+/// The name of an output directory's manifest.
+pub const MANIFEST: &str = "manifest.json";
+
+/// One file written to its temporary name, not yet in place.
+struct Staged {
+    name: String,
+    what: String,
+    temp: PathBuf,
+}
+
+/// The files of one run in one directory, staged until [`Outputs::commit`]; whatever is
+/// not committed is removed when this is dropped (a refused or failed run leaves nothing).
+pub struct Outputs {
+    dir: PathBuf,
+    manifest: String,
+    staged: Vec<Staged>,
+    /// The directory did not exist: it is removed again if the run leaves nothing in it.
+    created_dir: bool,
+}
+
+static SERIAL: AtomicUsize = AtomicUsize::new(0);
+
+impl Outputs {
+    /// The files of `--out DIR` (created with its parents at the first file), with
+    /// `manifest.json`. Nothing is created here.
+    pub fn in_dir(dir: &Path) -> Result<Outputs, Failure> {
+        target::check_dir(dir)?;
+        Ok(Outputs { dir: dir.to_path_buf(), manifest: MANIFEST.to_owned(), staged: Vec::new(), created_dir: false })
+    }
+
+    /// The files of `<parent>/<sub>` (compare's `compare-<task>`): `sub` must not be a link.
+    pub fn in_subdir(parent: &Path, sub: &str) -> Result<Outputs, Failure> {
+        let dir = parent.join(sub);
+        if target::found(&dir).ok() == Some(target::Found::Link) {
+            return Err(Failure::Usage(format!(
+                "{}: is a symbolic link, and nothing is written through one (remove it, or choose another --out)",
+                dir.display()
+            )));
+        }
+        Outputs::in_dir(&dir)
+    }
+
+    /// Files beside `<dir>/<manifest>`, with a manifest of another name (`<log>.manifest`).
+    fn with_manifest(dir: &Path, manifest: String) -> Result<Outputs, Failure> {
+        target::check_dir(dir)?;
+        Ok(Outputs { dir: dir.to_path_buf(), manifest, staged: Vec::new(), created_dir: false })
+    }
+
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.dir.join(name)
+    }
+
+    /// Refuses `name` now if it could not be written (before a long run, not after it).
+    pub fn check(&self, name: &str, what: &str) -> Result<(), Failure> {
+        target::check_file(&self.path(name), what)
+    }
+
+    fn ensure_dir(&mut self) -> Result<(), Failure> {
+        if !self.dir.as_os_str().is_empty() && !self.dir.exists() {
+            std::fs::create_dir_all(&self.dir).map_err(|e| open_failure(&self.dir, "output directory", &e))?;
+            self.created_dir = true;
+        }
+        Ok(())
+    }
+
+    /// A temporary file for `name`, to be written by the caller (a log streamed during the
+    /// run) and put in place by [`Outputs::commit`].
+    pub fn create(&mut self, name: &str, what: &str) -> Result<File, Failure> {
+        self.check(name, what)?;
+        if !self.manifest.is_empty() {
+            self.check(&self.manifest, "manifest")?;
+        }
+        self.ensure_dir()?;
+        let pid = std::process::id();
+        let temp = self.path(&format!(".{name}.{pid}-{}.partial", SERIAL.fetch_add(1, Ordering::Relaxed)));
+        let file = File::options()
+            .write(true)
+            .create_new(true)
+            .open(&temp)
+            .map_err(|e| open_failure(&self.path(name), what, &e))?;
+        self.staged.push(Staged { name: name.to_owned(), what: what.to_owned(), temp });
+        Ok(file)
+    }
+
+    /// Writes `name` through `write` (buffered) to its temporary file; its final path.
+    pub fn write_with(
+        &mut self,
+        name: &str,
+        what: &str,
+        write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+    ) -> Result<PathBuf, Failure> {
+        let mut w = std::io::BufWriter::new(self.create(name, what)?);
+        write(&mut w).and_then(|()| w.flush()).map_err(|e| write_failure(&self.path(name), what, &e))?;
+        Ok(self.path(name))
+    }
+
+    pub fn write(&mut self, name: &str, what: &str, bytes: &[u8]) -> Result<PathBuf, Failure> {
+        self.write_with(name, what, |w| w.write_all(bytes))
+    }
+
+    /// Puts every staged file in place, in order, and the manifest last; the paths of the
+    /// files (without the manifest).
+    pub fn commit(mut self) -> Result<Vec<PathBuf>, Failure> {
+        let manifest_path = self.path(&self.manifest);
+        for s in &self.staged {
+            self.check(&s.name, &s.what)?;
+        }
+        self.check(&self.manifest, "manifest")?;
+        let old = Manifest::read(&manifest_path);
+        remove_if_file(&manifest_path).map_err(|e| write_failure(&manifest_path, "manifest", &e))?;
+        let mut entries = Vec::new();
+        let mut written = Vec::new();
+        for s in std::mem::take(&mut self.staged) {
+            let path = self.path(&s.name);
+            let bytes = std::fs::metadata(&s.temp).map(|m| m.len()).unwrap_or(0);
+            keep_permissions(&path, &s.temp);
+            if let Err(e) = std::fs::rename(&s.temp, &path) {
+                let _ = std::fs::remove_file(&s.temp);
+                return Err(write_failure(&path, &s.what, &e));
+            }
+            entries.push(Entry { name: s.name, what: s.what, bytes });
+            written.push(path);
+        }
+        // The previous run's files that this one did not replace are stale: they go.
+        for stale in old.iter().flat_map(|m| &m.files) {
+            let plain = !stale.name.contains('/') && !stale.name.starts_with('.');
+            if plain && stale.name != self.manifest && !entries.iter().any(|e| e.name == stale.name) {
+                let _ = remove_if_file(&self.path(&stale.name));
+            }
+        }
+        let text = Manifest::new(entries).to_text();
+        let name = self.manifest.clone();
+        self.write(&name, "manifest", text.as_bytes())?;
+        let s = self.staged.pop().ok_or_else(|| Failure::Internal("the manifest was not staged".into()))?;
+        std::fs::rename(&s.temp, &manifest_path).map_err(|e| write_failure(&manifest_path, "manifest", &e))?;
+        self.created_dir = false;
+        Ok(written)
+    }
+}
+
+impl Drop for Outputs {
+    fn drop(&mut self) {
+        for s in &self.staged {
+            let _ = std::fs::remove_file(&s.temp);
+        }
+        if self.created_dir {
+            // Only if empty: nothing of anyone else's is removed.
+            let _ = std::fs::remove_dir(&self.dir);
+        }
+    }
+}
+
+/// Removes `path` if it is a regular file (not a link, a directory or a device).
+fn remove_if_file(path: &Path) -> std::io::Result<()> {
+    match target::found(path)? {
+        target::Found::File => std::fs::remove_file(path),
+        _ => Ok(()),
+    }
+}
+
+/// A file replaced keeps its permissions (an executable script, a private log).
+fn keep_permissions(target: &Path, temp: &Path) {
+    if let Ok(m) = std::fs::symlink_metadata(target)
+        && m.is_file()
+    {
+        let _ = std::fs::set_permissions(temp, m.permissions());
+    }
+}
+
+/// Writes `bytes` to `path` through a temporary file beside it and a rename (one file of a
+/// tree, such as `excavator new`'s); `path` is checked first.
+pub fn replace_file(path: &Path, what: &str, bytes: &[u8]) -> Result<(), Failure> {
+    let (dir, name) = match (path.parent(), path.file_name()) {
+        (Some(d), Some(n)) => (if d.as_os_str().is_empty() { Path::new(".") } else { d }, n.to_string_lossy()),
+        _ => return Err(Failure::Internal(format!("{}: not a file path", path.display()))),
+    };
+    std::fs::create_dir_all(dir).map_err(|e| open_failure(dir, what, &e))?;
+    let mut one = Outputs { dir: dir.to_path_buf(), manifest: String::new(), staged: Vec::new(), created_dir: false };
+    one.write(&name, what, bytes)?;
+    let s = one.staged.pop().ok_or_else(|| Failure::Internal("nothing was staged".into()))?;
+    target::check_file(path, what)?;
+    keep_permissions(path, &s.temp);
+    std::fs::rename(&s.temp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&s.temp);
+        write_failure(path, what, &e)
+    })
+}

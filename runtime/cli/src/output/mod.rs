@@ -45,8 +45,9 @@ pub struct Outputs {
     dir: PathBuf,
     manifest: String,
     staged: Vec<Staged>,
-    /// The directory did not exist: it is removed again if the run leaves nothing in it.
-    created_dir: bool,
+    /// The directories created for the run, deepest first: removed again (each only if
+    /// empty) if the run leaves nothing in them.
+    created: Vec<PathBuf>,
 }
 
 static SERIAL: AtomicUsize = AtomicUsize::new(0);
@@ -56,7 +57,7 @@ impl Outputs {
     /// `manifest.json`. Nothing is created here.
     pub fn in_dir(dir: &Path) -> Result<Outputs, Failure> {
         target::check_dir(dir)?;
-        Ok(Outputs { dir: dir.to_path_buf(), manifest: MANIFEST.to_owned(), staged: Vec::new(), created_dir: false })
+        Ok(Outputs { dir: dir.to_path_buf(), manifest: MANIFEST.to_owned(), staged: Vec::new(), created: Vec::new() })
     }
 
     /// The files of `<parent>/<sub>` (compare's `compare-<task>`): `sub` must not be a link.
@@ -74,7 +75,7 @@ impl Outputs {
     /// Files beside `<dir>/<manifest>`, with a manifest of another name (`<log>.manifest`).
     fn with_manifest(dir: &Path, manifest: String) -> Result<Outputs, Failure> {
         target::check_dir(dir)?;
-        Ok(Outputs { dir: dir.to_path_buf(), manifest, staged: Vec::new(), created_dir: false })
+        Ok(Outputs { dir: dir.to_path_buf(), manifest, staged: Vec::new(), created: Vec::new() })
     }
 
     pub fn path(&self, name: &str) -> PathBuf {
@@ -88,8 +89,9 @@ impl Outputs {
 
     fn ensure_dir(&mut self) -> Result<(), Failure> {
         if !self.dir.as_os_str().is_empty() && !self.dir.exists() {
+            let missing = self.dir.ancestors().take_while(|a| !a.as_os_str().is_empty() && !a.exists());
+            self.created = missing.map(Path::to_path_buf).collect();
             std::fs::create_dir_all(&self.dir).map_err(|e| open_failure(&self.dir, "output directory", &e))?;
-            self.created_dir = true;
         }
         Ok(())
     }
@@ -164,7 +166,7 @@ impl Outputs {
         self.write(&name, "manifest", text.as_bytes())?;
         let s = self.staged.pop().ok_or_else(|| Failure::Internal("the manifest was not staged".into()))?;
         std::fs::rename(&s.temp, &manifest_path).map_err(|e| write_failure(&manifest_path, "manifest", &e))?;
-        self.created_dir = false;
+        self.created.clear();
         Ok(written)
     }
 }
@@ -174,9 +176,9 @@ impl Drop for Outputs {
         for s in &self.staged {
             let _ = std::fs::remove_file(&s.temp);
         }
-        if self.created_dir {
-            // Only if empty: nothing of anyone else's is removed.
-            let _ = std::fs::remove_dir(&self.dir);
+        // Only if empty: nothing of anyone else's is removed.
+        for dir in &self.created {
+            let _ = std::fs::remove_dir(dir);
         }
     }
 }
@@ -206,7 +208,7 @@ pub fn replace_file(path: &Path, what: &str, bytes: &[u8]) -> Result<(), Failure
         _ => return Err(Failure::Internal(format!("{}: not a file path", path.display()))),
     };
     std::fs::create_dir_all(dir).map_err(|e| open_failure(dir, what, &e))?;
-    let mut one = Outputs { dir: dir.to_path_buf(), manifest: String::new(), staged: Vec::new(), created_dir: false };
+    let mut one = Outputs { dir: dir.to_path_buf(), manifest: String::new(), staged: Vec::new(), created: Vec::new() };
     one.write(&name, what, bytes)?;
     let s = one.staged.pop().ok_or_else(|| Failure::Internal("nothing was staged".into()))?;
     target::check_file(path, what)?;

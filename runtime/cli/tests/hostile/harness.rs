@@ -14,6 +14,9 @@ const MEMORY_LIMIT_KIB: u64 = 2_000_000;
 /// Wall-clock limit for one run: the slowest good case (a short simulation) takes seconds.
 const TIMEOUT: Duration = Duration::from_secs(60);
 
+/// A case's own check of a run: why it fails, if it does.
+pub type Check = fn(&Ran) -> Result<(), String>;
+
 /// One hostile input and what the binary must do with it.
 #[derive(Clone, Debug)]
 pub struct Case {
@@ -40,6 +43,23 @@ pub struct Case {
     /// Input files that must be byte-for-byte unchanged afterwards (all inputs when empty
     /// is not assumed: list them, since some cases legitimately overwrite an output).
     pub unchanged: Vec<String>,
+    /// Symbolic links to create before the run, (link relative to the case's directory,
+    /// target with `{dir}` substituted): a link planted where the tool writes.
+    pub links: Vec<(String, String)>,
+    /// Named pipes to create before the run (relative).
+    pub fifos: Vec<String>,
+    /// Standard output goes to this file (`/dev/full`) instead of a pipe.
+    pub stdout_to: Option<String>,
+    /// A disk that fills up: a tmpfs of this many KiB at this directory (relative), mounted
+    /// for the run alone in a private mount namespace (`unshare -m`). What the run left on
+    /// it is listed in `<dir>.left` (must be empty). Skipped, with a note, where no tmpfs
+    /// can be mounted.
+    pub small_disk: Option<(String, u32)>,
+    /// Sends this signal (`TERM`, `HUP`, `INT`) once a file in the case's directory whose
+    /// name starts with the prefix has a complete line (the run is under way).
+    pub signal: Option<(String, String)>,
+    /// A check of its own after the shared ones.
+    pub check: Option<Check>,
 }
 
 impl Case {
@@ -55,6 +75,12 @@ impl Case {
             may_create: Vec::new(),
             must_create: Vec::new(),
             unchanged: Vec::new(),
+            links: Vec::new(),
+            fifos: Vec::new(),
+            stdout_to: None,
+            small_disk: None,
+            signal: None,
+            check: None,
         }
     }
     pub fn file(mut self, path: &str, bytes: impl Into<Vec<u8>>) -> Case {
@@ -90,6 +116,62 @@ impl Case {
         self.unchanged.push(path.to_owned());
         self
     }
+    pub fn symlink(mut self, link: &str, target: &str) -> Case {
+        self.links.push((link.to_owned(), target.to_owned()));
+        self
+    }
+    pub fn fifo(mut self, path: &str) -> Case {
+        self.fifos.push(path.to_owned());
+        self
+    }
+    pub fn stdout_to(mut self, path: &str) -> Case {
+        self.stdout_to = Some(path.to_owned());
+        self
+    }
+    pub fn small_disk(mut self, dir: &str, kib: u32) -> Case {
+        self.small_disk = Some((dir.to_owned(), kib));
+        self.must_create(&format!("{dir}.left"))
+    }
+    pub fn signal_when(mut self, signal: &str, file_prefix: &str) -> Case {
+        self.signal = Some((signal.to_owned(), file_prefix.to_owned()));
+        self
+    }
+    pub fn check(mut self, check: Check) -> Case {
+        self.check = Some(check);
+        self
+    }
+}
+
+/// How one run is started beyond its arguments and stdin.
+#[derive(Default)]
+pub struct Launch<'a> {
+    pub stdout_to: Option<&'a str>,
+    pub small_disk: Option<(&'a str, u32)>,
+    pub signal: Option<(&'a str, &'a str)>,
+}
+
+/// Whether this machine lets a test mount a tmpfs in a private mount namespace.
+pub fn can_mount_tmpfs() -> bool {
+    static PROBE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *PROBE.get_or_init(|| {
+        let dir = scratch_root().join("mount-probe");
+        let _ = std::fs::create_dir_all(&dir);
+        Command::new("unshare")
+            .args(["-m", "sh", "-c", "mount -t tmpfs -o size=16k tmpfs \"$0\""])
+            .arg(&dir)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success())
+    })
+}
+
+/// Whether a file in `dir` whose name starts with `prefix` has a complete line.
+fn has_line(dir: &Path, prefix: &str) -> bool {
+    let Ok(entries) = std::fs::read_dir(dir) else { return false };
+    entries.filter_map(Result::ok).any(|e| {
+        e.file_name().to_string_lossy().starts_with(prefix) && std::fs::read(e.path()).is_ok_and(|b| b.contains(&b'\n'))
+    })
 }
 
 /// What one run printed, for cases that check more than the shared assertions.
@@ -141,16 +223,41 @@ fn allowed(path: &str, patterns: &[String]) -> bool {
 
 /// Runs `args` on the binary under the memory limit and timeout, in `dir`.
 pub fn run_in(dir: &Path, args: &[String], stdin: Option<&[u8]>) -> Result<Ran, String> {
-    let mut child = Command::new("sh")
-        .arg("-c")
-        .arg(format!("ulimit -v {MEMORY_LIMIT_KIB} && exec \"$0\" \"$@\""))
+    run_with(dir, args, stdin, &Launch::default())
+}
+
+/// [`run_in`], started as `launch` says.
+pub fn run_with(dir: &Path, args: &[String], stdin: Option<&[u8]>, launch: &Launch) -> Result<Ran, String> {
+    let limit = format!("ulimit -v {MEMORY_LIMIT_KIB}");
+    let mut command = match launch.small_disk {
+        // The binary is not exec'd: the shell lists what it left on the disk afterwards.
+        Some((small, kib)) => {
+            let mut c = Command::new("unshare");
+            c.args(["-m", "sh", "-c"]).arg(format!(
+                "mount -t tmpfs -o size={kib}k tmpfs '{small}' && ({limit} && exec \"$0\" \"$@\"); rc=$?; ls -A '{small}' > '{small}.left'; exit $rc"
+            ));
+            c
+        }
+        None => {
+            let mut c = Command::new("sh");
+            c.arg("-c").arg(format!("{limit} && exec \"$0\" \"$@\""));
+            c
+        }
+    };
+    let stdout = match launch.stdout_to {
+        Some(path) => Stdio::from(
+            std::fs::File::options().write(true).open(path).map_err(|e| format!("cannot open {path}: {e}"))?,
+        ),
+        None => Stdio::piped(),
+    };
+    let mut child = command
         .arg(env!("CARGO_BIN_EXE_excavator"))
         .args(args.iter().map(|a| substitute(a, dir)))
         .current_dir(dir)
         .env("HOME", dir)
         .env("TMPDIR", dir)
         .stdin(if stdin.is_some() { Stdio::piped() } else { Stdio::null() })
-        .stdout(Stdio::piped())
+        .stdout(stdout)
         .stderr(Stdio::piped())
         .spawn()
         .map_err(|e| format!("cannot start the binary: {e}"))?;
@@ -168,13 +275,24 @@ pub fn run_in(dir: &Path, args: &[String], stdin: Option<&[u8]>) -> Result<Ran, 
     let out_reader = std::thread::spawn(move || read_all(out.as_mut()));
     let err_reader = std::thread::spawn(move || read_all(err.as_mut()));
     let start = Instant::now();
+    let mut signal = launch.signal;
     let status = loop {
+        if let Some((name, prefix)) = signal
+            && has_line(dir, prefix)
+        {
+            let sent = Command::new("kill").args(["-s", name, &child.id().to_string()]).status();
+            if !sent.is_ok_and(|s| s.success()) {
+                return Err(format!("cannot send SIG{name}"));
+            }
+            signal = None;
+        }
         match child.try_wait() {
             Ok(Some(status)) => break status,
             Ok(None) if start.elapsed() > TIMEOUT => {
                 let _ = child.kill();
                 let _ = child.wait();
-                return Err(format!("still running after {} s: a hang", TIMEOUT.as_secs()));
+                let never = if signal.is_some() { " (the signal was never sent: no line was written)" } else { "" };
+                return Err(format!("still running after {} s: a hang{never}", TIMEOUT.as_secs()));
             }
             Ok(None) => std::thread::sleep(Duration::from_millis(10)),
             Err(e) => return Err(format!("cannot wait for the binary: {e}")),
@@ -235,8 +353,34 @@ pub fn run_case(class: &str, case: &Case) -> Result<Ran, String> {
         }
         std::fs::write(&path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
+    for (link, target) in &case.links {
+        let path = dir.join(link);
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| e.to_string())?;
+        }
+        std::os::unix::fs::symlink(substitute(target, &dir), &path)
+            .map_err(|e| format!("cannot link {}: {e}", path.display()))?;
+    }
+    for fifo in &case.fifos {
+        let made = Command::new("mkfifo").arg(dir.join(fifo)).status();
+        if !made.is_ok_and(|s| s.success()) {
+            return Err(format!("cannot make the pipe {fifo}"));
+        }
+    }
+    if let Some((small, _)) = &case.small_disk {
+        if !can_mount_tmpfs() {
+            eprintln!("SKIPPED {class}/{}: no tmpfs can be mounted here (unshare -m, mount)", case.name);
+            return Ok(Ran { dir, code: Some(case.exit), stdout: String::new(), stderr: String::new() });
+        }
+        std::fs::create_dir_all(dir.join(small)).map_err(|e| e.to_string())?;
+    }
     let before = tree(&dir);
-    let ran = run_in(&dir, &case.args, case.stdin.as_deref())?;
+    let launch = Launch {
+        stdout_to: case.stdout_to.as_deref(),
+        small_disk: case.small_disk.as_ref().map(|(d, k)| (d.as_str(), *k)),
+        signal: case.signal.as_ref().map(|(s, p)| (s.as_str(), p.as_str())),
+    };
+    let ran = run_with(&dir, &case.args, case.stdin.as_deref(), &launch)?;
     let context = || format!("exit {:?}\nstderr:\n{}\nstdout:\n{}", ran.code, clip(&ran.stderr), clip(&ran.stdout));
     if ran.stderr.contains("panicked") || ran.code == Some(101) {
         return Err(format!("panicked\n{}", context()));
@@ -270,6 +414,15 @@ pub fn run_case(class: &str, case: &Case) -> Result<Ran, String> {
         if original != now.as_deref() {
             return Err(format!("{path} was changed or removed\n{}", context()));
         }
+    }
+    if let Some((small, _)) = &case.small_disk {
+        let left = std::fs::read_to_string(dir.join(format!("{small}.left"))).unwrap_or_default();
+        if !left.trim().is_empty() {
+            return Err(format!("left on the full disk: {left:?}\n{}", context()));
+        }
+    }
+    if let Some(check) = case.check {
+        check(&ran).map_err(|why| format!("{why}\n{}", context()))?;
     }
     Ok(ran)
 }

@@ -10,4 +10,6 @@
 #[allow(dead_code)]
 mod harness;
 
+mod outputs;
 mod readers;
+mod signals;

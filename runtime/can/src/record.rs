@@ -294,29 +294,15 @@ pub fn decode_or_count(
 mod tests {
     use super::*;
 
-    /// A file stand-in whose contents the test can read while the sink holds it.
-    #[derive(Clone, Default)]
-    struct Shared(Arc<Mutex<Vec<u8>>>);
-
-    impl Write for Shared {
-        fn write(&mut self, data: &[u8]) -> io::Result<usize> {
-            self.0.lock().map_err(|_| io::Error::other("poisoned"))?.extend_from_slice(data);
-            Ok(data.len())
-        }
-        fn flush(&mut self) -> io::Result<()> {
-            Ok(())
-        }
-    }
-
     #[test]
     fn signals_events_reach_the_sink_as_they_happen_and_memory_stays_bounded() {
-        let file = Shared::default();
-        let sink = EventSink::new(Box::new(file.clone()));
+        let path = std::env::temp_dir().join(format!("excavator-events-{}.events", std::process::id()));
+        let on_disk = || std::fs::read_to_string(&path).unwrap();
+        let sink = EventSink::new(Box::new(std::fs::File::create(&path).unwrap()));
         let (mut pc, mut machine) = (EventLog::streaming(sink.clone()), EventLog::streaming(sink.clone()));
         pc.push(1, Source::Pc, "safe_state", "interrupted (SIGTERM)".into());
         // On disk before the run ends: a kill after this keeps it.
-        let text = String::from_utf8(file.0.lock().unwrap().clone()).unwrap();
-        assert_eq!(text, "(0.000001) pc safe_state: interrupted (SIGTERM)\n");
+        assert_eq!(on_disk(), "(0.000001) pc safe_state: interrupted (SIGTERM)\n");
         let n = MEMORY_EVENTS as u64 + 10;
         for k in 0..n {
             machine.push(2 + k, Source::Machine, "unknown_id", format!("frame {k}"));
@@ -324,9 +310,10 @@ mod tests {
         assert_eq!(machine.events.len(), MEMORY_EVENTS);
         assert_eq!(machine.not_kept, 10);
         assert_eq!(sink.finish().unwrap(), n + 1);
-        let text = String::from_utf8(file.0.lock().unwrap().clone()).unwrap();
+        let text = on_disk();
         assert_eq!(text.lines().count() as u64, n + 1);
         assert!(text.ends_with(&format!("frame {}\n", n - 1)));
+        let _ = std::fs::remove_file(&path);
     }
 
     /// A file on a full disk.

@@ -143,14 +143,14 @@ impl Outputs {
         remove_if_file(&manifest_path).map_err(|e| write_failure(&manifest_path, "manifest", &e))?;
         let mut entries = Vec::new();
         let mut written = Vec::new();
-        for s in std::mem::take(&mut self.staged) {
+        while !self.staged.is_empty() {
+            // Taken off the list only once in place: on an error, Drop removes the rest.
+            let s = &self.staged[0];
             let path = self.path(&s.name);
             let bytes = std::fs::metadata(&s.temp).map(|m| m.len()).unwrap_or(0);
             keep_permissions(&path, &s.temp);
-            if let Err(e) = std::fs::rename(&s.temp, &path) {
-                let _ = std::fs::remove_file(&s.temp);
-                return Err(write_failure(&path, &s.what, &e));
-            }
+            std::fs::rename(&s.temp, &path).map_err(|e| write_failure(&path, &s.what, &e))?;
+            let s = self.staged.remove(0);
             entries.push(Entry { name: s.name, what: s.what, bytes });
             written.push(path);
         }
@@ -165,7 +165,10 @@ impl Outputs {
         let name = self.manifest.clone();
         self.write(&name, "manifest", text.as_bytes())?;
         let s = self.staged.pop().ok_or_else(|| Failure::Internal("the manifest was not staged".into()))?;
-        std::fs::rename(&s.temp, &manifest_path).map_err(|e| write_failure(&manifest_path, "manifest", &e))?;
+        std::fs::rename(&s.temp, &manifest_path).map_err(|e| {
+            let _ = std::fs::remove_file(&s.temp);
+            write_failure(&manifest_path, "manifest", &e)
+        })?;
         self.created.clear();
         Ok(written)
     }
@@ -217,4 +220,57 @@ pub fn replace_file(path: &Path, what: &str, bytes: &[u8]) -> Result<(), Failure
         let _ = std::fs::remove_file(&s.temp);
         write_failure(path, what, &e)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("excavator-outputs-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        dir
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut n: Vec<String> = std::fs::read_dir(dir)
+            .map(|r| r.filter_map(Result::ok).map(|e| e.file_name().to_string_lossy().into_owned()).collect())
+            .unwrap_or_default();
+        n.sort();
+        n
+    }
+
+    #[test]
+    fn outputs_nothing_is_in_place_before_the_commit_and_a_dropped_run_leaves_nothing() {
+        let dir = scratch("dropped");
+        let mut out = Outputs::in_dir(&dir.join("a/b")).unwrap_or_else(|_| panic!("refused"));
+        out.write("simulation.csv", "CSV", b"x\n").unwrap_or_else(|_| panic!("not written"));
+        assert!(!dir.join("a/b/simulation.csv").exists(), "in place before the commit");
+        assert_eq!(names(&dir.join("a/b")).len(), 1, "one temporary file");
+        drop(out);
+        assert!(!dir.join("a").exists(), "the directories made for the run are gone again");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn outputs_the_commit_replaces_files_keeps_their_mode_and_drops_stale_ones() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = scratch("commit");
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("summary.txt"), "old").unwrap();
+        std::fs::set_permissions(dir.join("summary.txt"), std::fs::Permissions::from_mode(0o600)).unwrap();
+        std::fs::write(dir.join("old.png"), "old").unwrap();
+        let old = Manifest::new(vec![Entry { name: "old.png".into(), what: "figure".into(), bytes: 3 }]);
+        std::fs::write(dir.join(MANIFEST), old.to_text()).unwrap();
+        let mut out = Outputs::in_dir(&dir).unwrap_or_else(|_| panic!("refused"));
+        out.write("summary.txt", "summary", b"new\n").unwrap_or_else(|_| panic!("not written"));
+        let written = out.commit().unwrap_or_else(|_| panic!("not committed"));
+        assert_eq!(written, vec![dir.join("summary.txt")]);
+        assert_eq!(names(&dir), vec![MANIFEST.to_owned(), "summary.txt".to_owned()]);
+        assert_eq!(std::fs::read_to_string(dir.join("summary.txt")).unwrap(), "new\n");
+        assert_eq!(std::fs::metadata(dir.join("summary.txt")).unwrap().permissions().mode() & 0o777, 0o600);
+        let m = Manifest::read(&dir.join(MANIFEST)).unwrap();
+        assert_eq!(m.files, vec![Entry { name: "summary.txt".into(), what: "summary".into(), bytes: 4 }]);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -39,58 +39,50 @@ fn workspace(case: Case) -> Case {
         .unchanged("Cargo.toml")
 }
 
+/// Runs refused before anything is written, with an old log `x.log` (and its side files)
+/// in place: (name, arguments, message).
+const REFUSED_WITH_A_LOG: &[(&str, &[&str], &str)] = &[
+    ("sil-duration-too-long-keeps-the-log", &["sil", "--duration", "1e9"], "would record 1000000000000 samples"),
+    ("sil-negative-duration-keeps-the-log", &["sil", "--duration", "-1"], "--duration"),
+    ("sil-bad-soil-keeps-the-log", &["sil", "--soil", "mud"], "no soil is called"),
+    ("sil-unknown-machine-keeps-the-log", &["sil", "--machine", "nope"], "no built-in machine"),
+    ("sil-bad-spec-keeps-the-log", &["sil", "--spec", "{dir}/none.yaml"], "cannot read the spec"),
+    (
+        "run-no-axis-sample-keeps-the-log",
+        &["run", "--can", "virtual", "--duration", "1e-9"],
+        "would take no axis sample",
+    ),
+    ("run-bad-interface-keeps-the-log", &["run", "--can", "nosuchcan0"], "--can nosuchcan0"),
+    (
+        "sim-machine-bad-timeout-keeps-the-log",
+        &["sim-machine", "--can", "virtual", "--timeout-samples", "0"],
+        "--timeout-samples",
+    ),
+];
+
+/// The same with an old `--out` directory: (name, arguments, message).
+const REFUSED_WITH_AN_OUT: &[(&str, &[&str], &str)] = &[
+    ("simulate-duration-too-long-keeps-the-out", &["simulate", "--duration", "1e9"], "would record"),
+    ("simulate-bad-perturbation-keeps-the-out", &["simulate", "--perturb", "mass=20"], "--perturb"),
+];
+
 /// Refused before anything is written: every old file as it was, nothing new.
 fn refused_runs() -> Vec<Case> {
-    let log =
-        |name: &str, args: &[&str], message: &str| old_log(Case::new(name, args).exit(2).stderr_has(message), "x.log");
-    let out = |name: &str, args: &[&str], dir: &str, message: &str| {
-        old_out(Case::new(name, args).exit(2).stderr_has(message), dir, &["simulation.csv", "summary.txt"])
+    let with = |words: &[&str], tail: [&str; 2]| -> Vec<String> {
+        words.iter().chain(&tail).map(|w| (*w).to_owned()).collect()
     };
-    vec![
-        log(
-            "sil-duration-too-long-keeps-the-log",
-            &["sil", "--duration", "1e9", "--log", "{dir}/x.log"],
-            "would record 1000000000000 samples",
-        ),
-        log("sil-negative-duration-keeps-the-log", &["sil", "--duration", "-1", "--log", "{dir}/x.log"], "--duration"),
-        log("sil-bad-soil-keeps-the-log", &["sil", "--soil", "mud", "--log", "{dir}/x.log"], "no soil is called"),
-        log(
-            "sil-unknown-machine-keeps-the-log",
-            &["sil", "--machine", "nope", "--log", "{dir}/x.log"],
-            "no built-in machine",
-        ),
-        log(
-            "sil-bad-spec-keeps-the-log",
-            &["sil", "--spec", "{dir}/none.yaml", "--log", "{dir}/x.log"],
-            "cannot read the spec",
-        ),
-        log(
-            "run-no-axis-sample-keeps-the-log",
-            &["run", "--can", "virtual", "--duration", "1e-9", "--log", "{dir}/x.log"],
-            "would take no axis sample",
-        ),
-        log(
-            "run-bad-interface-keeps-the-log",
-            &["run", "--can", "nosuchcan0", "--log", "{dir}/x.log"],
-            "--can nosuchcan0",
-        ),
-        log(
-            "sim-machine-bad-timeout-keeps-the-log",
-            &["sim-machine", "--can", "virtual", "--timeout-samples", "0", "--log", "{dir}/x.log"],
-            "--timeout-samples",
-        ),
-        out(
-            "simulate-duration-too-long-keeps-the-out",
-            &["simulate", "--duration", "1e9", "--out", "{dir}/out"],
-            "out",
-            "would record",
-        ),
-        out(
-            "simulate-bad-perturbation-keeps-the-out",
-            &["simulate", "--perturb", "mass=20", "--out", "{dir}/out"],
-            "out",
-            "--perturb",
-        ),
+    let mut cases = Vec::new();
+    for (name, words, message) in REFUSED_WITH_A_LOG {
+        let mut case = Case::new(name, &[]).exit(2).stderr_has(message);
+        case.args = with(words, ["--log", "{dir}/x.log"]);
+        cases.push(old_log(case, "x.log"));
+    }
+    for (name, words, message) in REFUSED_WITH_AN_OUT {
+        let mut case = Case::new(name, &[]).exit(2).stderr_has(message);
+        case.args = with(words, ["--out", "{dir}/out"]);
+        cases.push(old_out(case, "out", &["simulation.csv", "summary.txt"]));
+    }
+    cases.extend([
         old_out(
             Case::new("compare-too-long-keeps-the-out", &["compare", "--duration", "8000", "--out", "{dir}/out"])
                 .exit(2)
@@ -109,7 +101,8 @@ fn refused_runs() -> Vec<Case> {
             "replay",
             &["replay.csv"],
         ),
-    ]
+    ]);
+    cases
 }
 
 /// A link planted where a file goes: refused with a message, the target untouched.

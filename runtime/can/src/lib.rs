@@ -29,3 +29,5 @@ pub mod record;
 pub mod replay;
 pub mod roles;
 pub mod socketcan_bus;
+pub mod stop;
+pub mod whole_lines;

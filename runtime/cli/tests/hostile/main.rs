@@ -12,5 +12,7 @@ mod harness;
 
 mod eval;
 mod logs;
+mod outputs;
 mod readers;
+mod signals;
 mod summaries;

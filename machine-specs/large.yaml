@@ -232,6 +232,13 @@ controller:
     release_threshold: 10 kN            # DER: pc05.yaml's EST 200 N × 52.39, rounded down
     force_integral_gain: 2.7 1/s        # DER: pc05.yaml's EST 5 1/s × 0.54
     force_damping: 1.415e5 N s/m        # DER: the target impedance's B_t on z4, for a like-for-like comparison
+  # What the laws must tolerate (ratios of the machine's value to this spec's): the cylinder
+  # loops are designed for the upper valve-gain bound and `excavator check` verifies them at
+  # every corner of the box (paper-notes, "the cylinder loops' margins").
+  uncertainty:
+    valve_gain: [0.5, 2]                # EST: the parameter notes' ranges, as pc05.yaml
+    bulk_modulus: [0.7, 1.4]            # EST: the parameter notes' ranges, as pc05.yaml
+    moving_mass: [0.7, 1.3]             # EST: the parameter notes' ranges, as pc05.yaml
 
 can:
   bitrate: 250 kbit/s                   # EST: the paper's 250 kbit/s (PUB §5.3); also the usual J1939 rate of large mobile machines

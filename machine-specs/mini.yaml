@@ -138,6 +138,13 @@ controller:
     release_threshold: 270 N            # DER: pc05.yaml's EST 200 N × 1.372, rounded down
     force_integral_gain: 5 1/s          # EST: as pc05.yaml (static force error removed within ~0.5 s); no time scaling
     force_damping: 6850 N s/m           # DER: the target impedance's B_t on z4, for a like-for-like comparison
+  # What the laws must tolerate (ratios of the machine's value to this spec's): the cylinder
+  # loops are designed for the upper valve-gain bound and `excavator check` verifies them at
+  # every corner of the box (paper-notes, "the cylinder loops' margins").
+  uncertainty:
+    valve_gain: [0.5, 2]                # EST: the parameter notes' ranges, as pc05.yaml
+    bulk_modulus: [0.7, 1.4]            # EST: the parameter notes' ranges, as pc05.yaml
+    moving_mass: [0.7, 1.3]             # EST: the parameter notes' ranges, as pc05.yaml
 
 can:
   bitrate: 250 kbit/s                   # EST: the paper's 250 kbit/s (PUB §5.3)

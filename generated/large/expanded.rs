@@ -2167,6 +2167,7 @@ pub mod controller {
             switching_gain: 3.0,
             fuzzy_gain: 3.0,
             boundary_layer: Some(16.0),
+            valve_gain_bound: 2.0,
         },
         observer: ::excavator::ObserverGains {
             l1: -37.8,

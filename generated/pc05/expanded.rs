@@ -2160,6 +2160,7 @@ pub mod controller {
             switching_gain: 3.0,
             fuzzy_gain: 3.0,
             boundary_layer: None,
+            valve_gain_bound: 2.0,
         },
         observer: ::excavator::ObserverGains {
             l1: -70.0,

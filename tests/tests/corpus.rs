@@ -156,6 +156,10 @@ const CASES: &[Case] = &[
         ],
     ),
     yaml("boundary_layer_too_thin", &[("boundary_layer: sampled ", "boundary_layer: 0.1 m/s^2")]),
+    // A valve too slow for the sampled layer at twice its model gain (issue 25).
+    yaml("cylinder_loop_unstable_in_uncertainty", &[("spool_time_constant: 4 ms", "spool_time_constant: 20 ms")]),
+    yaml("uncertainty_excludes_the_model", &[("valve_gain: [0.5, 2]", "valve_gain: [1.5, 2]")]),
+    yaml("uncertainty_not_a_pair", &[("bulk_modulus: [0.7, 1.4]", "bulk_modulus: 1.4")]),
     yaml("hybrid_release_above_contact", &[("release_threshold: 200 N", "release_threshold: 600 N")]),
     yaml(
         "dead_point",

@@ -29,7 +29,7 @@ fn gains(g: &ControllerGains) -> TokenStream {
     let (mass, damping, stiffness) = (matrix(&i.mass), matrix(&i.damping), matrix(&i.stiffness));
     let (q, kmax, delta) = (triple(i.switching_gain), triple(i.tuning_gain_max), triple(i.tuning_width));
     let h = &g.hydraulic;
-    let [c1, c2, rho, ufm] = [h.c1, h.c2, h.switching_gain, h.fuzzy_gain].map(lit);
+    let [c1, c2, rho, ufm, bound] = [h.c1, h.c2, h.switching_gain, h.fuzzy_gain, h.valve_gain_bound].map(lit);
     let layer = match h.boundary_layer {
         Some(phi) => {
             let phi = lit(phi);
@@ -62,6 +62,7 @@ fn gains(g: &ControllerGains) -> TokenStream {
                 switching_gain: #rho,
                 fuzzy_gain: #ufm,
                 boundary_layer: #layer,
+                valve_gain_bound: #bound,
             },
             observer: ::excavator::ObserverGains { l1: #l1, l2: #l2, mu: #mu, gamma_e: #gamma },
             position: ::excavator::PositionGains { natural_frequency: #wn, damping_ratio: #zeta },

@@ -295,6 +295,41 @@ pub struct Controller {
     pub observer: ObserverGains,
     pub position: PositionGains,
     pub hybrid: HybridGains,
+    pub uncertainty: Uncertainty,
+}
+
+/// `controller.uncertainty`: how far the machine may differ from its spec, each bound a
+/// ratio plant/spec [lower, upper], and what the laws must tolerate (issue 25). The cylinder
+/// loops are designed for the upper valve-gain bound and checked at every corner of the box.
+/// Friction is not in the box: the margins are computed without it, the worst case, since
+/// friction only adds damping.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Uncertainty {
+    /// K_v (eq. 24) of the machine over the spec's, the valves' flow gain.
+    pub valve_gain: (f64, f64),
+    /// β_e (eq. 25) of the machine over the spec's.
+    pub bulk_modulus: (f64, f64),
+    /// The reflected moving mass M (eq. 25) over the model's.
+    pub moving_mass: (f64, f64),
+}
+
+impl Uncertainty {
+    /// The box when a spec declares none: the ranges of the parameter notes (§1.2: the
+    /// valve flow constant 0.9e-8 to 3.6e-8 about 1.8e-8, β_e 0.7 to 1.4 GPa about 1.0,
+    /// the moving masses about ±30 % of their placeholders).
+    pub const DEFAULT: Uncertainty =
+        Uncertainty { valve_gain: (0.5, 2.0), bulk_modulus: (0.7, 1.4), moving_mass: (0.7, 1.3) };
+
+    /// The box's corners, (valve gain, bulk modulus, moving mass).
+    pub fn corners(&self) -> [(f64, f64, f64); 8] {
+        let (g, b, m) = (self.valve_gain, self.bulk_modulus, self.moving_mass);
+        let mut out = [(0.0, 0.0, 0.0); 8];
+        for (i, c) in out.iter_mut().enumerate() {
+            let pick = |bit: usize, (lo, hi): (f64, f64)| if i & bit == 0 { lo } else { hi };
+            *c = (pick(1, g), pick(2, b), pick(4, m));
+        }
+        out
+    }
 }
 
 /// Baseline (a), the "pure position controller": joint-space computed-torque PD with

@@ -19,6 +19,7 @@ use nalgebra::{Matrix3, Vector3};
 use crate::ReferenceModel;
 use crate::cylinders::MapKind;
 use crate::planar::{Point, angle};
+use crate::stability::{self, Corner, LoopDesign, Stability};
 
 /// Samples per joint range for the one-joint checks.
 pub const RANGE_SAMPLES: usize = 2001;
@@ -71,6 +72,8 @@ pub struct Margins {
     /// The worst normalised condition number of J on the grid, and its pose.
     pub jacobian_condition: (f64, [f64; 3]),
     pub gravity: [GravityMargin; 3],
+    /// The cylinder loops' margins against the spec's uncertainty.
+    pub stability: Stability,
 }
 
 fn deg(x: f64) -> String {
@@ -119,8 +122,8 @@ pub fn check(loaded: &LoadedSpec) -> (Margins, Diagnostics) {
     }
     let jacobian_condition = jacobian(loaded, &model, &mut d);
     let gravity = gravity(loaded, &model, &mut d);
-    boundary_layer(loaded, &model, &mut d);
-    (Margins { reach, moment_arm: arms, transmission_angle: transmission, jacobian_condition, gravity }, d)
+    let stability = loop_margins(loaded, &model, &mut d);
+    (Margins { reach, moment_arm: arms, transmission_angle: transmission, jacobian_condition, gravity, stability }, d)
 }
 
 /// Reach, dead points and four-bar closure over one joint's range.
@@ -353,43 +356,72 @@ fn gravity(loaded: &LoadedSpec, model: &ReferenceModel, d: &mut Diagnostics) -> 
     worst
 }
 
-/// The largest b₁ of eq. 28 over the stroke, with both chambers at half the supply-to-tank
-/// drop: the valve's strongest grip on the ram force, N/(s·V).
-pub fn largest_valve_gain(
-    c: &excavator_control::CylinderParameters,
-    h: &excavator_control::HydraulicParameters,
-) -> f64 {
-    let mid = 0.5 * (h.supply_pressure + h.tank_pressure);
-    [0.0, c.stroke]
-        .iter()
-        .map(|y| excavator_control::hydraulics::force_model(c, h, *y, mid, mid, 1.0).b1)
-        .fold(0.0, f64::max)
-}
-
-/// A fixed boundary layer must be wide enough for the sample time: the switching and fuzzy
-/// terms move S by (b₁/M)·T·(ρ_sw + u_fm)/Φ of itself per sample, which must stay at most 1
-/// or S overshoots zero every sample (chattering; paper-notes on eqs. 40–41).
-fn boundary_layer(loaded: &LoadedSpec, model: &ReferenceModel, d: &mut Diagnostics) {
+/// The cylinder loops, linearised over the stroke, the reflected masses and the corners of
+/// `controller.uncertainty` ([`stability`]): every corner must be stable, and a fixed
+/// boundary layer must be wide enough that the switching terms move S by at most itself
+/// per sample for the strongest valve and the lightest reflected mass (else S overshoots
+/// zero every sample: chattering; paper-notes on eqs. 40–41).
+fn loop_margins(loaded: &LoadedSpec, model: &ReferenceModel, d: &mut Diagnostics) -> Stability {
     let c = &loaded.spec.controller;
-    let excavator_spec::ir::BoundaryLayer::Fixed(phi) = c.hydraulic.boundary_layer else { return };
-    let p = model.parameters();
+    let gains = crate::controller_gains(&loaded.spec);
+    let design = LoopDesign::new(&gains.hydraulic, c.axis_sample_time);
+    let margins = stability::margins(model, &design, &c.uncertainty);
+    let hp = "controller.hydraulic.boundary_layer";
     for j in Joint::ALL {
-        let cyl = &p.cylinders[j.index()];
-        let per_volt = largest_valve_gain(cyl, &p.hydraulics) / cyl.moving_mass * c.axis_sample_time;
-        let gain = per_volt * (c.hydraulic.switching_gain + c.hydraulic.fuzzy_gain) / phi;
-        if gain > 1.0 {
-            let (gain, one) = pair(gain, 1.0);
-            let (phi, least) = pair(phi, per_volt * (c.hydraulic.switching_gain + c.hydraulic.fuzzy_gain));
+        let m = &margins.cylinders[j.index()];
+        if m.worst_pole_radius >= 1.0 {
+            let (r, one) = pair(m.worst_pole_radius, 1.0);
             d.push(loaded.diagnostic(
-                "controller.hydraulic.boundary_layer",
+                hp,
                 format!(
-                    "the boundary layer {phi} m/s^2 is too thin for the {} ms axis sample time: the {} cylinder's switching terms would move S by {gain} times itself per sample (expected at most {one}); use at least {least} m/s^2, or `sampled`",
-                    n(c.axis_sample_time * 1e3),
-                    j.key()
+                    "the {} cylinder's loop is unstable inside controller.uncertainty: pole radius {r} (expected below {one}) at {} with {}; {}",
+                    j.key(),
+                    corner_text(&m.worst_corner),
+                    point_text(&m.worst_point),
+                    match c.hydraulic.boundary_layer {
+                        excavator_spec::ir::BoundaryLayer::Sampled => "the sampled layer is deadbeat only for a valve that follows its command within the sample: fix a wider layer (m/s^2), or narrow the uncertainty",
+                        excavator_spec::ir::BoundaryLayer::Fixed(_) => "widen the boundary layer, or narrow the uncertainty",
+                    }
                 ),
             ));
         }
     }
+    if let excavator_spec::ir::BoundaryLayer::Fixed(phi) = c.hydraulic.boundary_layer {
+        let p = model.parameters();
+        let points = stability::operating_points(model);
+        for j in Joint::ALL {
+            let cyl = &p.cylinders[j.index()];
+            let per_volt = points[j.index()]
+                .iter()
+                .map(|pt| stability::largest_valve_gain(cyl, &p.hydraulics, pt.stroke) / pt.mass)
+                .fold(0.0, f64::max)
+                * c.uncertainty.valve_gain.1
+                * c.axis_sample_time;
+            let gain = per_volt * (c.hydraulic.switching_gain + c.hydraulic.fuzzy_gain) / phi;
+            if gain > 1.0 {
+                let (gain, one) = pair(gain, 1.0);
+                let (phi, least) = pair(phi, per_volt * (c.hydraulic.switching_gain + c.hydraulic.fuzzy_gain));
+                d.push(loaded.diagnostic(
+                    hp,
+                    format!(
+                        "the boundary layer {phi} m/s^2 is too thin for the {} ms axis sample time: at the lightest reflected mass and {}x the valve gain (controller.uncertainty), the {} cylinder's switching terms would move S by {gain} times itself per sample (expected at most {one}); use at least {least} m/s^2, or `sampled`",
+                        n(c.axis_sample_time * 1e3),
+                        n(c.uncertainty.valve_gain.1),
+                        j.key()
+                    ),
+                ));
+            }
+        }
+    }
+    margins
+}
+
+fn corner_text(c: &Corner) -> String {
+    format!("valve gain x{}, bulk modulus x{}, moving mass x{}", n(c.valve_gain), n(c.bulk_modulus), n(c.moving_mass))
+}
+
+fn point_text(p: &stability::OperatingPoint) -> String {
+    format!("stroke {} mm and reflected mass {} kg", n(p.stroke * 1e3), n(p.mass))
 }
 
 /// The margins as the summary lines of `excavator check`.
@@ -435,7 +467,33 @@ fn write_summary(s: &mut String, m: &Margins) -> std::fmt::Result {
             pose_deg(&g.pose)
         )?;
     }
+    writeln!(
+        s,
+        "cylinder loop margins (linearised at the axis sample, over the stroke, the reflected mass and controller.uncertainty)"
+    )?;
+    for j in Joint::ALL {
+        let c = &m.stability.cylinders[j.index()];
+        let limit = match c.valve_gain_limit {
+            Some(g) => format!("loses stability at {}x the valve gain", n(g)),
+            None => format!("stable up to {}x the valve gain", n(stability::VALVE_GAIN_SEARCH_MAX)),
+        };
+        writeln!(
+            s,
+            "  {:<7} oil column {}-{} rad/s; {limit}; worst pole radius {} at {} with {}",
+            j.key(),
+            n(c.oil_column.0),
+            n(c.oil_column.1),
+            faithful_radius(c.worst_pole_radius),
+            corner_text(&c.worst_corner),
+            point_text(&c.worst_point)
+        )?;
+    }
     Ok(())
+}
+
+/// A pole radius close to 1 told apart from 1: its distance from the unit circle matters.
+fn faithful_radius(r: f64) -> String {
+    pair(r, 1.0).0
 }
 
 /// A point, for tests and messages.

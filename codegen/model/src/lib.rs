@@ -14,6 +14,7 @@ pub mod cylinders;
 pub mod dynamics;
 pub mod ik;
 pub mod planar;
+pub mod stability;
 pub mod urdf_export;
 
 use excavator_control::{
@@ -102,6 +103,7 @@ pub fn controller_gains(spec: &MachineSpec) -> ControllerGains {
                 BoundaryLayer::Sampled => None,
                 BoundaryLayer::Fixed(phi) => Some(phi),
             },
+            valve_gain_bound: c.uncertainty.valve_gain.1,
         },
         observer: ObserverGains { l1: obs.l1, l2: obs.l2, mu: obs.mu, gamma_e: obs.gamma_e },
         position: PositionGains {

@@ -209,7 +209,7 @@ pub struct RawValve {
 #[derive(Debug, Default, Deserialize)]
 #[serde(
     deny_unknown_fields,
-    expecting = "the controller section: a mapping with sample_time, impedance, hydraulic, observer, position and hybrid"
+    expecting = "the controller section: a mapping with sample_time, impedance, hydraulic, observer, position and hybrid (and optionally uncertainty)"
 )]
 pub struct RawController {
     pub sample_time: Option<Leaf>,
@@ -219,6 +219,18 @@ pub struct RawController {
     pub observer: Option<RawObserver>,
     pub position: Option<RawPositionControl>,
     pub hybrid: Option<RawHybridControl>,
+    pub uncertainty: Option<RawUncertainty>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "the uncertainty the laws must tolerate: a mapping with valve_gain, bulk_modulus and moving_mass, each [lower, upper] ratios of the machine's value to the spec's"
+)]
+pub struct RawUncertainty {
+    pub valve_gain: Option<Leaf>,
+    pub bulk_modulus: Option<Leaf>,
+    pub moving_mass: Option<Leaf>,
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -13,14 +13,20 @@
 //!
 //! saturated to the valve's voltage range.
 //!
-//! At a 10 ms sample time the hydraulic force responds far faster than the controller
-//! samples (b₁T/M is tens of m/s² per volt), so a thin boundary layer makes S jump across
-//! it every sample: the chattering the paper's fuzzy term was meant to remove. Unless the
-//! spec fixes Φ, it is set each sample so that, inside the layer, the switching and fuzzy
-//! terms together drive S to zero with the time constant τ_r = max(T, 1/(10√c₁)), a tenth
-//! of the surface's own: Φ = (b₁/M)·τ_r·(ρ_sw + u_fm) (paper-notes). A thinner layer would
-//! turn the measurement noise in S into valve chatter; a wider one would make the reaching
-//! phase slow the surface's response down.
+//! The axis sample T is short (1 ms on the built-in machines) but the hydraulic force
+//! still responds within it (b₁T/M is tens of m/s² per volt), so a thin boundary layer
+//! makes S jump across it every sample: the chattering the paper's fuzzy term was meant
+//! to remove. Unless the spec fixes Φ, it is set each sample so that, inside the layer,
+//! the switching and fuzzy terms remove S in one sample for the largest valve gain the
+//! spec's uncertainty allows, ḡ: Φ = (b₁/M)·ḡT·(ρ_sw + u_fm). For ḡ = 1 that is deadbeat
+//! on the model; a larger ḡ widens the layer so that no valve in the box overshoots S.
+//!
+//! The equivalent control cancels the oil column's a₁₂v — the flow that keeps the
+//! chambers' pressures while the piston moves — only by 1/ḡ: a valve stronger than the
+//! model over-cancels it, and the excess flow pushes the piston on in the direction it
+//! moves, which takes damping out of the surface and, for an oil column as stiff as the
+//! built-in machines', loses stability at a few per cent of valve-gain error (paper-notes,
+//! "the cylinder loops' margins"; `excavator check` prints each loop's margin).
 
 use crate::gains::HydraulicGains;
 use crate::hydraulics::{force_model, valve_gain};
@@ -94,6 +100,8 @@ pub struct CylinderController {
     switching_gain: f64,
     fuzzy_gain: f64,
     boundary_layer: Option<f64>,
+    /// ḡ of the module docs.
+    valve_gain_bound: f64,
     sample_time: f64,
     /// The last S and the running mean of ½(ΔS)², the variance of its white noise.
     previous_surface: Option<f64>,
@@ -121,6 +129,7 @@ impl CylinderController {
             switching_gain: gains.switching_gain,
             fuzzy_gain: gains.fuzzy_gain,
             boundary_layer: gains.boundary_layer,
+            valve_gain_bound: gains.valve_gain_bound,
             sample_time,
             previous_surface: None,
             surface_noise: 0.0,
@@ -145,8 +154,9 @@ impl CylinderController {
         match self.boundary_layer {
             Some(phi) => phi,
             None => {
-                let deadbeat =
-                    b1 / self.cylinder.moving_mass * self.sample_time * (self.switching_gain + self.fuzzy_gain);
+                let deadbeat = b1 / self.cylinder.moving_mass
+                    * (self.valve_gain_bound * self.sample_time)
+                    * (self.switching_gain + self.fuzzy_gain);
                 deadbeat.max(noise_floor)
             }
         }
@@ -217,7 +227,7 @@ impl CylinderController {
         // column is stiff (|a₁₂|/M puts the hydraulic resonance near the sample rate): the
         // flow term uses the velocity predicted for mid-sample.
         let v_mid = s.velocity + 0.5 * self.sample_time * (s.force - s.load_force) / m;
-        let drift = f.a12 * v_mid + f.a13 * s.force + f.a14 * s.head_pressure - r.force_rate
+        let drift = f.a12 / self.valve_gain_bound * v_mid + f.a13 * s.force + f.a14 * s.head_pressure - r.force_rate
             + self.c2 * (s.force - s.load_force)
             - m * self.c2 * r.acceleration
             + m * self.c1 * (s.velocity - r.velocity);

@@ -36,6 +36,11 @@ pub struct HydraulicGains {
     /// sampled-data layer that [`crate::cylinder_control`] derives each sample from the
     /// valve gain b₁ (paper-notes on eqs. 40–41).
     pub boundary_layer: Option<f64>,
+    /// ḡ ≥ 1, the largest ratio of the machine's valve gain to the model's that the loop
+    /// must tolerate (`controller.uncertainty.valve_gain`): the oil-column term of the
+    /// equivalent control and the sampled layer are designed for it (paper-notes, "the
+    /// cylinder loops' margins").
+    pub valve_gain_bound: f64,
 }
 
 /// Section 4.2: the discontinuous observer (eqs. 29–31).

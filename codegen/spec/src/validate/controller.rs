@@ -7,9 +7,11 @@ use super::context::{Context, item, join, num, written};
 use super::matrix;
 use crate::ir::{
     BoundaryLayer, Complex, Controller, HybridGains, HydraulicGains, ImpedanceGains, Mat3, ObserverGains,
-    PositionGains, Valve,
+    PositionGains, Uncertainty, Valve,
 };
-use crate::raw::{RawController, RawHybridControl, RawHydraulicControl, RawImpedance, RawObserver, RawPositionControl};
+use crate::raw::{
+    RawController, RawHybridControl, RawHydraulicControl, RawImpedance, RawObserver, RawPositionControl, RawUncertainty,
+};
 use crate::units::Dimension;
 
 /// Remark 5: the observer should be three to five times faster than the sliding surface.
@@ -56,6 +58,10 @@ pub fn controller(cx: &mut Context, raw: &RawController, path: &str, valves: &[&
         .and_then(|r| position(cx, r, &pp));
     let yp = join(path, "hybrid");
     let hybrid = cx.required(&yp, raw.hybrid.as_ref(), "the hybrid baseline's gains").and_then(|r| hybrid(cx, r, &yp));
+    let uncertainty = match &raw.uncertainty {
+        Some(u) => self::uncertainty(cx, u, &join(path, "uncertainty")),
+        None => Some(Uncertainty::DEFAULT),
+    };
     Some(Controller {
         axis_sample_time: axis.filter(|a| divides(*a, sample_time.unwrap_or(*a)))?,
         sample_time: sample_time?,
@@ -64,7 +70,40 @@ pub fn controller(cx: &mut Context, raw: &RawController, path: &str, valves: &[&
         observer: observer?,
         position: position?,
         hybrid: hybrid?,
+        uncertainty: uncertainty?,
     })
+}
+
+/// A box wider than this (upper over lower bound) is not a model of the machine any more:
+/// no fixed-gain law is designed for it.
+pub const MAX_UNCERTAINTY_SPAN: f64 = 100.0;
+
+fn uncertainty(cx: &mut Context, raw: &RawUncertainty, path: &str) -> Option<Uncertainty> {
+    let d = Uncertainty::DEFAULT;
+    let valve_gain = bounds(cx, &join(path, "valve_gain"), raw.valve_gain.as_ref(), d.valve_gain);
+    let bulk_modulus = bounds(cx, &join(path, "bulk_modulus"), raw.bulk_modulus.as_ref(), d.bulk_modulus);
+    let moving_mass = bounds(cx, &join(path, "moving_mass"), raw.moving_mass.as_ref(), d.moving_mass);
+    Some(Uncertainty { valve_gain: valve_gain?, bulk_modulus: bulk_modulus?, moving_mass: moving_mass? })
+}
+
+/// [lower, upper], plain ratios with lower <= 1 <= upper (the spec's own value is inside its
+/// uncertainty); the default when absent.
+fn bounds(cx: &mut Context, path: &str, leaf: Option<&Value>, default: (f64, f64)) -> Option<(f64, f64)> {
+    let Some(leaf) = leaf else { return Some(default) };
+    let what = "[lower, upper]: ratios of the machine's value to the spec's, lower <= 1 <= upper";
+    let [lo, hi] = cx.quantities(path, Some(leaf), [Dimension::NONE; 2], what)?;
+    if !(lo > 0.0 && lo <= 1.0 && hi >= 1.0 && hi / lo <= MAX_UNCERTAINTY_SPAN) {
+        cx.error(
+            path,
+            format!(
+                "expected {what}, positive and spanning at most {}x (got {})",
+                num(MAX_UNCERTAINTY_SPAN),
+                written(leaf)
+            ),
+        );
+        return None;
+    }
+    Some((lo, hi))
 }
 
 const TRANSLATION_AND_ROTATION: &str = "(x4, z4, θ_O4)";

@@ -1,0 +1,475 @@
+//! The cylinder loops' margins: each electrohydraulic loop (the controller of eqs. 36–41
+//! on the cylinder of eqs. 24–28) linearised as it runs, sampled at the axis rate with a
+//! zero-order hold, the oil column and the valve's spool lag in the plant, and its poles
+//! found over the stroke, over the range of reflected mass the linkage gives, and at every
+//! corner of the spec's `controller.uncertainty` box.
+//!
+//! The linearisation (paper-notes, "the cylinder loops' margins"): regulation about a
+//! held load (the references constant and consistent, so that only the errors move), the
+//! observer's velocity taken as the true one, the switching and fuzzy terms at their slope
+//! inside the layer, and no friction or leakage, which only add damping. The plant's valve
+//! gain is b₁ times the valve-gain and bulk-modulus ratios of the corner, its oil column
+//! a₁₂ times the bulk-modulus ratio and its mass the reflected mass times the mass ratio;
+//! the controller keeps the model's values, as it does on the machine.
+
+use excavator_control::axis::MASS_RANGE;
+use excavator_control::hydraulics::force_model;
+use excavator_control::{CylinderParameters, HydraulicGains, HydraulicParameters, Machine};
+use excavator_spec::ir::{Joint, Uncertainty};
+use nalgebra::{Matrix4, Matrix5, Vector3, Vector4};
+
+use crate::ReferenceModel;
+
+/// Stroke bins per cylinder: in each, the loop is evaluated at the lightest and the
+/// heaviest reflected mass the joint box gives there.
+pub const STROKE_BINS: usize = 11;
+/// Grid points per joint from which each cylinder's (stroke, reflected mass) pairs come.
+pub const POSE_GRID: usize = 13;
+/// The valve-gain ratio up to which the limit is searched; a loop still stable there is
+/// reported as unbounded.
+pub const VALVE_GAIN_SEARCH_MAX: f64 = 100.0;
+
+/// The sampled controller of one cylinder as the linearisation sees it.
+#[derive(Clone, Copy, Debug)]
+pub struct LoopDesign {
+    /// c₁, 1/s², and c₂, 1/s, of the surface.
+    pub c1: f64,
+    pub c2: f64,
+    /// ρ_sw + u_fm, V: the switching and fuzzy terms' slope inside the layer, per Φ.
+    pub layer_gain: f64,
+    /// Φ, m/s², or `None` for the sampled layer.
+    pub boundary_layer: Option<f64>,
+    /// ḡ, the valve-gain ratio the loop is designed for.
+    pub valve_gain_bound: f64,
+    /// T, the axis sample time, s.
+    pub sample_time: f64,
+}
+
+impl LoopDesign {
+    pub fn new(h: &HydraulicGains, axis_sample_time: f64) -> Self {
+        LoopDesign {
+            c1: h.c1,
+            c2: h.c2,
+            layer_gain: h.switching_gain + h.fuzzy_gain,
+            boundary_layer: h.boundary_layer,
+            valve_gain_bound: h.valve_gain_bound,
+            sample_time: axis_sample_time,
+        }
+    }
+}
+
+/// Where on the stroke and at what reflected mass a loop is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OperatingPoint {
+    /// y, m from the retracted end.
+    pub stroke: f64,
+    /// M, the reflected moving mass the controller uses there, kg.
+    pub mass: f64,
+}
+
+/// How far the machine is from the model: ratios plant/model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Corner {
+    pub valve_gain: f64,
+    pub bulk_modulus: f64,
+    pub moving_mass: f64,
+}
+
+impl Corner {
+    pub const NOMINAL: Corner = Corner { valve_gain: 1.0, bulk_modulus: 1.0, moving_mass: 1.0 };
+}
+
+/// One cylinder loop's margins.
+#[derive(Clone, Copy, Debug)]
+pub struct CylinderMargin {
+    /// The valve-gain ratio (machine over model, everything else nominal) at which the loop
+    /// first loses stability anywhere on its stroke; `None` when it holds up to
+    /// [`VALVE_GAIN_SEARCH_MAX`]. At most 1 when the loop is unstable on the model itself.
+    pub valve_gain_limit: Option<f64>,
+    /// The largest pole radius over the stroke, the reflected masses and the uncertainty
+    /// box's corners (< 1: stable), and where it occurs.
+    pub worst_pole_radius: f64,
+    pub worst_corner: Corner,
+    pub worst_point: OperatingPoint,
+    /// The slowest and the fastest oil column over the operating points, ω_h = √(−a₁₂/M),
+    /// rad/s: how close the hydraulic resonance comes to the axis sample rate.
+    pub oil_column: (f64, f64),
+}
+
+/// Every cylinder's margins, as `excavator check` prints them.
+#[derive(Clone, Copy, Debug)]
+pub struct Stability {
+    pub cylinders: [CylinderMargin; 3],
+}
+
+/// ω_h = √(−a₁₂/M) at a point, rad/s (eq. 28's a₁₂ does not depend on the pressures).
+pub fn oil_column_frequency(c: &CylinderParameters, h: &HydraulicParameters, at: OperatingPoint) -> f64 {
+    let a12 = force_model(c, h, at.stroke, h.tank_pressure, h.supply_pressure, 1.0).a12;
+    (-a12 / at.mass).max(0.0).sqrt()
+}
+
+/// The pole radius of one linearised loop.
+pub fn pole_radius(
+    c: &CylinderParameters,
+    h: &HydraulicParameters,
+    design: &LoopDesign,
+    at: OperatingPoint,
+    corner: Corner,
+) -> f64 {
+    closed_loop(c, h, design, at, corner).complex_eigenvalues().iter().map(|z| z.re.hypot(z.im)).fold(0.0, f64::max)
+}
+
+/// The largest b₁ over the chamber pressures at stroke `y` (head side at tank, rod side at
+/// supply, or the reverse): the loop gain of a fixed layer is largest there.
+pub fn largest_valve_gain(c: &CylinderParameters, h: &HydraulicParameters, y: f64) -> f64 {
+    let extend = force_model(c, h, y, h.tank_pressure, h.supply_pressure, 1.0).b1;
+    let retract = force_model(c, h, y, h.supply_pressure, h.tank_pressure, -1.0).b1;
+    extend.max(retract)
+}
+
+/// x_{k+1} = A_cl x_k for x = (y, v, F, u_v), u_v the spool's position in volts; without a
+/// spool lag u_v is the command itself and the fourth state is inert (a pole at 0).
+pub fn closed_loop(
+    c: &CylinderParameters,
+    h: &HydraulicParameters,
+    design: &LoopDesign,
+    at: OperatingPoint,
+    corner: Corner,
+) -> Matrix4<f64> {
+    let t = design.sample_time;
+    let m = at.mass;
+    let model = force_model(c, h, at.stroke, h.tank_pressure, h.supply_pressure, 1.0);
+    let (a12, b1) = (model.a12, largest_valve_gain(c, h, at.stroke));
+    // The plant.
+    let m_plant = m * corner.moving_mass;
+    let a12_plant = a12 * corner.bulk_modulus;
+    let b1_plant = b1 * corner.bulk_modulus * corner.valve_gain;
+    let lag = c.spool_time_constant;
+    // Continuous plant and input, augmented for the zero-order hold: exp([[A, B], [0, 0]] T).
+    let mut aug = Matrix5::<f64>::zeros();
+    aug[(0, 1)] = 1.0;
+    aug[(1, 2)] = 1.0 / m_plant;
+    aug[(2, 1)] = a12_plant;
+    if lag > 0.0 {
+        aug[(2, 3)] = b1_plant;
+        aug[(3, 3)] = -1.0 / lag;
+        aug[(3, 4)] = 1.0 / lag;
+    } else {
+        aug[(2, 4)] = b1_plant;
+    }
+    let discrete = exponential(&(aug * t));
+    let mut phi: Matrix4<f64> = discrete.fixed_view::<4, 4>(0, 0).into_owned();
+    let gamma: Vector4<f64> = discrete.fixed_view::<4, 1>(0, 4).into_owned();
+    if lag <= 0.0 {
+        // exp(0) = 1 for the unused state: made inert.
+        phi[(3, 3)] = 0.0;
+    }
+    // The controller on the model (eqs. 36–41 as `cylinder_control` computes them):
+    // u = −drift/b₁ − k·S, S = F/M + c₂v + c₁y,
+    // drift = (a₁₂/ḡ)(v + ½T·F/M) + c₂F + M·c₁v.
+    let g = design.valve_gain_bound;
+    let k = match design.boundary_layer {
+        Some(phi) => design.layer_gain / phi,
+        None => m / (b1 * g * t),
+    };
+    let surface = [design.c1, design.c2, 1.0 / m];
+    let drift = [0.0, a12 / g + m * design.c1, a12 / g * 0.5 * t / m + design.c2];
+    let mut gains = Vector4::<f64>::zeros();
+    for i in 0..3 {
+        gains[i] = drift[i] / b1 + k * surface[i];
+    }
+    phi - gamma * gains.transpose()
+}
+
+/// e^A by scaling and squaring a Taylor series: A is scaled to a norm below ½, where 18
+/// terms are exact to rounding, and squared back. (nalgebra's `exp` needs its std feature,
+/// which the `no_std` control crate beside this must not get.)
+fn exponential(a: &Matrix5<f64>) -> Matrix5<f64> {
+    let norm = a.abs().row_sum().max();
+    let squarings = if norm > 0.5 { (norm / 0.5).log2().ceil() as i32 } else { 0 };
+    let scaled = a / 2f64.powi(squarings);
+    let (mut sum, mut term) = (Matrix5::identity(), Matrix5::identity());
+    for k in 1..=18 {
+        term = term * scaled / k as f64;
+        sum += term;
+    }
+    for _ in 0..squarings {
+        sum = sum * sum;
+    }
+    sum
+}
+
+/// Each cylinder's (stroke, reflected mass) operating points over the joint box: per stroke
+/// bin the lightest and the heaviest reflected mass, clamped as the axis controller clamps
+/// it.
+pub fn operating_points(model: &ReferenceModel) -> [Vec<OperatingPoint>; 3] {
+    let l = model.limits();
+    let samples = |lo: f64, hi: f64| (0..POSE_GRID).map(move |i| lo + (hi - lo) * i as f64 / (POSE_GRID - 1) as f64);
+    let mut pairs: [Vec<(f64, f64)>; 3] = Default::default();
+    for a in samples(l.lower[0], l.upper[0]) {
+        for b in samples(l.lower[1], l.upper[1]) {
+            for c in samples(l.lower[2], l.upper[2]) {
+                let q = Vector3::new(a, b, c);
+                let (y, arms, d) = (model.cylinder_positions(&q), model.moment_arms(&q), model.inertia_matrix(&q));
+                for (i, list) in pairs.iter_mut().enumerate() {
+                    let nominal = model.parameters().cylinders[i].moving_mass;
+                    let reflected = d[(i, i)] / (arms[i] * arms[i]).max(f64::MIN_POSITIVE);
+                    // A cylinder that cannot reach its joint's range is reported by the reach
+                    // check; here its stroke is clamped as the plant clamps it.
+                    let stroke = y[i].clamp(0.0, model.parameters().cylinders[i].stroke);
+                    list.push((stroke, reflected.clamp(MASS_RANGE.0 * nominal, MASS_RANGE.1 * nominal)));
+                }
+            }
+        }
+    }
+    pairs.map(|list| bin(&list))
+}
+
+fn bin(pairs: &[(f64, f64)]) -> Vec<OperatingPoint> {
+    let lo = pairs.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let hi = pairs.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    let width = (hi - lo).max(f64::MIN_POSITIVE);
+    // Per bin, the (stroke, mass) of the lightest and of the heaviest reflected mass.
+    type Extremes = ((f64, f64), (f64, f64));
+    let mut bins: Vec<Option<Extremes>> = vec![None; STROKE_BINS];
+    for &(y, m) in pairs {
+        let i = (((y - lo) / width * STROKE_BINS as f64) as usize).min(STROKE_BINS - 1);
+        let entry = bins[i].get_or_insert(((y, m), (y, m)));
+        if m < entry.0.1 {
+            entry.0 = (y, m);
+        }
+        if m > entry.1.1 {
+            entry.1 = (y, m);
+        }
+    }
+    bins.into_iter()
+        .flatten()
+        .flat_map(|(light, heavy)| [light, heavy])
+        .map(|(stroke, mass)| OperatingPoint { stroke, mass })
+        .collect()
+}
+
+/// The smallest valve-gain ratio ≥ 1 at which the loop is unstable at some point, or
+/// `None` below [`VALVE_GAIN_SEARCH_MAX`].
+fn valve_gain_limit(
+    c: &CylinderParameters,
+    h: &HydraulicParameters,
+    design: &LoopDesign,
+    points: &[OperatingPoint],
+) -> Option<f64> {
+    let unstable = |g: f64| {
+        points.iter().any(|p| pole_radius(c, h, design, *p, Corner { valve_gain: g, ..Corner::NOMINAL }) >= 1.0)
+    };
+    if unstable(1.0) {
+        return Some(1.0);
+    }
+    // Geometric steps of 2 %, then bisection inside the first unstable step.
+    let step: f64 = 1.02;
+    let mut stable = 1.0;
+    while stable * step <= VALVE_GAIN_SEARCH_MAX {
+        let next = stable * step;
+        if unstable(next) {
+            let mut hi = next;
+            for _ in 0..20 {
+                let mid = 0.5 * (stable + hi);
+                if unstable(mid) { hi = mid } else { stable = mid }
+            }
+            return Some(hi);
+        }
+        stable = next;
+    }
+    None
+}
+
+/// Every cylinder loop's margins for a model, its hydraulic gains and its uncertainty.
+pub fn margins(model: &ReferenceModel, design: &LoopDesign, box_: &Uncertainty) -> Stability {
+    let points = operating_points(model);
+    let p = model.parameters();
+    let corners: Vec<Corner> = core::iter::once(Corner::NOMINAL)
+        .chain(box_.corners().iter().map(|&(valve_gain, bulk_modulus, moving_mass)| Corner {
+            valve_gain,
+            bulk_modulus,
+            moving_mass,
+        }))
+        .collect();
+    let cylinders = Joint::ALL.map(|j| {
+        let (c, pts) = (&p.cylinders[j.index()], &points[j.index()]);
+        let mut worst = (0.0, Corner::NOMINAL, OperatingPoint { stroke: 0.0, mass: c.moving_mass });
+        for point in pts {
+            for corner in &corners {
+                let r = pole_radius(c, &p.hydraulics, design, *point, *corner);
+                if r > worst.0 {
+                    worst = (r, *corner, *point);
+                }
+            }
+        }
+        let omega = |pt: &OperatingPoint| oil_column_frequency(c, &p.hydraulics, *pt);
+        let oil_column = pts.iter().map(omega).fold((f64::INFINITY, 0.0_f64), |(lo, hi), w| (lo.min(w), hi.max(w)));
+        CylinderMargin {
+            oil_column,
+            valve_gain_limit: valve_gain_limit(c, &p.hydraulics, design, pts),
+            worst_pole_radius: worst.0,
+            worst_corner: worst.1,
+            worst_point: worst.2,
+        }
+    });
+    Stability { cylinders }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cylinder(spool: f64) -> (CylinderParameters, HydraulicParameters) {
+        let (bore, rod): (f64, f64) = (0.055, 0.030);
+        let c = CylinderParameters {
+            head_area: core::f64::consts::FRAC_PI_4 * bore * bore,
+            annulus_area: core::f64::consts::FRAC_PI_4 * (bore * bore - rod * rod),
+            stroke: 0.38,
+            retracted_length: 0.8,
+            hose_volume: 1e-4,
+            moving_mass: 300.0,
+            coulomb_friction: 0.0,
+            viscous_friction: 0.0,
+            breakaway_friction: 0.0,
+            breakaway_velocity: 0.01,
+            load_pin: true,
+            flow_gain: 1.8e-8,
+            voltage_min: -10.0,
+            voltage_max: 10.0,
+            spool_time_constant: spool,
+        };
+        let h = HydraulicParameters {
+            supply_pressure: 16e6,
+            tank_pressure: 0.0,
+            relief_pressure: 17.5e6,
+            bulk_modulus: 1e9,
+            internal_leakage: 0.0,
+        };
+        (c, h)
+    }
+
+    fn design(bound: f64, layer: Option<f64>) -> LoopDesign {
+        LoopDesign {
+            c1: 100.0,
+            c2: 20.0,
+            layer_gain: 6.0,
+            boundary_layer: layer,
+            valve_gain_bound: bound,
+            sample_time: 1e-3,
+        }
+    }
+
+    /// The design the cylinder controller had before issue 25 (ḡ = 1) loses stability at
+    /// g = 1/(1 − c₂/(T ω_h²)) where the oil column is stiff, the limit of the
+    /// singular-perturbation argument in paper-notes, and near g = 2 (the sampled surface's
+    /// own limit, S ← (1 − g)S) where it is soft: the sampled linearisation must agree with
+    /// both to a few per cent.
+    #[test]
+    fn the_model_design_loses_stability_where_the_analysis_says() {
+        let (c, h) = cylinder(0.0);
+        let d = design(1.0, None);
+        for (stroke, mass, stiff) in [(0.02, 60.0, true), (0.1, 40.0, true), (0.02, 120.0, true), (0.3, 3000.0, false)]
+        {
+            let at = OperatingPoint { stroke, mass };
+            let w2 = oil_column_frequency(&c, &h, at).powi(2);
+            let predicted = if stiff { 1.0 / (1.0 - d.c2 / (d.sample_time * w2)) } else { 2.0 };
+            let limit = valve_gain_limit(&c, &h, &d, &[at]).unwrap_or(f64::INFINITY);
+            assert!(
+                (limit / predicted - 1.0).abs() < 0.03,
+                "ω_h {} rad/s: limit {limit}, predicted {predicted}",
+                w2.sqrt()
+            );
+        }
+    }
+
+    /// Designed for ḡ = 2, the same loop holds over [0.5, 2] everywhere.
+    #[test]
+    fn a_loop_designed_for_twice_the_valve_gain_holds_over_its_box() {
+        let (c, h) = cylinder(0.0);
+        let d = design(2.0, None);
+        for (stroke, mass) in [(0.02, 120.0), (0.19, 300.0), (0.3, 900.0)] {
+            let at = OperatingPoint { stroke, mass };
+            for g in [0.5, 1.0, 1.5, 2.0] {
+                let r = pole_radius(&c, &h, &d, at, Corner { valve_gain: g, ..Corner::NOMINAL });
+                assert!(r < 1.0, "g {g} at {at:?}: radius {r}");
+            }
+            assert!(valve_gain_limit(&c, &h, &d, &[at]).is_none_or(|l| l > 2.0));
+        }
+    }
+
+    /// The linearised loop's pole radius against a brute-force simulation of the same
+    /// linear loop: the continuous plant integrated in small steps under the held command,
+    /// the controller sampled. The growth per sample over many samples is the radius.
+    #[test]
+    fn the_pole_radius_agrees_with_a_brute_force_simulation_of_the_linear_loop() {
+        for (spool, bound, layer, g) in
+            [(0.0, 1.0, None, 1.3), (0.0, 2.0, None, 2.0), (0.0, 2.0, None, 0.5), (0.004, 2.0, Some(12.0), 1.0)]
+        {
+            let (c, h) = cylinder(spool);
+            let d = design(bound, layer);
+            let at = OperatingPoint { stroke: 0.05, mass: 200.0 };
+            let corner = Corner { valve_gain: g, ..Corner::NOMINAL };
+            let radius = pole_radius(&c, &h, &d, at, corner);
+            let simulated = simulated_growth(&c, &h, &d, at, corner);
+            assert!(
+                (simulated - radius).abs() < 2e-3,
+                "spool {spool}, ḡ {bound}, layer {layer:?}, g {g}: radius {radius}, simulated {simulated}"
+            );
+        }
+    }
+
+    /// The per-sample growth of the linear loop's response, by integration (RK4, 200 steps
+    /// per sample) rather than by the matrix exponential.
+    fn simulated_growth(
+        c: &CylinderParameters,
+        h: &HydraulicParameters,
+        d: &LoopDesign,
+        at: OperatingPoint,
+        corner: Corner,
+    ) -> f64 {
+        let model = force_model(c, h, at.stroke, h.tank_pressure, h.supply_pressure, 1.0);
+        let (a12, b1) = (model.a12, largest_valve_gain(c, h, at.stroke));
+        let m = at.mass;
+        let (mp, a12p, b1p) =
+            (m * corner.moving_mass, a12 * corner.bulk_modulus, b1 * corner.bulk_modulus * corner.valve_gain);
+        let lag = c.spool_time_constant;
+        let g = d.valve_gain_bound;
+        let k = match d.boundary_layer {
+            Some(phi) => d.layer_gain / phi,
+            None => m / (b1 * g * d.sample_time),
+        };
+        // x = (y, v, F, u_v)
+        let deriv = |x: [f64; 4], u: f64| {
+            let uv = if lag > 0.0 { x[3] } else { u };
+            [x[1], x[2] / mp, a12p * x[1] + b1p * uv, if lag > 0.0 { (u - x[3]) / lag } else { 0.0 }]
+        };
+        let mut x = [1e-3, 0.01, 50.0, 0.0];
+        let steps = 200;
+        let dt = d.sample_time / steps as f64;
+        let norm = |x: &[f64; 4]| (x[0] * 1e3).hypot(x[1] * 1e2).hypot(x[2] * 1e-2).hypot(x[3]);
+        let (warmup, measured) = (2000, 2000);
+        let mut log_growth = 0.0;
+        for sample in 0..warmup + measured {
+            let s = x[2] / m + d.c2 * x[1] + d.c1 * x[0];
+            let drift = a12 / g * (x[1] + 0.5 * d.sample_time * x[2] / m) + d.c2 * x[2] + m * d.c1 * x[1];
+            let u = -drift / b1 - k * s;
+            let before = norm(&x);
+            for _ in 0..steps {
+                let add = |a: [f64; 4], b: [f64; 4], f: f64| core::array::from_fn(|i| a[i] + f * b[i]);
+                let k1 = deriv(x, u);
+                let k2 = deriv(add(x, k1, 0.5 * dt), u);
+                let k3 = deriv(add(x, k2, 0.5 * dt), u);
+                let k4 = deriv(add(x, k3, dt), u);
+                x = core::array::from_fn(|i| x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+            }
+            // Renormalise so that neither growth nor decay leaves the float range.
+            let after = norm(&x);
+            if sample >= warmup {
+                log_growth += (after / before).ln();
+            }
+            x = x.map(|v| v / after);
+        }
+        (log_growth / measured as f64).exp()
+    }
+}

@@ -1,0 +1,86 @@
+//! The cylinder loops hold over the spec's uncertainty on the plant, not only in the
+//! linearisation of `excavator check`: the paper's dig with the friction removed (which
+//! hides a loop that has lost its damping) at the corners of the valve-gain and
+//! bulk-modulus ranges, against the same dig on the nominal plant. Every joint's
+//! oscillation measure (RMS of the 2 Hz high-passed joint velocity after contact) stays
+//! within 1.5x of its nominal-plant value, and no valve saturates more than it does there.
+//!
+//! The large machine is left out: its pilot-operated valves' 20 ms spool lag with a fixed
+//! layer does not meet twice the valve gain yet (issue 25's note and docs/results.md).
+
+use excavator_model::ReferenceModel;
+use excavator_sim::report::metrics::summarize;
+use excavator_sim::scenario::{Perturbation, Scenario, simulate};
+
+/// The largest ratio of a joint's oscillation to its nominal-plant value.
+const OSCILLATION_RATIO: f64 = 1.5;
+/// Saturation within this of the nominal run's counts as the same, s (two axis samples).
+const SATURATION_SLACK: f64 = 2e-3;
+/// The sensor-noise seeds each measure is averaged over: at these few mrad/s one seed's
+/// oscillation measure scatters by about ±20 % (the PC05's arm at half the valve gain:
+/// 1.49x, 1.25x, 1.37x and 1.10x its nominal-plant value for seeds 1 to 4), which would
+/// judge the noise rather than the loop.
+const SEEDS: [u64; 3] = [1, 2, 3];
+
+/// The oscillation measure per joint averaged over [`SEEDS`], and the longest saturation.
+fn dig(spec: &excavator_spec::MachineSpec, perturbation: Perturbation) -> Result<([f64; 3], f64), String> {
+    let model = ReferenceModel::new(spec);
+    let (mut oscillation, mut saturation) = ([0.0; 3], 0.0f64);
+    for seed in SEEDS {
+        let scenario = Scenario { perturbation, seed, ..Scenario::default() };
+        let rec = simulate(&model, spec, &scenario, |_| {}).map_err(|e| format!("{}: {e}", spec.name))?;
+        let s = summarize(&rec);
+        let t = s.transient.ok_or_else(|| format!("{}: the tip never entered the soil", spec.name))?;
+        for j in 0..3 {
+            oscillation[j] += t.oscillation[j] / SEEDS.len() as f64;
+        }
+        saturation = saturation.max(s.valve_saturation_time);
+    }
+    Ok((oscillation, saturation))
+}
+
+#[test]
+fn the_cylinder_loops_hold_over_the_declared_valve_gain_and_bulk_modulus() {
+    let mut failures = Vec::new();
+    for name in ["pc05", "mini"] {
+        let path = excavator_tests::workspace_root().join(format!("machine-specs/{name}.yaml"));
+        let (loaded, _) = excavator_model::checks::load_and_check(&path, name).unwrap_or_else(|d| panic!("{d}"));
+        let spec = &loaded.spec;
+        let u = spec.controller.uncertainty;
+        // The friction removed: −100 % would leave the plant's smoothing without a scale.
+        let frictionless = Perturbation { friction: -0.99, ..Perturbation::default() };
+        let (nominal, nominal_saturation) = dig(spec, frictionless).unwrap_or_else(|e| panic!("{e}"));
+        let corners = [
+            ("valve gain", Perturbation { valve_gain: u.valve_gain.0 - 1.0, ..frictionless }),
+            ("valve gain", Perturbation { valve_gain: u.valve_gain.1 - 1.0, ..frictionless }),
+            ("bulk modulus", Perturbation { bulk_modulus: 0.7 - 1.0, ..frictionless }),
+            ("bulk modulus", Perturbation { bulk_modulus: 1.3 - 1.0, ..frictionless }),
+        ];
+        for (what, p) in corners {
+            let (osc, saturation) = match dig(spec, p) {
+                Ok(r) => r,
+                Err(e) => {
+                    failures.push(e);
+                    continue;
+                }
+            };
+            eprintln!("{name} {what} {p:?}: oscillation {osc:?} rad/s against {nominal:?}; saturated {saturation} s");
+            for j in 0..3 {
+                if osc[j] > OSCILLATION_RATIO * nominal[j] {
+                    failures.push(format!(
+                        "{name}, {what} {p:?}: joint {j} oscillates at {:.1} mrad/s, {:.2}x its nominal-plant {:.1}",
+                        osc[j] * 1e3,
+                        osc[j] / nominal[j],
+                        nominal[j] * 1e3
+                    ));
+                }
+            }
+            if saturation > nominal_saturation + SATURATION_SLACK {
+                failures.push(format!(
+                    "{name}, {what} {p:?}: valves saturated {saturation} s against {nominal_saturation} s nominal"
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -31,6 +31,10 @@ enum Command {
     Check {
         /// The spec (YAML); without it, the built-in PC05 spec.
         spec: Option<PathBuf>,
+        /// `text` (the summary and margins) or `json` (the cylinder loops' margins:
+        /// {"stability": {"cylinders": {NAME: {"valve_gain_limit", "worst_pole_radius", …}}}}).
+        #[arg(long, value_enum, default_value = "text")]
+        format: spec_arg::CheckFormat,
     },
     /// Evaluate the model on JSON lines from stdin: each line {"q": [θ2, θ3, θ4], "qd":
     /// [...], "qdd": [...]} (qdd optional, zero if absent) gives one line of D, C, C_qd, G,
@@ -98,7 +102,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         // The main job: PC05 digging sandy loam under impedance control, into out/.
         None => simulate::default_job(),
-        Some(Command::Check { spec }) => spec_arg::check(spec.as_deref()),
+        Some(Command::Check { spec, format }) => spec_arg::check(spec.as_deref(), format),
         Some(Command::Eval { spec: Some(spec), .. }) => eval::eval_spec(&spec),
         Some(Command::Eval { machine, .. }) => eval::eval_machine(machine.as_deref().unwrap_or_default()),
         Some(Command::Expand { spec }) => expand::expand(&spec),

@@ -345,3 +345,20 @@ fn expand_of_a_bad_spec_reports_it() {
     let o = excavator(&["expand", "machine-specs/no-such-machine.yaml"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// `check --format json` reports each cylinder loop's margins by the cylinder's name, and
+/// the built-in PC05 meets the twice-the-valve-gain its spec declares.
+#[test]
+fn check_reports_the_cylinder_loops_margins_as_json() {
+    let o = excavator(&["check", "--format", "json", "machine-specs/pc05.yaml"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap_or_else(|e| panic!("{e}: {}", stdout(&o)));
+    for name in ["boom", "arm", "bucket"] {
+        let c = &v["stability"]["cylinders"][name];
+        let limit = c["valve_gain_limit"].as_f64().unwrap_or(f64::INFINITY);
+        let radius = c["worst_pole_radius"].as_f64().unwrap_or(f64::NAN);
+        assert!(limit > 2.0, "{name}: valve-gain limit {limit}\n{v}");
+        assert!(radius > 0.0 && radius < 1.0, "{name}: worst pole radius {radius}\n{v}");
+    }
+}

@@ -79,7 +79,7 @@ hydraulics:
 
 controller:
   sample_time: 10 ms                    # PUB: paper §5.3 (the PC's impedance loop)
-  axis_sample_time: 1 ms                # EST: the digital axis controllers close the cylinder loops (paper §5.1); 1 kHz keeps the oil-column resonance (√(|a12|/M) up to ~250 rad/s) well below the sample rate
+  axis_sample_time: 1 ms                # EST: the digital axis controllers close the cylinder loops (paper §5.1); 1 kHz keeps the oil-column resonance (√(|a12|/M): 29-319 rad/s over the reachable poses, `excavator check`) below the sample rate
   impedance:
     mass: 100                           # PUB: M_t = 100 I3 (paper §5.2)
     damping: 5000                       # PUB: B_t = 5000 I3
@@ -107,6 +107,13 @@ controller:
     release_threshold: 200 N            # EST
     force_integral_gain: 5 1/s          # EST: removes the static force error within ~0.5 s
     force_damping: 5000 N s/m           # EST: the target impedance's B_t, for a like-for-like comparison
+  # What the laws must tolerate (ratios of the machine's value to this spec's): the cylinder
+  # loops are designed for the upper valve-gain bound and `excavator check` verifies them at
+  # every corner of the box (paper-notes, "the cylinder loops' margins").
+  uncertainty:
+    valve_gain: [0.5, 2]                # EST: the valve flow constant's range, 0.9e-8 to 3.6e-8 about 1.8e-8 (parameter notes §1.2)
+    bulk_modulus: [0.7, 1.4]            # EST: β_e 0.7 to 1.4 GPa about 1.0 GPa (parameter notes §1.2)
+    moving_mass: [0.7, 1.3]             # EST: the arm axis's 1.2e3 to 1.9e3 kg about 1.5e3 (parameter notes §1.2), rounded out to ±30 %
 
 can:
   bitrate: 250 kbit/s                   # PUB: paper §5.3

@@ -16,3 +16,22 @@ mod outputs;
 mod readers;
 mod signals;
 mod summaries;
+
+/// The suite's size is part of its promise (issue 18: at least 150 cases across the
+/// subcommands), so that a class cannot quietly shrink to a token case or two.
+#[test]
+fn the_suite_has_at_least_150_cases() {
+    let per_class = [
+        ("readers", readers::cases().len()),
+        ("logs", logs::cases().len()),
+        ("eval", eval::cases().len()),
+        ("summaries", summaries::cases().len()),
+        ("outputs", outputs::cases().len()),
+        ("signals", signals::cases().len()),
+    ];
+    let total: usize = per_class.iter().map(|(_, n)| n).sum();
+    assert!(total >= 150, "the hostile-input suite has {total} cases: {per_class:?}");
+    for (class, n) in per_class {
+        assert!(n >= 5, "the {class} class has only {n} cases");
+    }
+}

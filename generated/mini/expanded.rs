@@ -796,6 +796,7 @@ pub mod can {
         /// boom_head_pressure: head_pressure.boom, in Pa in [0, 25000000] Pa; bits 48|16 little-endian, unsigned, × 1000 + 0.
         pub boom_head_pressure: f64,
     }
+    #[allow(clippy::self_named_constructors)]
     impl BoomStatus {
         pub const NAME: &'static str = "boom_status";
         pub const ID: u32 = 0x181;
@@ -822,16 +823,12 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let [boom_angle, boom_ram_force, boom_piston_velocity, boom_head_pressure] = decode_layout_0(
-                Self::NAME,
-                &Self::SIGNALS,
-                data,
-            )?;
+            let values = decode_layout_0(Self::NAME, &Self::SIGNALS, data)?;
             Ok(Self {
-                boom_angle,
-                boom_ram_force,
-                boom_piston_velocity,
-                boom_head_pressure,
+                boom_angle: values[0],
+                boom_ram_force: values[1],
+                boom_piston_velocity: values[2],
+                boom_head_pressure: values[3],
             })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
@@ -861,6 +858,7 @@ pub mod can {
         /// arm_head_pressure: head_pressure.arm, in Pa in [0, 25000000] Pa; bits 48|16 little-endian, unsigned, × 1000 + 0.
         pub arm_head_pressure: f64,
     }
+    #[allow(clippy::self_named_constructors)]
     impl ArmStatus {
         pub const NAME: &'static str = "arm_status";
         pub const ID: u32 = 0x182;
@@ -887,16 +885,12 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let [arm_angle, arm_ram_force, arm_piston_velocity, arm_head_pressure] = decode_layout_0(
-                Self::NAME,
-                &Self::SIGNALS,
-                data,
-            )?;
+            let values = decode_layout_0(Self::NAME, &Self::SIGNALS, data)?;
             Ok(Self {
-                arm_angle,
-                arm_ram_force,
-                arm_piston_velocity,
-                arm_head_pressure,
+                arm_angle: values[0],
+                arm_ram_force: values[1],
+                arm_piston_velocity: values[2],
+                arm_head_pressure: values[3],
             })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
@@ -926,6 +920,7 @@ pub mod can {
         /// bucket_head_pressure: head_pressure.bucket, in Pa in [0, 25000000] Pa; bits 48|16 little-endian, unsigned, × 1000 + 0.
         pub bucket_head_pressure: f64,
     }
+    #[allow(clippy::self_named_constructors)]
     impl BucketStatus {
         pub const NAME: &'static str = "bucket_status";
         pub const ID: u32 = 0x183;
@@ -952,13 +947,12 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let [bucket_angle, bucket_ram_force, bucket_piston_velocity,
-            bucket_head_pressure] = decode_layout_0(Self::NAME, &Self::SIGNALS, data)?;
+            let values = decode_layout_0(Self::NAME, &Self::SIGNALS, data)?;
             Ok(Self {
-                bucket_angle,
-                bucket_ram_force,
-                bucket_piston_velocity,
-                bucket_head_pressure,
+                bucket_angle: values[0],
+                bucket_ram_force: values[1],
+                bucket_piston_velocity: values[2],
+                bucket_head_pressure: values[3],
             })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
@@ -988,6 +982,7 @@ pub mod can {
         /// supply: supply_pressure, in Pa in [0, 25000000] Pa; bits 48|16 little-endian, unsigned, × 1000 + 0.
         pub supply: f64,
     }
+    #[allow(clippy::self_named_constructors)]
     impl RodPressures {
         pub const NAME: &'static str = "rod_pressures";
         pub const ID: u32 = 0x184;
@@ -1014,16 +1009,12 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let [boom_rod_pressure, arm_rod_pressure, bucket_rod_pressure, supply] = decode_layout_1(
-                Self::NAME,
-                &Self::SIGNALS,
-                data,
-            )?;
+            let values = decode_layout_1(Self::NAME, &Self::SIGNALS, data)?;
             Ok(Self {
-                boom_rod_pressure,
-                arm_rod_pressure,
-                bucket_rod_pressure,
-                supply,
+                boom_rod_pressure: values[0],
+                arm_rod_pressure: values[1],
+                bucket_rod_pressure: values[2],
+                supply: values[3],
             })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
@@ -1047,6 +1038,7 @@ pub mod can {
         /// enable: axis_enable, a plain number in [0, 1]; bits 0|1 little-endian, unsigned, × 1 + 0.
         pub enable: f64,
     }
+    #[allow(clippy::self_named_constructors)]
     impl AxisCommand {
         pub const NAME: &'static str = "axis_command";
         pub const ID: u32 = 0x200;
@@ -1068,8 +1060,8 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let [enable] = decode_layout_2(Self::NAME, &Self::SIGNALS, data)?;
-            Ok(Self { enable })
+            let values = decode_layout_2(Self::NAME, &Self::SIGNALS, data)?;
+            Ok(Self { enable: values[0] })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
@@ -1089,6 +1081,7 @@ pub mod can {
         /// boom_force_setpoint: force_setpoint.boom, in N in [-120000, 120000] N; bits 48|16 little-endian, signed, × 4 + 0.
         pub boom_force_setpoint: f64,
     }
+    #[allow(clippy::self_named_constructors)]
     impl BoomSetpoint {
         pub const NAME: &'static str = "boom_setpoint";
         pub const ID: u32 = 0x201;
@@ -1115,17 +1108,12 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let [boom_position_setpoint, boom_velocity_setpoint,
-            boom_acceleration_setpoint, boom_force_setpoint] = decode_layout_3(
-                Self::NAME,
-                &Self::SIGNALS,
-                data,
-            )?;
+            let values = decode_layout_3(Self::NAME, &Self::SIGNALS, data)?;
             Ok(Self {
-                boom_position_setpoint,
-                boom_velocity_setpoint,
-                boom_acceleration_setpoint,
-                boom_force_setpoint,
+                boom_position_setpoint: values[0],
+                boom_velocity_setpoint: values[1],
+                boom_acceleration_setpoint: values[2],
+                boom_force_setpoint: values[3],
             })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
@@ -1155,6 +1143,7 @@ pub mod can {
         /// arm_force_setpoint: force_setpoint.arm, in N in [-120000, 120000] N; bits 48|16 little-endian, signed, × 4 + 0.
         pub arm_force_setpoint: f64,
     }
+    #[allow(clippy::self_named_constructors)]
     impl ArmSetpoint {
         pub const NAME: &'static str = "arm_setpoint";
         pub const ID: u32 = 0x202;
@@ -1181,13 +1170,12 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let [arm_position_setpoint, arm_velocity_setpoint, arm_acceleration_setpoint,
-            arm_force_setpoint] = decode_layout_3(Self::NAME, &Self::SIGNALS, data)?;
+            let values = decode_layout_3(Self::NAME, &Self::SIGNALS, data)?;
             Ok(Self {
-                arm_position_setpoint,
-                arm_velocity_setpoint,
-                arm_acceleration_setpoint,
-                arm_force_setpoint,
+                arm_position_setpoint: values[0],
+                arm_velocity_setpoint: values[1],
+                arm_acceleration_setpoint: values[2],
+                arm_force_setpoint: values[3],
             })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
@@ -1217,6 +1205,7 @@ pub mod can {
         /// bucket_force_setpoint: force_setpoint.bucket, in N in [-120000, 120000] N; bits 48|16 little-endian, signed, × 4 + 0.
         pub bucket_force_setpoint: f64,
     }
+    #[allow(clippy::self_named_constructors)]
     impl BucketSetpoint {
         pub const NAME: &'static str = "bucket_setpoint";
         pub const ID: u32 = 0x203;
@@ -1243,17 +1232,12 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let [bucket_position_setpoint, bucket_velocity_setpoint,
-            bucket_acceleration_setpoint, bucket_force_setpoint] = decode_layout_3(
-                Self::NAME,
-                &Self::SIGNALS,
-                data,
-            )?;
+            let values = decode_layout_3(Self::NAME, &Self::SIGNALS, data)?;
             Ok(Self {
-                bucket_position_setpoint,
-                bucket_velocity_setpoint,
-                bucket_acceleration_setpoint,
-                bucket_force_setpoint,
+                bucket_position_setpoint: values[0],
+                bucket_velocity_setpoint: values[1],
+                bucket_acceleration_setpoint: values[2],
+                bucket_force_setpoint: values[3],
             })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
@@ -1277,6 +1261,7 @@ pub mod can {
         /// stop: emergency_stop, a plain number in [0, 1]; bits 0|1 little-endian, unsigned, × 1 + 0.
         pub stop: f64,
     }
+    #[allow(clippy::self_named_constructors)]
     impl EmergencyStop {
         pub const NAME: &'static str = "emergency_stop";
         pub const ID: u32 = 0x80;
@@ -1298,8 +1283,8 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let [stop] = decode_layout_2(Self::NAME, &Self::SIGNALS, data)?;
-            Ok(Self { stop })
+            let values = decode_layout_2(Self::NAME, &Self::SIGNALS, data)?;
+            Ok(Self { stop: values[0] })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
@@ -1976,133 +1961,117 @@ pub mod can {
         ) -> Result<usize, CanError> {
             match index {
                 0 => {
-                    let [boom_angle, boom_ram_force, boom_piston_velocity,
-                    boom_head_pressure] = signal_values(BoomStatus::NAME, values)?;
+                    let values: [f64; 4] = signal_values(BoomStatus::NAME, values)?;
                     Ok(
                         put_bytes(
                             data,
                             &BoomStatus {
-                                boom_angle,
-                                boom_ram_force,
-                                boom_piston_velocity,
-                                boom_head_pressure,
+                                boom_angle: values[0],
+                                boom_ram_force: values[1],
+                                boom_piston_velocity: values[2],
+                                boom_head_pressure: values[3],
                             }
                                 .encode()?,
                         ),
                     )
                 }
                 1 => {
-                    let [arm_angle, arm_ram_force, arm_piston_velocity, arm_head_pressure,
-                    ] = signal_values(ArmStatus::NAME, values)?;
+                    let values: [f64; 4] = signal_values(ArmStatus::NAME, values)?;
                     Ok(
                         put_bytes(
                             data,
                             &ArmStatus {
-                                arm_angle,
-                                arm_ram_force,
-                                arm_piston_velocity,
-                                arm_head_pressure,
+                                arm_angle: values[0],
+                                arm_ram_force: values[1],
+                                arm_piston_velocity: values[2],
+                                arm_head_pressure: values[3],
                             }
                                 .encode()?,
                         ),
                     )
                 }
                 2 => {
-                    let [bucket_angle, bucket_ram_force, bucket_piston_velocity,
-                    bucket_head_pressure] = signal_values(BucketStatus::NAME, values)?;
+                    let values: [f64; 4] = signal_values(BucketStatus::NAME, values)?;
                     Ok(
                         put_bytes(
                             data,
                             &BucketStatus {
-                                bucket_angle,
-                                bucket_ram_force,
-                                bucket_piston_velocity,
-                                bucket_head_pressure,
+                                bucket_angle: values[0],
+                                bucket_ram_force: values[1],
+                                bucket_piston_velocity: values[2],
+                                bucket_head_pressure: values[3],
                             }
                                 .encode()?,
                         ),
                     )
                 }
                 3 => {
-                    let [boom_rod_pressure, arm_rod_pressure, bucket_rod_pressure, supply,
-                    ] = signal_values(RodPressures::NAME, values)?;
+                    let values: [f64; 4] = signal_values(RodPressures::NAME, values)?;
                     Ok(
                         put_bytes(
                             data,
                             &RodPressures {
-                                boom_rod_pressure,
-                                arm_rod_pressure,
-                                bucket_rod_pressure,
-                                supply,
+                                boom_rod_pressure: values[0],
+                                arm_rod_pressure: values[1],
+                                bucket_rod_pressure: values[2],
+                                supply: values[3],
                             }
                                 .encode()?,
                         ),
                     )
                 }
                 4 => {
-                    let [enable] = signal_values(AxisCommand::NAME, values)?;
-                    Ok(put_bytes(data, &AxisCommand { enable }.encode()?))
+                    let values: [f64; 1] = signal_values(AxisCommand::NAME, values)?;
+                    Ok(put_bytes(data, &AxisCommand { enable: values[0] }.encode()?))
                 }
                 5 => {
-                    let [boom_position_setpoint, boom_velocity_setpoint,
-                    boom_acceleration_setpoint, boom_force_setpoint] = signal_values(
-                        BoomSetpoint::NAME,
-                        values,
-                    )?;
+                    let values: [f64; 4] = signal_values(BoomSetpoint::NAME, values)?;
                     Ok(
                         put_bytes(
                             data,
                             &BoomSetpoint {
-                                boom_position_setpoint,
-                                boom_velocity_setpoint,
-                                boom_acceleration_setpoint,
-                                boom_force_setpoint,
+                                boom_position_setpoint: values[0],
+                                boom_velocity_setpoint: values[1],
+                                boom_acceleration_setpoint: values[2],
+                                boom_force_setpoint: values[3],
                             }
                                 .encode()?,
                         ),
                     )
                 }
                 6 => {
-                    let [arm_position_setpoint, arm_velocity_setpoint,
-                    arm_acceleration_setpoint, arm_force_setpoint] = signal_values(
-                        ArmSetpoint::NAME,
-                        values,
-                    )?;
+                    let values: [f64; 4] = signal_values(ArmSetpoint::NAME, values)?;
                     Ok(
                         put_bytes(
                             data,
                             &ArmSetpoint {
-                                arm_position_setpoint,
-                                arm_velocity_setpoint,
-                                arm_acceleration_setpoint,
-                                arm_force_setpoint,
+                                arm_position_setpoint: values[0],
+                                arm_velocity_setpoint: values[1],
+                                arm_acceleration_setpoint: values[2],
+                                arm_force_setpoint: values[3],
                             }
                                 .encode()?,
                         ),
                     )
                 }
                 7 => {
-                    let [bucket_position_setpoint, bucket_velocity_setpoint,
-                    bucket_acceleration_setpoint, bucket_force_setpoint] = signal_values(
-                        BucketSetpoint::NAME,
-                        values,
-                    )?;
+                    let values: [f64; 4] = signal_values(BucketSetpoint::NAME, values)?;
                     Ok(
                         put_bytes(
                             data,
                             &BucketSetpoint {
-                                bucket_position_setpoint,
-                                bucket_velocity_setpoint,
-                                bucket_acceleration_setpoint,
-                                bucket_force_setpoint,
+                                bucket_position_setpoint: values[0],
+                                bucket_velocity_setpoint: values[1],
+                                bucket_acceleration_setpoint: values[2],
+                                bucket_force_setpoint: values[3],
                             }
                                 .encode()?,
                         ),
                     )
                 }
                 8 => {
-                    let [stop] = signal_values(EmergencyStop::NAME, values)?;
-                    Ok(put_bytes(data, &EmergencyStop { stop }.encode()?))
+                    let values: [f64; 1] = signal_values(EmergencyStop::NAME, values)?;
+                    Ok(put_bytes(data, &EmergencyStop { stop: values[0] }.encode()?))
                 }
                 _ => Err(CanError::NoSuchMessage { index }),
             }
@@ -2276,36 +2245,38 @@ mod generated_tests {
     fn can_messages_round_trip_in_the_specs_bit_layout() {
         let checks = checks();
         excavator_tests::check_can_message!(
-            checks, 0, can::BoomStatus { boom_angle, boom_ram_force,
-            boom_piston_velocity, boom_head_pressure }
+            checks, 0, can::BoomStatus { boom_angle : 0, boom_ram_force : 1,
+            boom_piston_velocity : 2, boom_head_pressure : 3 }
         );
         excavator_tests::check_can_message!(
-            checks, 1, can::ArmStatus { arm_angle, arm_ram_force, arm_piston_velocity,
-            arm_head_pressure }
+            checks, 1, can::ArmStatus { arm_angle : 0, arm_ram_force : 1,
+            arm_piston_velocity : 2, arm_head_pressure : 3 }
         );
         excavator_tests::check_can_message!(
-            checks, 2, can::BucketStatus { bucket_angle, bucket_ram_force,
-            bucket_piston_velocity, bucket_head_pressure }
+            checks, 2, can::BucketStatus { bucket_angle : 0, bucket_ram_force : 1,
+            bucket_piston_velocity : 2, bucket_head_pressure : 3 }
         );
         excavator_tests::check_can_message!(
-            checks, 3, can::RodPressures { boom_rod_pressure, arm_rod_pressure,
-            bucket_rod_pressure, supply }
+            checks, 3, can::RodPressures { boom_rod_pressure : 0, arm_rod_pressure : 1,
+            bucket_rod_pressure : 2, supply : 3 }
         );
-        excavator_tests::check_can_message!(checks, 4, can::AxisCommand { enable });
+        excavator_tests::check_can_message!(checks, 4, can::AxisCommand { enable : 0 });
         excavator_tests::check_can_message!(
-            checks, 5, can::BoomSetpoint { boom_position_setpoint,
-            boom_velocity_setpoint, boom_acceleration_setpoint, boom_force_setpoint }
-        );
-        excavator_tests::check_can_message!(
-            checks, 6, can::ArmSetpoint { arm_position_setpoint, arm_velocity_setpoint,
-            arm_acceleration_setpoint, arm_force_setpoint }
+            checks, 5, can::BoomSetpoint { boom_position_setpoint : 0,
+            boom_velocity_setpoint : 1, boom_acceleration_setpoint : 2,
+            boom_force_setpoint : 3 }
         );
         excavator_tests::check_can_message!(
-            checks, 7, can::BucketSetpoint { bucket_position_setpoint,
-            bucket_velocity_setpoint, bucket_acceleration_setpoint, bucket_force_setpoint
-            }
+            checks, 6, can::ArmSetpoint { arm_position_setpoint : 0,
+            arm_velocity_setpoint : 1, arm_acceleration_setpoint : 2, arm_force_setpoint
+            : 3 }
         );
-        excavator_tests::check_can_message!(checks, 8, can::EmergencyStop { stop });
+        excavator_tests::check_can_message!(
+            checks, 7, can::BucketSetpoint { bucket_position_setpoint : 0,
+            bucket_velocity_setpoint : 1, bucket_acceleration_setpoint : 2,
+            bucket_force_setpoint : 3 }
+        );
+        excavator_tests::check_can_message!(checks, 8, can::EmergencyStop { stop : 0 });
     }
     #[test]
     fn the_controllers_are_the_control_crates_laws_with_the_specs_gains() {

@@ -415,19 +415,25 @@ impl<M: Machine> SelfTests<M> {
     }
 }
 
-/// The check of one generated CAN message type, `can::Name { field, … }` with its fields in
-/// the spec's order, message `index` of the spec: [`SelfTests::can_message`] with the type's
-/// constructor, fields, `decode` and `encode`, and the `can` module's `decode` and `Message`.
+/// The check of one generated CAN message type, `can::Name { field: 0, … }` with its fields
+/// and their indices in the spec's order, message `index` of the spec: [`SelfTests::can_message`]
+/// with the type's constructor, fields, `decode` and `encode`, and the `can` module's
+/// `decode` and `Message`.
 #[macro_export]
 macro_rules! check_can_message {
-    ($checks:expr, $index:expr, $can:ident :: $ty:ident { $($field:ident),* $(,)? }) => {
+    ($checks:expr, $index:expr, $can:ident :: $ty:ident { $($field:ident : $k:literal),* $(,)? }) => {
         $checks.can_message(
             $index,
             $can::$ty::NAME,
             $can::$ty::decode,
             $can::$ty::encode,
             |m: &$can::$ty| [$(m.$field),*],
-            |[$($field),*]| $can::$ty { $($field),* },
+            // The fields by index, never as bindings: a signal may be called anything a
+            // field can (`data`, `None`, `checks`).
+            |values| {
+                let _ = &values;
+                $can::$ty { $($field: values[$k]),* }
+            },
             |data: &[u8], m: $can::$ty| {
                 $can::decode($can::$ty::ID, $can::$ty::EXTENDED, data) == Ok($can::Message::$ty(m))
             },

@@ -100,6 +100,23 @@ const CASES: &[Case] = &[
     yaml("switching_gain_beyond_valve", &[("switching_gain: 3 V", "switching_gain: 12 V")]),
     yaml("lateral_gravity", &[("gravity: [0, 0, -9.81 m/s^2]", "gravity: [0, 1, -9.81 m/s^2]")]),
     yaml("bad_machine_name", &[("  name: pc05\n", "  name: PC-05\n")]),
+    // Names that become code (issue 18, class 3): each rule of excavator_spec::names.
+    yaml("machine_name_keyword", &[("  name: pc05\n", "  name: async\n")]),
+    yaml("machine_name_standard_crate", &[("  name: pc05\n", "  name: core\n")]),
+    yaml("machine_name_shadows_generated_type", &[("  name: pc05\n", "  name: vector3\n")]),
+    yaml("machine_name_shadows_prelude", &[("  name: pc05\n", "  name: result\n")]),
+    yaml(
+        "machine_name_too_long",
+        &[("  name: pc05\n", "  name: pc05_with_a_name_longer_than_a_crate_may_have_on_crates_io_which_is_64\n")],
+    ),
+    yaml("can_message_name_dbc_keyword", &[("    - name: boom_status\n", "    - name: BO_\n")]),
+    yaml("can_message_name_shadows_can_module", &[("    - name: rod_pressures\n", "    - name: layout\n")]),
+    yaml("can_message_name_shadows_prelude", &[("    - name: rod_pressures\n", "    - name: option\n")]),
+    yaml("can_message_name_no_type", &[("    - name: rod_pressures\n", "    - name: _2\n")]),
+    yaml("can_message_names_one_type", &[("    - name: arm_status\n", "    - name: Boom_Status\n")]),
+    yaml("can_signal_name_dbc_keyword", &[("- { name: supply, carries:", "- { name: VAL_, carries:")]),
+    yaml("can_signal_name_not_a_field", &[("- { name: supply, carries:", "- { name: self, carries:")]),
+    yaml("can_signal_name_time_column", &[("- { name: supply, carries:", "- { name: time, carries:")]),
     yaml("can_duplicate_id", &[("id: 0x182", "id: 0x181")]),
     yaml(
         "can_overlapping_signals",

@@ -11,7 +11,7 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 
 use crate::expr::{Expr, add, int, lit, sub, var};
-use crate::names::{field_ident, type_ident};
+use crate::names::{message_type, signal_field};
 
 /// A run of value bits that sit next to each other in one byte of the frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -106,6 +106,15 @@ fn raw_bounds(s: &Signal) -> (i64, i64) {
 fn i64_lit(x: i64) -> TokenStream {
     let l = Literal::i64_unsuffixed(x.abs());
     if x < 0 { quote!(-#l) } else { quote!(#l) }
+}
+
+/// The local that holds a message's signal values (`_` when it has none) and the indices
+/// of its fields in it. Signal names are only ever field names in the generated code, never
+/// bindings or patterns, so no name (`data`, `Ok`, `None`, a function's) can shadow or be
+/// taken for anything else.
+fn values_by_index(n: usize) -> (TokenStream, Vec<TokenStream>) {
+    let values = if n == 0 { quote!(_) } else { quote!(values) };
+    (values, (0..n).map(int).collect())
 }
 
 struct MessageCode {
@@ -262,6 +271,7 @@ fn message(m: &CanMessage, name: Ident, fields: &[Ident], layout: usize) -> Mess
     let n = int(m.signals.len());
     let signal_names = m.signals.iter().map(|s| &s.name);
     let (decode_layout, encode_layout) = layout_names(layout);
+    let (values, indices) = values_by_index(fields.len());
     let variant = name.clone();
     let items = quote! {
         #[doc = #doc]
@@ -270,6 +280,8 @@ fn message(m: &CanMessage, name: Ident, fields: &[Ident], layout: usize) -> Mess
             #(#[doc = #docs] pub #fields: f64,)*
         }
 
+        // A message called `decode` is the type `Decode`, whose `decode` builds it.
+        #[allow(clippy::self_named_constructors)]
         impl #name {
             pub const NAME: &'static str = #message_name;
             pub const ID: u32 = #id;
@@ -292,8 +304,8 @@ fn message(m: &CanMessage, name: Ident, fields: &[Ident], layout: usize) -> Mess
             /// The message from its data bytes: every signal scaled to SI and checked against
             /// its declared range.
             pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-                let [#(#fields),*] = #decode_layout(Self::NAME, &Self::SIGNALS, data)?;
-                Ok(Self { #(#fields),* })
+                let #values = #decode_layout(Self::NAME, &Self::SIGNALS, data)?;
+                Ok(Self { #(#fields: values[#indices]),* })
             }
 
             /// The data bytes of the message; a signal outside its declared range (or not a
@@ -313,16 +325,16 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
     let mut types: Vec<(String, String)> = Vec::new();
     let mut layouts: Vec<(String, &CanMessage, Vec<&str>)> = Vec::new();
     for (i, m) in loaded.spec.can.messages.iter().enumerate() {
+        // The validator's rules (`excavator_spec::names`): a spec that passed it passes here.
         let path = format!("can.messages[{i}].name");
-        let Some(name) = type_ident(&m.name) else {
-            d.push(loaded.diagnostic(&path, format!("the message name {:?} gives no Rust type name", m.name)));
-            continue;
+        let name = match message_type(&m.name) {
+            Ok(name) => name,
+            Err(why) => {
+                d.push(loaded.diagnostic(&path, why));
+                continue;
+            }
         };
         let type_name = name.to_string();
-        if ["CanError", "Message", "Layout"].contains(&type_name.as_str()) {
-            d.push(loaded.diagnostic(&path, format!("{type_name} is a name the generated CAN module already uses")));
-            continue;
-        }
         if let Some((_, other)) = types.iter().find(|(t, _)| *t == type_name) {
             d.push(
                 loaded.diagnostic(&path, format!("{:?} and {other:?} would both be the Rust type {type_name}", m.name)),
@@ -330,7 +342,16 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
             continue;
         }
         types.push((type_name, m.name.clone()));
-        let fields: Vec<Ident> = m.signals.iter().map(|s| field_ident(&s.name)).collect();
+        let mut fields = Vec::new();
+        for (k, s) in m.signals.iter().enumerate() {
+            match signal_field(&s.name) {
+                Ok(f) => fields.push(f),
+                Err(why) => d.push(loaded.diagnostic(&format!("can.messages[{i}].signals[{k}].name"), why)),
+            }
+        }
+        if fields.len() < m.signals.len() {
+            continue;
+        }
         // Messages with the same layout share its codec.
         let key = layout_key(m);
         let layout = match layouts.iter().position(|(k, _, _)| *k == key) {
@@ -364,10 +385,11 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
         })
     });
     let encode_arms = codes.iter().enumerate().map(|(i, (_, fields, c))| {
-        let (name, index) = (&c.name, int(i));
+        let (name, index, n) = (&c.name, int(i), int(fields.len()));
+        let (local, indices) = values_by_index(fields.len());
         quote!(#index => {
-            let [#(#fields),*] = signal_values(#name::NAME, values)?;
-            Ok(put_bytes(data, &#name { #(#fields),* }.encode()?))
+            let #local: [f64; #n] = signal_values(#name::NAME, values)?;
+            Ok(put_bytes(data, &#name { #(#fields: values[#indices]),* }.encode()?))
         })
     });
     let infos = names.iter().map(|n| quote!(#n::INFO));

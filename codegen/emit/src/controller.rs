@@ -85,9 +85,6 @@ fn controller_type(name: &str, machine: &Ident, law: TokenStream, doc: &str) -> 
     }
 }
 
-/// The names this module puts beside the machine's type.
-pub const NAMES: [&str; 3] = ["Controller", "PositionController", "HybridController"];
-
 /// The `controller` module, or why the gains cannot make one.
 pub fn module(cx: &Context, loaded: &LoadedSpec, machine: &Ident) -> Result<TokenStream, Diagnostics> {
     let g = excavator_model::controller_gains(cx.spec);

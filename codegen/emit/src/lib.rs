@@ -39,30 +39,10 @@ pub struct Context<'a> {
     pub model: ReferenceModel,
 }
 
-/// The generated type's name for a machine name (`pc05` → `Pc05`), or why there is none.
+/// The generated type's name for a machine name (`pc05` → `Pc05`), or why there is none
+/// (the validator's rule, `excavator_spec::names`: a spec that passed it has one).
 pub fn type_name(loaded: &LoadedSpec) -> Result<Ident, Diagnostics> {
-    let name = &loaded.spec.name;
-    let Some(ident) = names::type_ident(name) else {
-        return Err(loaded.diagnostic("machine.name", format!("{name:?} gives no Rust type name")).into());
-    };
-    let text = ident.to_string();
-    if controller::NAMES.contains(&text.as_str()) {
-        return Err(loaded
-            .diagnostic(
-                "machine.name",
-                format!("{name:?} would name the generated type {text}, which the generated crate already uses for one of its controllers"),
-            )
-            .into());
-    }
-    if machine::IMPORTED.contains(&text.as_str()) {
-        return Err(loaded
-            .diagnostic(
-                "machine.name",
-                format!("{name:?} would name the generated type {text}, which the generated code already uses for excavator::{text}"),
-            )
-            .into());
-    }
-    Ok(ident)
+    names::machine_type(&loaded.spec.name).map_err(|why| loaded.diagnostic("machine.name", why).into())
 }
 
 /// The code for a spec that passed `excavator_model::checks::load_and_check`.
@@ -179,8 +159,61 @@ mod tests {
             loaded.spec.name = name.to_owned();
             let m = messages(emit(&loaded, "pc05.yaml").err().unwrap_or_default());
             assert_eq!(m.len(), 1, "{m:?}");
-            assert!(m[0].contains("already uses for one of its controllers"), "{m:?}");
+            assert!(m[0].contains("which the generated code already uses"), "{m:?}");
         }
+    }
+
+    /// The type names a machine or message may not take (`excavator_spec::names`) are all the
+    /// type-namespace names the generated code declares or uses unqualified: a name outside
+    /// them would let `check` pass a spec whose expansion does not compile.
+    #[test]
+    fn every_type_name_the_generated_code_uses_unqualified_is_reserved() {
+        use excavator_spec::names::{CAN_MODULE_NAMES, MACHINE_CODE_NAMES, PRELUDE};
+        fn walk(tokens: TokenStream, previous: &mut Option<proc_macro2::TokenTree>, out: &mut Vec<String>) {
+            for t in tokens {
+                if let proc_macro2::TokenTree::Group(g) = &t {
+                    walk(g.stream(), &mut None, out);
+                }
+                let qualified = matches!(previous, Some(proc_macro2::TokenTree::Punct(p)) if p.as_char() == ':');
+                if let proc_macro2::TokenTree::Ident(i) = &t {
+                    let text = i.to_string();
+                    let camel = text.starts_with(|c: char| c.is_ascii_uppercase()) && text.contains(char::is_lowercase);
+                    if camel && !qualified {
+                        out.push(text);
+                    }
+                }
+                *previous = Some(t);
+            }
+        }
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../machine-specs");
+        let mut specs = 0;
+        for entry in std::fs::read_dir(&root).unwrap_or_else(|e| panic!("{e}")).flatten() {
+            let path = entry.path();
+            if path.extension().is_none_or(|x| x != "yaml") {
+                continue;
+            }
+            specs += 1;
+            let loaded = excavator_spec::load(&path, "spec.yaml").unwrap_or_else(|d| panic!("{d}"));
+            let code = emit(&loaded, "spec.yaml").unwrap_or_else(|d| panic!("{d}"));
+            let mut used = Vec::new();
+            walk(code, &mut None, &mut used);
+            let own: Vec<String> = std::iter::once(&loaded.spec.name)
+                .chain(loaded.spec.can.messages.iter().map(|m| &m.name))
+                .map(|n| names::upper_camel_case(n))
+                .collect();
+            // `Self`, and `CanMachine`'s associated type (not a name of any module).
+            let allowed = ["Self", "Messages"];
+            for name in used {
+                assert!(
+                    own.contains(&name)
+                        || allowed.contains(&name.as_str())
+                        || [PRELUDE, MACHINE_CODE_NAMES, CAN_MODULE_NAMES].iter().any(|l| l.contains(&name.as_str())),
+                    "{}: the generated code uses {name} unqualified, but a machine or message may still be called so",
+                    path.display()
+                );
+            }
+        }
+        assert!(specs >= 3, "only {specs} specs in {}", root.display());
     }
 
     #[test]
@@ -200,7 +233,7 @@ mod tests {
         loaded.spec.can.messages[4].name = "_".to_owned();
         let m = messages(emit(&loaded, "pc05.yaml").err().unwrap_or_default());
         assert_eq!(m.len(), 3, "{m:?}");
-        assert!(m[0].contains("machine.name: \"self\" gives no Rust type name"), "{m:?}");
+        assert!(m[0].contains("machine.name: \"self\" is a Rust keyword"), "{m:?}");
         assert!(
             m[1].contains(
                 "can.messages[3].name: \"boom__status\" and \"boom_status\" would both be the Rust type BoomStatus"

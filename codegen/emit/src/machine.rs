@@ -11,23 +11,6 @@ use crate::cylinders::{CYLINDERS, cylinder_functions};
 use crate::expr::{Expr, Scope, ident, idents, int};
 use crate::ik::inverse_kinematics;
 
-/// The names the `machine` module imports; the machine's type must not shadow them.
-pub const IMPORTED: &[&str] = &[
-    "Absolute",
-    "CylinderParameters",
-    "Terms",
-    "ForceModel",
-    "HydraulicParameters",
-    "KinematicsError",
-    "Links",
-    "Machine",
-    "Matrix3",
-    "Parameters",
-    "Rates",
-    "Relative",
-    "Vector3",
-];
-
 /// The fields of the bundles in `excavator::__private` that the helpers pass each other.
 const RELATIVE: &[&str] = &["s3", "c3", "s4", "c4", "s34", "c34"];
 const ABSOLUTE: &[&str] = &["s2", "c2", "s23", "c23", "s234", "c234"];

@@ -1,35 +1,34 @@
-//! Rust names for the spec's names: the machine type, message types, signal fields.
+//! Rust names for the spec's names: the machine type, message types, signal fields, spelt
+//! by the rules of `excavator_spec::names` (which the validator enforces), so that a spec
+//! `check` accepts never expands to code that does not compile.
 
 use proc_macro2::{Ident, Span};
 
-/// `pc05` → `Pc05`, `boom_status` → `BoomStatus`; `None` when nothing usable is left.
-pub fn upper_camel_case(name: &str) -> String {
-    name.split('_')
-        .filter(|part| !part.is_empty())
-        .map(|part| {
-            let mut chars = part.chars();
-            chars.next().map(|c| c.to_ascii_uppercase().to_string() + chars.as_str()).unwrap_or_default()
-        })
-        .collect()
+pub use excavator_spec::names::upper_camel_case;
+
+/// The message type of a message name, or why there is none.
+pub fn message_type(name: &str) -> Result<Ident, String> {
+    excavator_spec::names::message_type(name).map(|t| Ident::new(&t, Span::call_site()))
 }
 
-/// A type name, when `name` gives a valid one.
-pub fn type_ident(name: &str) -> Option<Ident> {
-    let camel = upper_camel_case(name);
-    syn::parse_str::<Ident>(&camel).ok().filter(|_| camel != "Self")
-}
-
-/// A field name for a signal (already letters, digits and `_`): keywords become raw
-/// identifiers, and the few words that cannot be raw get a trailing `_`.
-pub fn field_ident(name: &str) -> Ident {
-    if syn::parse_str::<Ident>(name).is_ok() {
-        Ident::new(name, Span::call_site())
-    } else if ["self", "Self", "super", "crate", "_"].contains(&name) || name.starts_with(|c: char| c.is_ascii_digit())
-    {
-        Ident::new(&format!("{name}_"), Span::call_site())
-    } else {
-        Ident::new_raw(name, Span::call_site())
+/// The machine type of a machine name, or why there is none.
+pub fn machine_type(name: &str) -> Result<Ident, String> {
+    if let Some(why) = excavator_spec::names::machine_name_problem(name) {
+        return Err(why);
     }
+    excavator_spec::names::type_name(name)
+        .map(|t| Ident::new(&t, Span::call_site()))
+        .ok_or_else(|| format!("{name:?} gives no Rust type name"))
+}
+
+/// The field of a signal (a keyword as a raw identifier: `type` is `r#type`), or why there
+/// is none.
+pub fn signal_field(name: &str) -> Result<Ident, String> {
+    let field = excavator_spec::names::signal_field(name)?;
+    Ok(match field.strip_prefix("r#") {
+        Some(raw) => Ident::new_raw(raw, Span::call_site()),
+        None => Ident::new(&field, Span::call_site()),
+    })
 }
 
 #[cfg(test)]
@@ -38,13 +37,12 @@ mod tests {
 
     #[test]
     fn names() {
-        assert_eq!(upper_camel_case("pc05"), "Pc05");
-        assert_eq!(upper_camel_case("my__digger_2"), "MyDigger2");
-        assert!(type_ident("_").is_none());
-        assert!(type_ident("self").is_none());
-        assert_eq!(field_ident("type").to_string(), "r#type");
-        assert_eq!(field_ident("self").to_string(), "self_");
-        assert_eq!(field_ident("_").to_string(), "__");
-        assert_eq!(field_ident("boom_angle").to_string(), "boom_angle");
+        assert_eq!(machine_type("pc05").map(|i| i.to_string()), Ok("Pc05".into()));
+        assert_eq!(message_type("boom_status").map(|i| i.to_string()), Ok("BoomStatus".into()));
+        assert!(message_type("_").is_err());
+        assert!(machine_type("self").is_err());
+        assert_eq!(signal_field("type").map(|i| i.to_string()), Ok("r#type".into()));
+        assert_eq!(signal_field("boom_angle").map(|i| i.to_string()), Ok("boom_angle".into()));
+        assert!(signal_field("self").is_err());
     }
 }

@@ -10,7 +10,7 @@ use quote::quote;
 
 use crate::Context;
 use crate::expr::{ident, int};
-use crate::names::{field_ident, type_ident};
+use crate::names::{message_type, signal_field};
 
 /// The checks that need nothing but the machine and its spec.
 const PLAIN: [&str; 6] = [
@@ -25,10 +25,11 @@ const PLAIN: [&str; 6] = [
 /// One `check_can_message!` a message of the layout.
 fn can_checks(cx: &Context) -> TokenStream {
     let lines = cx.spec.can.messages.iter().enumerate().filter_map(|(i, m)| {
-        let ty = type_ident(&m.name)?;
-        let fields = m.signals.iter().map(|s| field_ident(&s.name));
+        let ty = message_type(&m.name).ok()?;
+        let fields = m.signals.iter().map(|s| signal_field(&s.name).ok()).collect::<Option<Vec<_>>>()?;
+        let indices = (0..fields.len()).map(int);
         let i = int(i);
-        Some(quote!(excavator_tests::check_can_message!(checks, #i, can::#ty { #(#fields),* });))
+        Some(quote!(excavator_tests::check_can_message!(checks, #i, can::#ty { #(#fields: #indices),* });))
     });
     quote!(#(#lines)*)
 }

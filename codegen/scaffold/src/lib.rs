@@ -502,6 +502,65 @@ mod tests {
         }
     }
 
+    /// `excavator new` and `excavator check` (the validator, which `machine!` runs too)
+    /// accept the same machine names; `new` refuses in addition only what the workspace
+    /// already has.
+    #[test]
+    fn new_and_check_accept_the_same_machine_names() {
+        let nowhere = Path::new("/nonexistent-excavator-workspace");
+        let manifest = &doc("[workspace]\nmembers = []\n");
+        let names = [
+            "digger",
+            "pc05",
+            "d",
+            "my_digger_2",
+            "a_",
+            "x__y",
+            "self_test",
+            "vectors",
+            "Digger",
+            "1digger",
+            "dig-ger",
+            "_digger",
+            "type",
+            "gen",
+            "async",
+            "std",
+            "core",
+            "test",
+            "vector3",
+            "matrix3",
+            "machine",
+            "controller",
+            "position_controller",
+            "self_tests",
+            "hydraulics_functions",
+            "result",
+            "option",
+            "some",
+            "ok",
+            "vec",
+            "string",
+            "box",
+            "iterator",
+            "future",
+        ];
+        let long = "a".repeat(65);
+        for name in names.iter().copied().chain([long.as_str()]) {
+            let text = PC05_YAML.replacen("  name: pc05\n", &format!("  name: {name}\n"), 1);
+            let checked = excavator_spec::load_source(SourceFile::in_memory("x.yaml", "/nowhere/x.yaml", text));
+            let check_ok = match &checked {
+                Ok(_) => true,
+                Err(d) => {
+                    assert!(d.iter().all(|d| d.path == "machine.name"), "{name}: {d}");
+                    false
+                }
+            };
+            let new_ok = check_name(name, nowhere, manifest).is_ok();
+            assert_eq!(check_ok, new_ok, "{name:?}: check {check_ok}, new {new_ok}");
+        }
+    }
+
     #[test]
     fn nice_numbers() {
         assert_eq!(nice_up(1.0), 1.0);

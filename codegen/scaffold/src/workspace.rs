@@ -49,89 +49,17 @@ pub(crate) fn package_name(manifest: &str) -> Option<String> {
     doc.get("package")?.get("name")?.as_str().map(str::to_owned)
 }
 
-/// Crate names may have at most 64 characters (crates.io's limit; cargo warns above it).
-pub(crate) const MAX_NAME_LENGTH: usize = 64;
-
-/// Rust keywords (2024 edition, strict and reserved) and the crates every build links: a
-/// machine name must be neither, since it names a crate and its modules.
-pub(crate) const RESERVED: &[&str] = &[
-    "as",
-    "async",
-    "await",
-    "break",
-    "const",
-    "continue",
-    "crate",
-    "dyn",
-    "else",
-    "enum",
-    "extern",
-    "false",
-    "fn",
-    "for",
-    "gen",
-    "if",
-    "impl",
-    "in",
-    "let",
-    "loop",
-    "match",
-    "mod",
-    "move",
-    "mut",
-    "pub",
-    "ref",
-    "return",
-    "self",
-    "static",
-    "struct",
-    "super",
-    "trait",
-    "true",
-    "type",
-    "unsafe",
-    "use",
-    "where",
-    "while",
-    "abstract",
-    "become",
-    "box",
-    "do",
-    "final",
-    "macro",
-    "override",
-    "priv",
-    "try",
-    "typeof",
-    "unsized",
-    "virtual",
-    "yield",
-    "std",
-    "core",
-    "alloc",
-    "proc_macro",
-    "test",
-];
-
+/// Why `name` cannot be a new machine of this workspace, if so.
 pub(crate) fn check_name(name: &str, root: &Path, manifest: &toml_edit::DocumentMut) -> Result<(), Failure> {
     let bad = |why: String| {
         Failure::Usage(format!(
             "bad machine name {name:?}: {why} (the name is the spec's file name, the crate's name and, in UpperCamelCase, the generated type's)"
         ))
     };
-    let mut chars = name.chars();
-    let syntax = chars.next().is_some_and(|c| c.is_ascii_lowercase())
-        && chars.all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
-    if !syntax {
-        return Err(bad(
-            "expected a lower-case Rust identifier such as digger or pc05: a-z first, then a-z, 0-9 and _".into(),
-        ));
-    }
-    if name.len() > MAX_NAME_LENGTH {
-        return Err(bad(format!("at most {MAX_NAME_LENGTH} characters (got {})", name.len())));
-    }
-    if RESERVED.contains(&name) {
-        return Err(bad("it is a Rust keyword or the name of a standard crate".into()));
+    // The spec's rule (`excavator check` and `machine!` apply the same one); what follows is
+    // this workspace's: the crate must not exist yet.
+    if let Some(why) = excavator_spec::names::machine_name_problem(name) {
+        return Err(bad(why));
     }
     let taken = |other: &str| other == name || other.replace('-', "_") == name;
     if let Some(dep) = workspace_dependencies(manifest).iter().find(|d| taken(d)) {

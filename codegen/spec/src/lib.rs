@@ -16,6 +16,7 @@
 
 pub mod diagnostics;
 pub mod geometry;
+pub mod names;
 pub mod raw;
 pub mod source;
 pub mod summary;

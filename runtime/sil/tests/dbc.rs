@@ -88,6 +88,31 @@ fn every_machine_spec_gives_a_dbc_that_parses() {
     assert!(n >= 3, "only {n} specs");
 }
 
+/// Names that become code (issue 18, class 3): the spec with every odd name `check`
+/// accepts (keywords, the generated code's own names) gives a DBC that parses, with every
+/// message and signal under the spec's own name.
+#[test]
+fn odd_names_are_dbc_symbols_as_written() {
+    let path = excavator_tests::workspace_root().join(excavator_tests::ODD_NAMES_SPEC);
+    let loaded = excavator_spec::load(&path, "odd_names.yaml").unwrap_or_else(|e| panic!("{e}"));
+    let text = dbc(&loaded.spec);
+    let parsed = Dbc::try_from(text.as_str()).unwrap_or_else(|e| panic!("{e:?}"));
+    let written: Vec<(&str, Vec<&str>)> = loaded
+        .spec
+        .can
+        .messages
+        .iter()
+        .map(|m| (m.name.as_str(), m.signals.iter().map(|s| s.name.as_str()).collect()))
+        .collect();
+    let read: Vec<(&str, Vec<&str>)> = parsed
+        .messages
+        .iter()
+        .map(|m| (m.name.as_str(), m.signals.iter().map(|s| s.name.as_str()).collect()))
+        .collect();
+    assert_eq!(read, written);
+    assert!(written.iter().any(|(m, s)| *m == "type" && s.contains(&"struct")), "{written:?}");
+}
+
 static PARSED: LazyLock<(MachineSpec, Dbc)> = LazyLock::new(|| {
     let spec = pc05_spec().unwrap().spec;
     let parsed = Dbc::try_from(dbc(&spec).as_str()).unwrap();

@@ -56,21 +56,27 @@ pub fn can_layout(cx: &mut Context, raw: &RawCan, path: &str, cylinders: Option<
     Some(layout)
 }
 
-fn identifier(cx: &mut Context, path: &str, leaf: Option<&Value>, what: &str) -> Option<String> {
+/// A message's or signal's name, checked by `rule` (a `crate::names` rule: what the name
+/// becomes in the generated code, the DBC and the CSV).
+fn name(
+    cx: &mut Context,
+    path: &str,
+    leaf: Option<&Value>,
+    what: &str,
+    rule: fn(&str) -> Result<String, String>,
+) -> Option<String> {
     let s = cx.string(path, leaf, what)?;
-    let mut chars = s.chars();
-    let ok = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
-    if ok {
-        Some(s)
-    } else {
-        cx.error(path, format!("expected {what}: letters, digits and _, not starting with a digit (got {s:?})"));
-        None
+    match rule(&s) {
+        Ok(_) => Some(s),
+        Err(why) => {
+            cx.error(path, why);
+            None
+        }
     }
 }
 
 fn message(cx: &mut Context, raw: &RawCanMessage, path: &str) -> Option<CanMessage> {
-    let name = identifier(cx, &join(path, "name"), raw.name.as_ref(), "a message name");
+    let name = name(cx, &join(path, "name"), raw.name.as_ref(), "a message name", crate::names::message_type);
     let ext_path = join(path, "extended");
     let extended = match &raw.extended {
         None => Some(false),
@@ -169,7 +175,7 @@ fn signal(
     frame_bytes: u8,
     direction: Option<Direction>,
 ) -> Option<Signal> {
-    let name = identifier(cx, &join(path, "name"), raw.name.as_ref(), "a signal name");
+    let name = name(cx, &join(path, "name"), raw.name.as_ref(), "a signal name", crate::names::signal_field);
     let carries_path = join(path, "carries");
     let kind = signal_kind(cx, &carries_path, raw.carries.as_ref());
     if let (Some(k), Some(d)) = (kind, direction)
@@ -278,8 +284,22 @@ fn uniqueness(cx: &mut Context, messages: &[CanMessage], path: &str) {
     let mut ids: BTreeMap<(u32, bool), usize> = BTreeMap::new();
     let mut names: BTreeMap<&str, String> = BTreeMap::new();
     let mut kinds: BTreeMap<SignalKind, String> = BTreeMap::new();
+    // Names that differ only in case or underscores can give one Rust type.
+    let mut types: BTreeMap<String, (&str, String)> = BTreeMap::new();
     for (i, m) in messages.iter().enumerate() {
         let mp = item(path, i);
+        if let Ok(t) = crate::names::message_type(&m.name) {
+            match types.get(&t) {
+                Some((other, first)) if *other != m.name => cx.error(
+                    &join(&mp, "name"),
+                    format!("{:?} and {other:?} (at {first}) would both be the Rust type {t}", m.name),
+                ),
+                Some(_) => {}
+                None => {
+                    types.insert(t, (&m.name, join(&mp, "name")));
+                }
+            }
+        }
         if let Some(j) = ids.insert((m.id, m.extended), i) {
             cx.error(&join(&mp, "id"), format!("ID 0x{:X} is already used by message {}", m.id, messages[j].name));
         }

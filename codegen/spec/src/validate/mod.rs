@@ -92,17 +92,9 @@ pub fn validate(cx: &mut Context, raw: &RawSpec, files: &mut Vec<PathBuf>) -> Op
 
 fn machine(cx: &mut Context, raw: &RawMachine) -> Option<(String, String, [f64; 2])> {
     let mut name = cx.string("machine.name", raw.name.as_ref(), "the machine's name, a Rust identifier such as pc05");
-    if let Some(n) = name.clone() {
-        let mut chars = n.chars();
-        let ok = chars.next().is_some_and(|c| c.is_ascii_lowercase())
-            && chars.all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
-        if !ok {
-            cx.error(
-                "machine.name",
-                format!("expected a lower-case Rust identifier such as pc05 (it names the generated crate; got {n:?})"),
-            );
-            name = None;
-        }
+    if let Some(why) = name.as_deref().and_then(crate::names::machine_name_problem) {
+        cx.error("machine.name", why);
+        name = None;
     }
     let description = cx.string("machine.description", raw.description.as_ref(), "a one-line description");
     let g = cx.quantities(

@@ -86,7 +86,10 @@ const CASES: &[Case] = &[
         )],
     ),
     yaml("retracted_shorter_than_stroke", &[("retracted_length: 0.756 m", "retracted_length: 0.30 m")]),
-    yaml("tank_above_supply", &[("tank_pressure: 0 bar", "tank_pressure: 200 bar")]),
+    yaml(
+        "tank_above_supply",
+        &[("tank_pressure: 0 bar", "tank_pressure: 40 bar"), ("supply_pressure: 160 bar", "supply_pressure: 30 bar ")],
+    ),
     yaml("relief_below_supply", &[("relief_pressure: 175 bar", "relief_pressure: 120 bar")]),
     yaml("valve_range_without_zero", &[("voltage_range: [-10 V, 10 V]", "voltage_range: [0 V, 10 V]")]),
     yaml("valve_gain_and_rating", &[("    rated_flow: 40 L/min", "    flow_gain: 3.6e-8\n    rated_flow: 40 L/min")]),
@@ -100,6 +103,70 @@ const CASES: &[Case] = &[
     yaml("switching_gain_beyond_valve", &[("switching_gain: 3 V", "switching_gain: 12 V")]),
     yaml("lateral_gravity", &[("gravity: [0, 0, -9.81 m/s^2]", "gravity: [0, 1, -9.81 m/s^2]")]),
     yaml("bad_machine_name", &[("  name: pc05\n", "  name: PC-05\n")]),
+    // Numbers (issue 18, class 2): NaN and ±inf where they enter, and each plausibility
+    // rule (excavator_spec::plausible), the issue's examples among them.
+    yaml(
+        "quantity_not_finite",
+        &[
+            ("mass: 94.9 kg", "mass: .nan"),
+            ("    stroke: 0.46 m ", "    stroke: -.inf "),
+            ("bulk_modulus: 1.0 GPa", "bulk_modulus: \"inf GPa\""),
+            ("hose_volume: 0.1 L                  # EST: 1-2 m", "hose_volume: 1e400 L              # EST: 1-2 m"),
+        ],
+    ),
+    yaml("bore_bare_metres", &[("bore: 60 mm", "bore: 70")]),
+    yaml("supply_bare_pascal", &[("supply_pressure: 160 bar", "supply_pressure: 160")]),
+    yaml("sample_time_one_second", &[("sample_time: 10 ms", "sample_time: 1 s")]),
+    yaml("leakage_implausible", &[("internal_leakage: 5e-13 m^3/(s Pa)", "internal_leakage: 1 m^3/(s Pa)")]),
+    yaml("bulk_modulus_astronomic", &[("bulk_modulus: 1.0 GPa", "bulk_modulus: 1e300")]),
+    yaml("link_mass_subnormal", &[("mass: 38.6 kg ", "mass: 5e-324 kg")]),
+    yaml("coordinate_implausible", &[("origin: [1.845 m, 0 m]", "origin: [1845, 0 m]")]),
+    yaml("gravity_up", &[("gravity: [0, 0, -9.81 m/s^2]", "gravity: [0, 0, 9.81 m/s^2]")]),
+    yaml("gravity_magnitude", &[("gravity: [0, 0, -9.81 m/s^2]", "gravity: [0, 0, -98.1 m/s^2]")]),
+    yaml("gravity_tilted", &[("gravity: [0, 0, -9.81 m/s^2]", "gravity: [-8 m/s^2, 0, -5.6 m/s^2]")]),
+    yaml("estop_cycle_astronomic", &[("cycle_time: 100 ms", "cycle_time: 1e300 s")]),
+    yaml("target_damping_implausible", &[("    damping: 5000     ", "    damping: 5e12     ")]),
+    yaml("bitrate_too_low", &[("bitrate: 250 kbit/s", "bitrate: 5 kbit/s")]),
+    yaml(
+        "friction_beyond_cylinder_force",
+        &[
+            (
+                "      coulomb: 200 N                    # EST: 50-60 mm",
+                "      coulomb: 60 kN                    # EST: 50-60 mm",
+            ),
+            (
+                "      breakaway: 240 N                  # EST: the MathWorks",
+                "      breakaway: 70 kN                  # EST: the MathWorks",
+            ),
+        ],
+    ),
+    yaml(
+        "can_signal_range_astronomic",
+        &[(
+            "scale: 0.01 bar, range: [0 bar, 250 bar] }\n    - name: axis_command",
+            "scale: 1e300 bar, range: [0 bar, 1e301 bar] }\n    - name: axis_command",
+        )],
+    ),
+    yaml(
+        "can_scale_beyond_range",
+        &[(
+            "signed: false, scale: 1, range: [0, 1] }\n    - name: boom_setpoint",
+            "signed: false, scale: 2, range: [0, 1] }\n    - name: boom_setpoint",
+        )],
+    ),
+    urdf(
+        "urdf_origin_not_finite",
+        &[("<origin xyz=\"1.845 0 0\" rpy=\"0 0 0\"/>", "<origin xyz=\"1.845 0 0\" rpy=\"0 nan 0\"/>")],
+    ),
+    urdf(
+        "urdf_inertia_not_finite",
+        &[("ixx=\"1.79\"", "ixx=\"inf\""), ("<mass value=\"38.6\"/>", "<mass value=\"-infinity\"/>")],
+    ),
+    urdf("urdf_mass_implausible", &[("<mass value=\"94.9\"/>", "<mass value=\"9.49e6\"/>")]),
+    urdf(
+        "urdf_origin_implausible",
+        &[("<origin xyz=\"0.945 0 0\" rpy=\"0 0 0\"/>", "<origin xyz=\"945 0 0\" rpy=\"0 0 0\"/>")],
+    ),
     // Names that become code (issue 18, class 3): each rule of excavator_spec::names.
     yaml("machine_name_keyword", &[("  name: pc05\n", "  name: async\n")]),
     yaml("machine_name_standard_crate", &[("  name: pc05\n", "  name: core\n")]),

@@ -17,11 +17,13 @@
 pub mod diagnostics;
 pub mod geometry;
 pub mod names;
+pub mod plausible;
 pub mod raw;
 pub mod source;
 pub mod summary;
 pub mod units;
 pub mod urdf;
+pub mod urdf_numbers;
 pub mod validate;
 pub mod yaml_index;
 

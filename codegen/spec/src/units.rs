@@ -168,6 +168,11 @@ pub struct Quantity {
 /// Parses `"70 mm"`, `"-10 V"`, `"45°"`, `"1.5e-8"`.
 pub fn parse_quantity(text: &str) -> Result<Quantity, String> {
     let t = text.trim();
+    // Rust's own spellings of the non-finite, which are no numbers of a datasheet.
+    let unsigned = t.trim_start_matches(['+', '-', '−']).to_ascii_lowercase();
+    if unsigned.starts_with("nan") || unsigned.starts_with("inf") {
+        return Err("is not a finite number".into());
+    }
     let (number, rest) = split_number(t).ok_or_else(|| "does not start with a number".to_owned())?;
     if !number.is_finite() {
         return Err("is not a finite number".into());
@@ -536,6 +541,10 @@ mod tests {
     fn malformed_units_are_errors() {
         for bad in ["mm", "", "10 furlongs", "10 m^x", "10 (m", "10 m^0.3", "10 m/", "nan", "inf m", "1e400 m"] {
             assert!(quantity_as(bad, Dimension::LENGTH).is_err(), "{bad} was accepted");
+        }
+        for non_finite in ["nan", "NaN m", "inf", "-inf mm", "+Infinity m", "−inf m", "1e400 m", "-1e309"] {
+            let e = quantity_as(non_finite, Dimension::LENGTH).unwrap_err();
+            assert!(e.contains("finite") || e.contains("range of a 64-bit float"), "{non_finite}: {e}");
         }
     }
 

@@ -128,6 +128,26 @@ pub fn linkage(
     }
     let [boom, arm, bucket]: [&urdf_rs::Joint; 3] = chosen.try_into().ok()?;
 
+    // A non-finite number first, where it is written: nothing computed from one could be
+    // reported sensibly. The tip's fixed joints count; inertials the sidecar replaces do not.
+    let mut read_joints = vec![boom.name.as_str(), arm.name.as_str(), bucket.name.as_str()];
+    if let Some(t) = &tip_name {
+        read_joints.extend(fixed_joints_above(&robot, t, &bucket.child.link));
+    }
+    let read_links: Vec<&str> = [boom, arm, bucket]
+        .iter()
+        .zip(&inertias)
+        .filter(|(_, s)| matches!(s, Sidecar::Absent))
+        .map(|(j, _)| j.child.link.as_str())
+        .collect();
+    let non_finite = crate::urdf_numbers::non_finite(&doc, &source, &read_joints, &read_links);
+    if !non_finite.is_empty() {
+        for d in non_finite {
+            cx.push(d);
+        }
+        return None;
+    }
+
     // They must form the chain base → boom → arm → bucket.
     let mut chain_ok = true;
     for (a, b) in [(boom, arm), (arm, bucket)] {
@@ -165,12 +185,14 @@ pub fn linkage(
     }
     // The plausibility of the inertias and of the ground, from the URDF's origins, so that
     // they are reported with the other problems even when a range or an inertial is not.
-    let lengths = [chain[1].origin.xyz, chain[2].origin.xyz].map(|o| o[0].hypot(o[2]));
-    let lengths = [lengths[0], lengths[1], tip.map_or(0.0, |t| t[0].hypot(t[1]))];
+    // (Not from an origin refused as implausible: its problem is reported, not its inertia's.)
+    let length =
+        |j: &urdf_rs::Joint| origin_problems(&j.origin).is_empty().then(|| j.origin.xyz[0].hypot(j.origin.xyz[2]));
+    let lengths = [length(chain[1]), length(chain[2]), Some(tip.map_or(0.0, |t| t[0].hypot(t[1])))];
     let mut ok = true;
     for joint in Joint::ALL {
-        let Some((link, given_at)) = &links[joint.index()] else { continue };
-        if let Some(problem) = crate::validate::linkage::placeholder_inertia(link, lengths[joint.index()]) {
+        let (Some((link, given_at)), Some(length)) = (&links[joint.index()], lengths[joint.index()]) else { continue };
+        if let Some(problem) = crate::validate::linkage::placeholder_inertia(link, length) {
             ok = false;
             let key = join(&join(path, "inertias"), joint.key());
             match given_at {
@@ -231,6 +253,22 @@ pub fn linkage(
     ok.then_some((linkage, derived))
 }
 
+/// The fixed joints from the link `tip` up to `bucket_link` (empty when there is no such
+/// path; the tip's reader says so).
+fn fixed_joints_above<'a>(robot: &'a urdf_rs::Robot, tip: &str, bucket_link: &str) -> Vec<&'a str> {
+    let mut out = Vec::new();
+    let mut at = tip;
+    for _ in 0..robot.joints.len() {
+        if at == bucket_link {
+            break;
+        }
+        let Some(j) = robot.joints.iter().find(|j| j.child.link == at) else { break };
+        out.push(j.name.as_str());
+        at = j.parent.link.as_str();
+    }
+    out
+}
+
 /// `linkage.limits` and `linkage.limit_margin`: what the sidecar says of each range.
 fn range_choices(cx: &mut Context, raw: &RawLinkage, path: &str) -> ([RangeChoice; 3], Option<f64>) {
     let limits_path = join(path, "limits");
@@ -242,11 +280,13 @@ fn range_choices(cx: &mut Context, raw: &RawLinkage, path: &str) -> ([RangeChoic
             None => RangeChoice::Urdf,
             Some(Value::String(s)) if s == "from_cylinder" => RangeChoice::FromCylinder(None),
             Some(Value::Mapping(m)) if m.len() == 1 && m.get("from_cylinder").is_some() => {
-                let near = cx.quantity(&join(&p, "from_cylinder"), m.get("from_cylinder"), Dimension::ANGLE);
+                let near =
+                    cx.quantity_in(&join(&p, "from_cylinder"), m.get("from_cylinder"), &crate::plausible::JOINT_ANGLE);
                 near.map_or(RangeChoice::Invalid, |a| RangeChoice::FromCylinder(Some(a)))
             }
             Some(leaf @ Value::Sequence(_)) => {
                 let range = cx.quantities(&p, Some(leaf), [Dimension::ANGLE; 2], "[lower, upper] angles");
+                let range = range.and_then(|ends| cx.plausible_items(&p, Some(leaf), ends, &crate::plausible::JOINT_ANGLE));
                 match range.and_then(|[lo, hi]| crate::validate::linkage::range(cx, &p, lo, hi)) {
                     Some((lo, hi)) => RangeChoice::Given(lo, hi),
                     None => RangeChoice::Invalid,
@@ -273,7 +313,7 @@ fn range_choices(cx: &mut Context, raw: &RawLinkage, path: &str) -> ([RangeChoic
         }
         Some(leaf) => cx.quantity_value(&margin_path, leaf, Dimension::LENGTH).and_then(|m| {
             if m >= 0.0 {
-                Some(m)
+                cx.plausible(&margin_path, Some(leaf), m, &crate::plausible::LIMIT_MARGIN)
             } else {
                 cx.error(&margin_path, format!("must not be negative (got {} m)", crate::fmt::number(m)));
                 None
@@ -539,7 +579,24 @@ pub fn planar_inertia(inertial: &urdf_rs::Inertial) -> (LinkInertia, Vec<String>
     let in_link = rotate_tensor(&rotation(&inertial.origin.rpy), &tensor);
     problems.extend(inertia_tensor_problem(&in_link));
     let xyz = &inertial.origin.xyz;
+    if problems.is_empty() {
+        use crate::plausible::{LINK_MASS, PITCH_INERTIA, problem};
+        problems.extend(problem(mass, &LINK_MASS, None, false));
+        problems.extend(problem(in_link[1][1], &PITCH_INERTIA, None, false).map(|why| format!("I_yy: {why}")));
+    }
+    problems.extend(origin_problems(&inertial.origin).into_iter().map(|why| format!("the centre of mass: {why}")));
     (LinkInertia { mass, centre_of_mass: [xyz[0], xyz[2]], pitch_inertia: in_link[1][1] }, problems)
+}
+
+/// What is implausible about an origin's x and z (the coordinates the planar model reads).
+fn origin_problems(pose: &urdf_rs::Pose) -> Vec<String> {
+    [("x", pose.xyz[0]), ("z", pose.xyz[2])]
+        .into_iter()
+        .filter_map(|(axis, v)| {
+            crate::plausible::problem(v, &crate::plausible::COORDINATE, None, false)
+                .map(|why| format!("<origin xyz> {axis}: {why}"))
+        })
+        .collect()
 }
 
 /// R = Rz(yaw) Ry(pitch) Rx(roll), the URDF convention.
@@ -614,7 +671,17 @@ impl Urdf<'_> {
             ok = false;
         }
         let pose = match Self::planar_pose(&j.origin) {
-            Ok(p) => Some(p),
+            Ok(p) => {
+                let mut problems = origin_problems(&j.origin);
+                problems.extend(
+                    crate::plausible::problem(p.1, &crate::plausible::JOINT_ANGLE, None, false)
+                        .map(|why| format!("<origin rpy> pitch: {why}")),
+                );
+                for why in &problems {
+                    cx.push(self.at_joint(j, why.clone()));
+                }
+                problems.is_empty().then_some(p)
+            }
             Err(why) => {
                 cx.push(self.at_joint(j, why));
                 None
@@ -660,6 +727,10 @@ impl Urdf<'_> {
         } else if hi - lo > 2.0 * std::f64::consts::PI {
             let span = crate::fmt::pair(hi - lo, 2.0 * std::f64::consts::PI).0;
             format!("the joint range spans more than a full turn (got {span} rad)")
+        } else if let Some(why) =
+            [lo, hi].iter().find_map(|x| crate::plausible::problem(*x, &crate::plausible::JOINT_ANGLE, None, false))
+        {
+            why
         } else {
             return Some((lo, hi));
         };
@@ -712,6 +783,10 @@ impl Urdf<'_> {
             };
             if j.joint_type != urdf_rs::JointType::Fixed {
                 break;
+            }
+            if let Some(why) = origin_problems(&j.origin).into_iter().next() {
+                cx.push(self.at_joint(j, why));
+                return None;
             }
             match Self::planar_pose(&j.origin) {
                 Ok(([x, z], angle)) => {

@@ -65,9 +65,16 @@ fn no_number_in_the_summary_has_a_round_trip_tail() {
 
 #[test]
 fn a_subnormal_mass_and_a_huge_inertia_print_in_exponent_form() {
-    let loaded =
-        valid(&[("mass: 38.6 kg ", "mass: 5e-324 kg"), ("pitch_inertia: 1.78 kg m^2", "pitch_inertia: 1e300 kg m^2")]);
-    let text = summary(&loaded.spec);
+    // The validator refuses both (their plausible ranges), and says so in exponent form.
+    let e =
+        errors(&[("mass: 38.6 kg ", "mass: 5e-324 kg"), ("pitch_inertia: 1.78 kg m^2", "pitch_inertia: 1e300 kg m^2")]);
+    assert!(e.contains("linkage.bucket.mass: implausible for the mass of a link (got \"5e-324 kg\";"), "{e}");
+    assert!(e.contains("(got \"1e300 kg m^2\"; expected 1e-9 kg m^2 to 1e7 kg m^2"), "{e}");
+    assert!(!e.contains("NaN") && !e.contains("00000000"), "{e}");
+    // A summary of such a machine (built in memory) prints them so too.
+    let mut spec = valid(&[]).spec;
+    (spec.linkage.links[2].mass, spec.linkage.links[2].pitch_inertia) = (5e-324, 1e300);
+    let text = summary(&spec);
     let bucket = text.lines().find(|l| l.trim_start().starts_with("bucket  joint")).unwrap_or_default();
     assert!(bucket.contains("mass 5e-324 kg   pitch inertia 1e300 kg m^2"), "{text}");
     assert!(!text.contains("NaN"), "{text}");

@@ -25,9 +25,15 @@ pub fn identifier(name: &str) -> String {
     s
 }
 
-/// A number as DBC tools read it (no exponent; `-0` as `0`).
+/// A number as DBC tools read it, exactly (the shortest digits that read back as `x`):
+/// plainly while that is short (`0.00001`, `25000000`), with an exponent beyond (`1e-30`:
+/// cantools and can-dbc read both), never hundreds of digits; `-0` as `0`.
 fn number(x: f64) -> String {
-    if x == 0.0 { "0".to_owned() } else { format!("{x}") }
+    if x == 0.0 {
+        return "0".to_owned();
+    }
+    let plain = format!("{x}");
+    if plain.len() <= 24 { plain } else { format!("{x:e}") }
 }
 
 fn quoted(s: &str) -> String {
@@ -114,6 +120,9 @@ mod tests {
         assert_eq!(number(-0.0), "0");
         assert_eq!(number(1e-5), "0.00001");
         assert_eq!(number(2.5e7), "25000000");
+        assert_eq!(number(1e-30), "1e-30");
+        assert_eq!(number(-1.5e300), "-1.5e300");
+        assert_eq!(number(0.1 + 0.2), "0.30000000000000004");
         assert_eq!(dbc_id(0x0CF0_0400, true), 2_364_539_904);
     }
 }

@@ -108,8 +108,8 @@ cylinders:
     load_pin: true                      # PUB
 
 hydraulics:
-  supply_pressure: 160 bar              # EST: main-relief band of 1-2 t minis (§1.2); the PC05 ran from an accumulator
-  tank_pressure: 200 bar                  # PUB: eq. 25 returns to zero pressure
+  supply_pressure: 30 bar               # EST: main-relief band of 1-2 t minis (§1.2); the PC05 ran from an accumulator
+  tank_pressure: 40 bar                  # PUB: eq. 25 returns to zero pressure
   relief_pressure: 175 bar              # EST: relief set just above the supply band
   bulk_modulus: 1.0 GPa                 # EST: effective value with hoses (§1.2, §7)
   internal_leakage: 5e-13 m^3/(s Pa)    # EST: a worn piston seal, 0.3-0.6 L/min at 100 bar (§1.2)

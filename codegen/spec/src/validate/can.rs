@@ -10,20 +10,13 @@ use super::context::{Context, item, join, num, written};
 use crate::can::{MAX_BUS_LOAD, bus_load, representable_range, signal_bits};
 use crate::fmt::pair;
 use crate::ir::{AxisLoops, ByteOrder, CanLayout, CanMessage, Cylinder, Direction, Joint, Signal, SignalKind};
+use crate::plausible::{self, Range};
 use crate::raw::{RawCan, RawCanMessage, RawSignal};
 use crate::units::Dimension;
 
-/// Classic CAN tops out at 1 Mbit/s.
-const MAX_BITRATE: f64 = 1e6;
-
 pub fn can_layout(cx: &mut Context, raw: &RawCan, path: &str, cylinders: Option<&[Cylinder; 3]>) -> Option<CanLayout> {
     let bitrate_path = join(path, "bitrate");
-    let bitrate = cx.positive(&bitrate_path, raw.bitrate.as_ref(), Dimension::BIT_RATE);
-    if let Some(b) = bitrate
-        && b > MAX_BITRATE
-    {
-        cx.error(&bitrate_path, format!("classic CAN runs at most 1 Mbit/s (got {} bit/s)", pair(b, MAX_BITRATE).0));
-    }
+    let bitrate = cx.positive_in(&bitrate_path, raw.bitrate.as_ref(), &plausible::BITRATE);
     let mp = join(path, "messages");
     let raw_messages = cx.required(&mp, raw.messages.as_ref(), "a list of messages")?;
     let mut messages = Vec::new();
@@ -38,7 +31,7 @@ pub fn can_layout(cx: &mut Context, raw: &RawCan, path: &str, cylinders: Option<
         return None;
     }
     uniqueness(cx, &messages, &mp);
-    let layout = CanLayout { bitrate: bitrate.filter(|b| *b <= MAX_BITRATE)?, messages };
+    let layout = CanLayout { bitrate: bitrate?, messages };
     if let Some(c) = cylinders {
         coverage(cx, &layout, path, c);
     }
@@ -91,7 +84,7 @@ fn message(cx: &mut Context, raw: &RawCanMessage, path: &str) -> Option<CanMessa
         if extended == Some(true) { "a 29-bit identifier" } else { "an 11-bit identifier" },
     );
     let length = cx.integer(&join(path, "length"), raw.length.as_ref(), 0, 8, "the data length in bytes");
-    let cycle_time = cx.positive(&join(path, "cycle_time"), raw.cycle_time.as_ref(), Dimension::TIME);
+    let cycle_time = cx.positive_in(&join(path, "cycle_time"), raw.cycle_time.as_ref(), &plausible::CYCLE_TIME);
     let direction = cx.choice(
         &join(path, "direction"),
         raw.direction.as_ref(),
@@ -154,17 +147,19 @@ fn signal_kind(cx: &mut Context, path: &str, leaf: Option<&Value>) -> Option<Sig
     kind
 }
 
-fn dimension_of(kind: SignalKind) -> Dimension {
+/// Where what a signal carries plausibly lies (its dimension the range's).
+fn range_of(kind: SignalKind) -> Range {
     match kind {
-        SignalKind::JointAngle(_) => Dimension::ANGLE,
-        SignalKind::RamForce(_) => Dimension::FORCE,
-        SignalKind::HeadPressure(_) | SignalKind::RodPressure(_) | SignalKind::SupplyPressure => Dimension::PRESSURE,
-        SignalKind::SpoolPosition(_) | SignalKind::EmergencyStop | SignalKind::AxisEnable => Dimension::NONE,
-        SignalKind::ValveVoltage(_) => Dimension::VOLTAGE,
-        SignalKind::PistonVelocity(_) | SignalKind::VelocitySetpoint(_) => Dimension::VELOCITY,
-        SignalKind::PositionSetpoint(_) => Dimension::LENGTH,
-        SignalKind::AccelerationSetpoint(_) => Dimension::ACCELERATION,
-        SignalKind::ForceSetpoint(_) => Dimension::FORCE,
+        SignalKind::JointAngle(_) => plausible::SIGNAL_ANGLE,
+        SignalKind::RamForce(_) | SignalKind::ForceSetpoint(_) => plausible::SIGNAL_FORCE,
+        SignalKind::HeadPressure(_) | SignalKind::RodPressure(_) | SignalKind::SupplyPressure => {
+            plausible::SIGNAL_PRESSURE
+        }
+        SignalKind::SpoolPosition(_) | SignalKind::EmergencyStop | SignalKind::AxisEnable => plausible::SIGNAL_PLAIN,
+        SignalKind::ValveVoltage(_) => plausible::VALVE_VOLTAGE,
+        SignalKind::PistonVelocity(_) | SignalKind::VelocitySetpoint(_) => plausible::SIGNAL_VELOCITY,
+        SignalKind::PositionSetpoint(_) => plausible::SIGNAL_POSITION,
+        SignalKind::AccelerationSetpoint(_) => plausible::SIGNAL_ACCELERATION,
     }
 }
 
@@ -195,7 +190,8 @@ fn signal(
         &[("little_endian", ByteOrder::LittleEndian), ("big_endian", ByteOrder::BigEndian)],
     );
     let signed = cx.boolean(&join(path, "signed"), raw.signed.as_ref());
-    let dim = kind.map(dimension_of).unwrap_or(Dimension::NONE);
+    let carried = kind.map(range_of);
+    let dim = carried.map_or(Dimension::NONE, |r| r.dimension);
     let scale_path = join(path, "scale");
     let scale = cx.quantity(&scale_path, raw.scale.as_ref(), dim);
     if scale == Some(0.0) {
@@ -228,6 +224,22 @@ fn signal(
             &range_path,
             format!("the range must have min < max (got {})", raw.range.as_ref().map(written).unwrap_or_default()),
         );
+        return None;
+    }
+    // What the signal carries bounds its range, its offset and (by the range) its scale, so
+    // that no number on the bus, in the code or in the DBC is astronomic.
+    let carried = carried?;
+    let ends = cx.plausible_items(&range_path, raw.range.as_ref(), [min, max], &carried);
+    let offset_path = join(path, "offset");
+    let offset = offset.and_then(|o| cx.plausible(&offset_path, raw.offset.as_ref(), o, &carried));
+    let [min, max] = ends?;
+    if let Some(s) = scale
+        && s.abs() > max - min
+    {
+        let (s, span) = pair(s.abs(), max - min);
+        let unit = kind.map_or("", SignalKind::unit);
+        let (s, span) = if unit.is_empty() { (s, span) } else { (format!("{s} {unit}"), format!("{span} {unit}")) };
+        cx.error(&scale_path, format!("the scale {s} is more than the whole range ({span}): one count would span it"));
         return None;
     }
     let s = Signal {

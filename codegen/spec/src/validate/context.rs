@@ -4,8 +4,9 @@
 use serde_yaml::Value;
 
 use crate::diagnostics::{Diagnostic, Diagnostics, Location};
+use crate::plausible::{Range, bare_number_warns, si_unit};
 use crate::source::SourceFile;
-use crate::units::{Dimension, quantity_as};
+use crate::units::{Dimension, parse_quantity, quantity_as};
 use crate::yaml_index::SourceIndex;
 
 /// Collects diagnostics against one YAML file.
@@ -35,7 +36,11 @@ pub fn written(v: &Value) -> String {
     match v {
         Value::Null => "nothing".into(),
         Value::Bool(b) => b.to_string(),
-        Value::Number(n) => n.to_string(),
+        // A long float as YAML prints it (`5000000000000.0`) in the exponent form it reads as.
+        Value::Number(n) => match (n.is_f64(), n.as_f64()) {
+            (true, Some(x)) if n.to_string().len() > 12 => format!("{x:e}"),
+            _ => n.to_string(),
+        },
         Value::String(s) => format!("{s:?}"),
         Value::Sequence(s) => {
             let parts: Vec<String> = s.iter().map(written).collect();
@@ -43,6 +48,16 @@ pub fn written(v: &Value) -> String {
         }
         Value::Mapping(_) => "a mapping".into(),
         Value::Tagged(t) => format!("!{} {}", t.tag, written(&t.value)),
+    }
+}
+
+/// Whether a leaf is a number without a unit: a YAML number, or a string that holds only
+/// one.
+pub fn is_bare(leaf: &Value) -> bool {
+    match leaf {
+        Value::Number(_) => true,
+        Value::String(s) => parse_quantity(s).is_ok_and(|q| q.dimension.is_none()),
+        _ => false,
     }
 }
 
@@ -124,12 +139,95 @@ impl<'a> Context<'a> {
             )),
         };
         match result {
-            Ok(x) => Some(x),
+            Ok(x) => {
+                if x != 0.0 && bare_number_warns(dim) && is_bare(leaf) {
+                    let (number, unit) = (written(leaf), si_unit(dim));
+                    self.warn(
+                        path,
+                        format!(
+                            "the bare number {number} is read in SI, as {} {unit}; write \"{} {unit}\" to say so, or the unit meant",
+                            num(x),
+                            number.trim_matches('"')
+                        ),
+                    );
+                }
+                Some(x)
+            }
             Err(why) => {
                 self.error(path, why);
                 None
             }
         }
+    }
+
+    /// Reports a warning at the node `path`: something the user should know that is no
+    /// reason to refuse the spec.
+    pub fn warn(&mut self, path: &str, message: impl Into<String>) {
+        let location = self.index.locate(path);
+        self.warnings.push(Diagnostic {
+            file: self.source.display.clone(),
+            location,
+            path: path.to_owned(),
+            message: message.into(),
+        });
+    }
+
+    /// `x`, read from `leaf` at `path`, when it lies in `range` (where a real excavator's
+    /// lies: `crate::plausible`); otherwise the error, saying what a bare number was taken
+    /// for and which unit would have made it plausible.
+    pub fn plausible(&mut self, path: &str, leaf: Option<&Value>, x: f64, range: &Range) -> Option<f64> {
+        let bare = leaf.is_some_and(is_bare);
+        match crate::plausible::problem(x, range, leaf.map(written).as_deref(), bare) {
+            None => Some(x),
+            Some(why) => {
+                self.error(path, why);
+                None
+            }
+        }
+    }
+
+    /// Each of the `values` read from the list `leaf` at `path` in `range`, each reported at
+    /// its item.
+    pub fn plausible_items<const N: usize>(
+        &mut self,
+        path: &str,
+        leaf: Option<&Value>,
+        values: [f64; N],
+        range: &Range,
+    ) -> Option<[f64; N]> {
+        let items = match leaf {
+            Some(Value::Sequence(items)) => items.as_slice(),
+            _ => &[],
+        };
+        let mut ok = true;
+        for (i, x) in values.iter().enumerate() {
+            ok &= self.plausible(&item(path, i), items.get(i), *x, range).is_some();
+        }
+        ok.then_some(values)
+    }
+
+    /// A quantity in `range` (its dimension the range's).
+    pub fn quantity_in(&mut self, path: &str, leaf: Option<&Value>, range: &Range) -> Option<f64> {
+        let x = self.quantity(path, leaf, range.dimension)?;
+        self.plausible(path, leaf, x, range)
+    }
+
+    /// A positive quantity in `range`: "must be positive" first, then plausible.
+    pub fn positive_in(&mut self, path: &str, leaf: Option<&Value>, range: &Range) -> Option<f64> {
+        let x = self.positive(path, leaf, range.dimension)?;
+        self.plausible(path, leaf, x, range)
+    }
+
+    /// A quantity that may be zero but not negative, in `range`.
+    pub fn non_negative_in(&mut self, path: &str, leaf: Option<&Value>, range: &Range) -> Option<f64> {
+        let x = self.non_negative(path, leaf, range.dimension)?;
+        self.plausible(path, leaf, x, range)
+    }
+
+    /// An optional quantity in `range`: `None` when absent (or invalid, which is reported).
+    pub fn optional_in(&mut self, path: &str, leaf: Option<&Value>, range: &Range) -> Option<f64> {
+        let x = self.optional_quantity(path, leaf, range.dimension)?;
+        self.plausible(path, leaf, x, range)
     }
 
     /// A positive quantity.
@@ -184,9 +282,10 @@ impl<'a> Context<'a> {
         ok.then_some(out)
     }
 
-    /// A point (x, z) in metres.
+    /// A point (x, z) in metres, each coordinate plausible for an excavator's body.
     pub fn point(&mut self, path: &str, leaf: Option<&Value>) -> Option<[f64; 2]> {
-        self.quantities(path, leaf, [Dimension::LENGTH; 2], "a point [x, z] in metres")
+        let p = self.quantities(path, leaf, [Dimension::LENGTH; 2], "a point [x, z] in metres")?;
+        self.plausible_items(path, leaf, p, &crate::plausible::COORDINATE)
     }
 
     pub fn string(&mut self, path: &str, leaf: Option<&Value>, what: &str) -> Option<String> {

@@ -9,6 +9,7 @@ use crate::ir::{
     BoundaryLayer, Complex, Controller, HybridGains, HydraulicGains, ImpedanceGains, Mat3, ObserverGains,
     PositionGains, Valve,
 };
+use crate::plausible::{self, Range};
 use crate::raw::{RawController, RawHybridControl, RawHydraulicControl, RawImpedance, RawObserver, RawPositionControl};
 use crate::units::Dimension;
 
@@ -23,9 +24,9 @@ fn divides(a: f64, t: f64) -> bool {
 }
 
 pub fn controller(cx: &mut Context, raw: &RawController, path: &str, valves: &[&Valve]) -> Option<Controller> {
-    let sample_time = cx.positive(&join(path, "sample_time"), raw.sample_time.as_ref(), Dimension::TIME);
+    let sample_time = cx.positive_in(&join(path, "sample_time"), raw.sample_time.as_ref(), &plausible::SAMPLE_TIME);
     let ap = join(path, "axis_sample_time");
-    let axis = cx.positive(&ap, raw.axis_sample_time.as_ref(), Dimension::TIME);
+    let axis = cx.positive_in(&ap, raw.axis_sample_time.as_ref(), &plausible::AXIS_SAMPLE_TIME);
     if let (Some(t), Some(a)) = (sample_time, axis)
         && !divides(a, t)
     {
@@ -70,36 +71,47 @@ pub fn controller(cx: &mut Context, raw: &RawController, path: &str, valves: &[&
 const TRANSLATION_AND_ROTATION: &str = "(x4, z4, θ_O4)";
 
 fn impedance(cx: &mut Context, raw: &RawImpedance, path: &str) -> Option<ImpedanceGains> {
-    use Dimension as D;
-    let mass = impedance_matrix(cx, &join(path, "mass"), raw.mass.as_ref(), [D::MASS, D::MASS, D::INERTIA], "M_t");
+    use plausible as p;
+    let mass = impedance_matrix(
+        cx,
+        &join(path, "mass"),
+        raw.mass.as_ref(),
+        [p::TARGET_MASS, p::TARGET_MASS, p::TARGET_ROTATIONAL_MASS],
+        "M_t",
+    );
     let damping = impedance_matrix(
         cx,
         &join(path, "damping"),
         raw.damping.as_ref(),
-        [D::DAMPING, D::DAMPING, D::ROTATIONAL_DAMPING],
+        [p::TARGET_DAMPING, p::TARGET_DAMPING, p::TARGET_ROTATIONAL_DAMPING],
         "B_t",
     );
     let stiffness = impedance_matrix(
         cx,
         &join(path, "stiffness"),
         raw.stiffness.as_ref(),
-        [D::STIFFNESS, D::STIFFNESS, D::ROTATIONAL_STIFFNESS],
+        [p::TARGET_STIFFNESS, p::TARGET_STIFFNESS, p::TARGET_ROTATIONAL_STIFFNESS],
         "K_t",
     );
-    let q =
-        per_axis(cx, &join(path, "switching_gain"), raw.switching_gain.as_ref(), [D::FORCE, D::FORCE, D::TORQUE], true);
+    let q = per_axis(
+        cx,
+        &join(path, "switching_gain"),
+        raw.switching_gain.as_ref(),
+        [p::SWITCHING_FORCE, p::SWITCHING_FORCE, p::SWITCHING_TORQUE],
+        true,
+    );
     let kmax = per_axis(
         cx,
         &join(path, "tuning_gain_max"),
         raw.tuning_gain_max.as_ref(),
-        [D::DAMPING, D::DAMPING, D::ROTATIONAL_DAMPING],
+        [p::TUNING_GAIN, p::TUNING_GAIN, p::TUNING_ROTATIONAL_GAIN],
         true,
     );
     let delta = per_axis(
         cx,
         &join(path, "tuning_width"),
         raw.tuning_width.as_ref(),
-        [D::VELOCITY, D::VELOCITY, D::ANGULAR_VELOCITY],
+        [p::TUNING_WIDTH, p::TUNING_WIDTH, p::TUNING_ROTATIONAL_WIDTH],
         false,
     );
     Some(ImpedanceGains {
@@ -112,14 +124,16 @@ fn impedance(cx: &mut Context, raw: &RawImpedance, path: &str) -> Option<Impedan
     })
 }
 
-/// A gain per Cartesian axis: a scalar for all three, or a list of three.
+/// A gain per Cartesian axis: a scalar for all three, or a list of three; each in the range
+/// of its axis.
 fn per_axis(
     cx: &mut Context,
     path: &str,
     leaf: Option<&Value>,
-    dims: [Dimension; 3],
+    ranges: [Range; 3],
     zero_allowed: bool,
 ) -> Option<[f64; 3]> {
+    let dims = ranges.map(|r| r.dimension);
     let leaf = cx.required(path, leaf, "a number, or a list of three for (x4, z4, θ_O4)")?;
     let values = match leaf {
         Value::Sequence(_) => cx.quantities(path, Some(leaf), dims, "three values for (x4, z4, θ_O4)")?,
@@ -144,7 +158,31 @@ fn per_axis(
         cx.error(path, format!("{rule} (got {})", written(leaf)));
         return None;
     }
-    Some(values)
+    per_axis_plausible(cx, path, leaf, values, &ranges)
+}
+
+/// Each of a per-axis value's three in its axis's range, reported at its list item when the
+/// leaf is a list (at the leaf when it is one value for all three).
+fn per_axis_plausible(
+    cx: &mut Context,
+    path: &str,
+    leaf: &Value,
+    values: [f64; 3],
+    ranges: &[Range; 3],
+) -> Option<[f64; 3]> {
+    let mut ok = true;
+    for (i, (x, r)) in values.iter().zip(ranges).enumerate() {
+        let (at, written_as) = match leaf {
+            Value::Sequence(items) => (item(path, i), items.get(i)),
+            other => (path.to_owned(), Some(other)),
+        };
+        ok &= cx.plausible(&at, written_as, *x, r).is_some();
+        if !ok && !matches!(leaf, Value::Sequence(_)) {
+            // One value for all three: one message is enough.
+            break;
+        }
+    }
+    ok.then_some(values)
 }
 
 /// M_t, B_t, K_t: a scalar (times I₃), a diagonal of three, or a full 3×3 matrix; it must be
@@ -153,9 +191,10 @@ fn impedance_matrix(
     cx: &mut Context,
     path: &str,
     leaf: Option<&Value>,
-    dims: [Dimension; 3],
+    ranges: [Range; 3],
     symbol: &str,
 ) -> Option<Mat3> {
+    let dims = ranges.map(|r| r.dimension);
     let leaf = cx.required(path, leaf, "a number, a diagonal of three, or a 3x3 matrix")?;
     let m = match leaf {
         Value::Sequence(rows) if rows.iter().any(|r| matches!(r, Value::Sequence(_))) => {
@@ -174,7 +213,7 @@ fn impedance_matrix(
             [[d[0], 0.0, 0.0], [0.0, d[1], 0.0], [0.0, 0.0, d[2]]]
         }
         _ => {
-            let d = per_axis(cx, path, Some(leaf), dims, true)?;
+            let d = per_axis(cx, path, Some(leaf), ranges, true)?;
             [[d[0], 0.0, 0.0], [0.0, d[1], 0.0], [0.0, 0.0, d[2]]]
         }
     };
@@ -195,7 +234,16 @@ fn impedance_matrix(
         );
         return None;
     }
-    Some(m)
+    // The diagonal in its axes' ranges; positive definiteness bounds the rest by it.
+    let diagonal = match leaf {
+        Value::Sequence(rows) if rows.iter().any(|r| matches!(r, Value::Sequence(_))) => {
+            (0..3).try_for_each(|i| cx.plausible(&item(&item(path, i), i), None, m[i][i], &ranges[i]).map(|_| ()))
+        }
+        Value::Sequence(_) => per_axis_plausible(cx, path, leaf, [m[0][0], m[1][1], m[2][2]], &ranges).map(|_| ()),
+        // A scalar went through per_axis, which checked it.
+        _ => Some(()),
+    };
+    diagonal.map(|()| m)
 }
 
 fn hydraulic(cx: &mut Context, raw: &RawHydraulicControl, path: &str, valves: &[&Valve]) -> Option<HydraulicGains> {
@@ -203,8 +251,8 @@ fn hydraulic(cx: &mut Context, raw: &RawHydraulicControl, path: &str, valves: &[
     let surface = cx.required(&sp, raw.surface.as_ref(), "c1 and c2, or poles").and_then(|s| {
         match (&s.c1, &s.c2, &s.poles) {
             (c1, c2, None) if c1.is_some() || c2.is_some() => {
-                let c1 = cx.positive(&join(&sp, "c1"), c1.as_ref(), Dimension::PER_SECOND_SQUARED);
-                let c2 = cx.positive(&join(&sp, "c2"), c2.as_ref(), Dimension::FREQUENCY);
+                let c1 = cx.positive_in(&join(&sp, "c1"), c1.as_ref(), &plausible::SURFACE_C1);
+                let c2 = cx.positive_in(&join(&sp, "c2"), c2.as_ref(), &plausible::SURFACE_C2);
                 Some((c1?, c2?))
             }
             (None, None, Some(p)) => {
@@ -222,6 +270,7 @@ fn hydraulic(cx: &mut Context, raw: &RawHydraulicControl, path: &str, valves: &[
                     );
                     return None;
                 }
+                let [p1, p2] = cx.plausible_items(&pp, Some(p), [p1, p2], &plausible::SURFACE_POLE)?;
                 // s² + c₂s + c₁ = (s − p₁)(s − p₂)
                 Some((p1 * p2, -(p1 + p2)))
             }
@@ -236,13 +285,13 @@ fn hydraulic(cx: &mut Context, raw: &RawHydraulicControl, path: &str, valves: &[
         }
     });
     let rho_path = join(path, "switching_gain");
-    let rho = cx.non_negative(&rho_path, raw.switching_gain.as_ref(), Dimension::VOLTAGE);
+    let rho = cx.non_negative_in(&rho_path, raw.switching_gain.as_ref(), &plausible::SWITCHING_VOLTAGE);
     let ufm_path = join(path, "fuzzy_gain");
-    let ufm = cx.non_negative(&ufm_path, raw.fuzzy_gain.as_ref(), Dimension::VOLTAGE);
+    let ufm = cx.non_negative_in(&ufm_path, raw.fuzzy_gain.as_ref(), &plausible::SWITCHING_VOLTAGE);
     let bp = join(path, "boundary_layer");
     let phi = match &raw.boundary_layer {
         Some(Value::String(s)) if s == "sampled" => Some(BoundaryLayer::Sampled),
-        leaf => cx.positive(&bp, leaf.as_ref(), Dimension::ACCELERATION).map(BoundaryLayer::Fixed),
+        leaf => cx.positive_in(&bp, leaf.as_ref(), &plausible::BOUNDARY_LAYER).map(BoundaryLayer::Fixed),
     };
     let limit = valves.iter().map(|v| v.voltage_max.min(-v.voltage_min)).fold(f64::INFINITY, f64::min);
     for (p, gain) in [(&rho_path, rho), (&ufm_path, ufm)] {
@@ -265,8 +314,8 @@ fn observer(cx: &mut Context, raw: &RawObserver, path: &str) -> Option<ObserverG
     let l1 = cx.quantity(&l1_path, raw.l1.as_ref(), Dimension::FREQUENCY);
     let l2_path = join(path, "l2");
     let l2 = cx.quantity(&l2_path, raw.l2.as_ref(), Dimension::PER_SECOND_SQUARED);
-    let mu = cx.positive(&join(path, "mu"), raw.mu.as_ref(), Dimension::VELOCITY);
-    let gamma = cx.positive(&join(path, "gamma_e"), raw.gamma_e.as_ref(), Dimension::LENGTH);
+    let mu = cx.positive_in(&join(path, "mu"), raw.mu.as_ref(), &plausible::OBSERVER_MU);
+    let gamma = cx.positive_in(&join(path, "gamma_e"), raw.gamma_e.as_ref(), &plausible::OBSERVER_GAMMA);
     let (l1, l2) = (l1?, l2?);
     // s² − l₁s + l₂ is Hurwitz iff l₁ < 0 and l₂ > 0.
     if l1 >= 0.0 || l2 <= 0.0 {
@@ -282,7 +331,9 @@ fn observer(cx: &mut Context, raw: &RawObserver, path: &str) -> Option<ObserverG
         );
         return None;
     }
-    Some(ObserverGains { l1, l2, mu: mu?, gamma_e: gamma? })
+    let l1 = cx.plausible(&l1_path, raw.l1.as_ref(), l1, &plausible::OBSERVER_L1);
+    let l2 = cx.plausible(&l2_path, raw.l2.as_ref(), l2, &plausible::OBSERVER_L2);
+    Some(ObserverGains { l1: l1?, l2: l2?, mu: mu?, gamma_e: gamma? })
 }
 
 /// The decay rate of the slowest pole.
@@ -322,8 +373,9 @@ pub fn speed_ratio(ratio: f64) -> String {
 }
 
 fn position(cx: &mut Context, raw: &RawPositionControl, path: &str) -> Option<PositionGains> {
-    let w = cx.positive(&join(path, "natural_frequency"), raw.natural_frequency.as_ref(), Dimension::FREQUENCY);
-    let z = cx.positive(&join(path, "damping_ratio"), raw.damping_ratio.as_ref(), Dimension::NONE);
+    let w =
+        cx.positive_in(&join(path, "natural_frequency"), raw.natural_frequency.as_ref(), &plausible::NATURAL_FREQUENCY);
+    let z = cx.positive_in(&join(path, "damping_ratio"), raw.damping_ratio.as_ref(), &plausible::DAMPING_RATIO);
     Some(PositionGains { natural_frequency: w?, damping_ratio: z? })
 }
 
@@ -331,9 +383,9 @@ fn hybrid(cx: &mut Context, raw: &RawHybridControl, path: &str) -> Option<Hybrid
     let ap = join(path, "force_axes");
     let axes = force_axes(cx, &ap, raw.force_axes.as_ref());
     let cp = join(path, "contact_threshold");
-    let contact = cx.positive(&cp, raw.contact_threshold.as_ref(), Dimension::FORCE);
+    let contact = cx.positive_in(&cp, raw.contact_threshold.as_ref(), &plausible::CONTACT_FORCE);
     let rp = join(path, "release_threshold");
-    let release = cx.positive(&rp, raw.release_threshold.as_ref(), Dimension::FORCE);
+    let release = cx.positive_in(&rp, raw.release_threshold.as_ref(), &plausible::CONTACT_FORCE);
     if let (Some(c), Some(r)) = (contact, release)
         && r >= c
     {
@@ -345,9 +397,9 @@ fn hybrid(cx: &mut Context, raw: &RawHybridControl, path: &str) -> Option<Hybrid
             ),
         );
     }
-    let ki =
-        cx.non_negative(&join(path, "force_integral_gain"), raw.force_integral_gain.as_ref(), Dimension::FREQUENCY);
-    let kv = cx.non_negative(&join(path, "force_damping"), raw.force_damping.as_ref(), Dimension::DAMPING);
+    let ki_path = join(path, "force_integral_gain");
+    let ki = cx.non_negative_in(&ki_path, raw.force_integral_gain.as_ref(), &plausible::FORCE_INTEGRAL_GAIN);
+    let kv = cx.non_negative_in(&join(path, "force_damping"), raw.force_damping.as_ref(), &plausible::FORCE_DAMPING);
     Some(HybridGains {
         force_axes: axes?,
         contact_threshold: contact?,

@@ -6,6 +6,7 @@ use super::context::{Context, join, num, written};
 use super::hydraulics::valve;
 use crate::fmt::pair;
 use crate::ir::{Assembly, Body, Cylinder, CylinderLinkage, FourBar, Friction, Joint, Linkage, Pin, Valve};
+use crate::plausible;
 use crate::raw::{RawCylinder, RawCylinders, RawFourBar, RawFriction, RawPin};
 use crate::units::Dimension;
 
@@ -39,8 +40,8 @@ fn cylinder(
 ) -> Option<Cylinder> {
     let geometry = cylinder_linkage(cx, raw, path, joint, linkage);
     let bore_path = join(path, "bore");
-    let bore = cx.positive(&bore_path, raw.bore.as_ref(), Dimension::LENGTH);
-    let rod = cx.positive(&join(path, "rod_diameter"), raw.rod_diameter.as_ref(), Dimension::LENGTH);
+    let bore = cx.positive_in(&bore_path, raw.bore.as_ref(), &plausible::BORE);
+    let rod = cx.positive_in(&join(path, "rod_diameter"), raw.rod_diameter.as_ref(), &plausible::ROD_DIAMETER);
     if let (Some(b), Some(r)) = (bore, rod)
         && r >= b
     {
@@ -54,9 +55,9 @@ fn cylinder(
         );
     }
     let stroke_path = join(path, "stroke");
-    let stroke = cx.positive(&stroke_path, raw.stroke.as_ref(), Dimension::LENGTH);
+    let stroke = cx.positive_in(&stroke_path, raw.stroke.as_ref(), &plausible::STROKE);
     let retracted_path = join(path, "retracted_length");
-    let retracted = cx.positive(&retracted_path, raw.retracted_length.as_ref(), Dimension::LENGTH);
+    let retracted = cx.positive_in(&retracted_path, raw.retracted_length.as_ref(), &plausible::RETRACTED_LENGTH);
     if let (Some(s), Some(l)) = (stroke, retracted)
         && l <= s
     {
@@ -66,8 +67,8 @@ fn cylinder(
             format!("a cylinder's retracted pin-to-pin length must exceed its stroke (got {l} m; stroke {s} m)"),
         );
     }
-    let hose = cx.positive(&join(path, "hose_volume"), raw.hose_volume.as_ref(), Dimension::VOLUME);
-    let mass = cx.positive(&join(path, "moving_mass"), raw.moving_mass.as_ref(), Dimension::MASS);
+    let hose = cx.positive_in(&join(path, "hose_volume"), raw.hose_volume.as_ref(), &plausible::HOSE_VOLUME);
+    let mass = cx.positive_in(&join(path, "moving_mass"), raw.moving_mass.as_ref(), &plausible::MOVING_MASS);
     let friction_path = join(path, "friction");
     let friction = cx
         .required(&friction_path, raw.friction.as_ref(), "coulomb and viscous friction")
@@ -103,10 +104,10 @@ fn cylinder(
 }
 
 fn friction(cx: &mut Context, raw: &RawFriction, path: &str) -> Option<Friction> {
-    let coulomb = cx.non_negative(&join(path, "coulomb"), raw.coulomb.as_ref(), Dimension::FORCE);
-    let viscous = cx.non_negative(&join(path, "viscous"), raw.viscous.as_ref(), Dimension::DAMPING);
+    let coulomb = cx.non_negative_in(&join(path, "coulomb"), raw.coulomb.as_ref(), &plausible::FRICTION_FORCE);
+    let viscous = cx.non_negative_in(&join(path, "viscous"), raw.viscous.as_ref(), &plausible::VISCOUS_FRICTION);
     let bp = join(path, "breakaway");
-    let breakaway = cx.optional_quantity(&bp, raw.breakaway.as_ref(), Dimension::FORCE);
+    let breakaway = cx.optional_in(&bp, raw.breakaway.as_ref(), &plausible::FRICTION_FORCE);
     let vp = join(path, "breakaway_velocity");
     let velocity = cx.optional_quantity(&vp, raw.breakaway_velocity.as_ref(), Dimension::VELOCITY);
     let coulomb = coulomb?;
@@ -117,7 +118,7 @@ fn friction(cx: &mut Context, raw: &RawFriction, path: &str) -> Option<Friction>
         return None;
     }
     let velocity = match velocity {
-        Some(v) if v > 0.0 => v,
+        Some(v) if v > 0.0 => cx.plausible(&vp, raw.breakaway_velocity.as_ref(), v, &plausible::BREAKAWAY_VELOCITY)?,
         Some(v) => {
             cx.error(&vp, format!("must be positive (got {} m/s; expected a velocity > 0)", num(v)));
             return None;
@@ -191,8 +192,9 @@ fn four_bar(
     let pivot = pin(cx, raw.h_link_pivot.as_ref(), &pivot_path, names);
     let pin_path = join(path, "bucket_link_pin");
     let bucket_pin = pin(cx, raw.bucket_link_pin.as_ref(), &pin_path, names);
-    let h_len = cx.positive(&join(path, "h_link_length"), raw.h_link_length.as_ref(), Dimension::LENGTH);
-    let b_len = cx.positive(&join(path, "bucket_link_length"), raw.bucket_link_length.as_ref(), Dimension::LENGTH);
+    let h_len = cx.positive_in(&join(path, "h_link_length"), raw.h_link_length.as_ref(), &plausible::LINK_LENGTH);
+    let b_len =
+        cx.positive_in(&join(path, "bucket_link_length"), raw.bucket_link_length.as_ref(), &plausible::LINK_LENGTH);
     let assembly = cx.choice(
         &join(path, "assembly"),
         raw.assembly.as_ref(),

@@ -2,16 +2,19 @@
 
 use super::context::{Context, join, num, written};
 use crate::ir::{Hydraulics, Valve, ValveRating};
+use crate::plausible;
 use crate::raw::{RawHydraulics, RawValve};
 use crate::units::Dimension;
 
 pub fn hydraulics(cx: &mut Context, raw: &RawHydraulics, path: &str) -> Option<Hydraulics> {
-    let supply = cx.positive(&join(path, "supply_pressure"), raw.supply_pressure.as_ref(), Dimension::PRESSURE);
-    let tank = cx.non_negative(&join(path, "tank_pressure"), raw.tank_pressure.as_ref(), Dimension::PRESSURE);
+    let supply =
+        cx.positive_in(&join(path, "supply_pressure"), raw.supply_pressure.as_ref(), &plausible::SUPPLY_PRESSURE);
+    let tank = cx.non_negative_in(&join(path, "tank_pressure"), raw.tank_pressure.as_ref(), &plausible::TANK_PRESSURE);
     let relief_path = join(path, "relief_pressure");
-    let relief = cx.optional_quantity(&relief_path, raw.relief_pressure.as_ref(), Dimension::PRESSURE);
-    let bulk = cx.positive(&join(path, "bulk_modulus"), raw.bulk_modulus.as_ref(), Dimension::PRESSURE);
-    let leakage = cx.non_negative(&join(path, "internal_leakage"), raw.internal_leakage.as_ref(), Dimension::LEAKAGE);
+    let relief = cx.optional_in(&relief_path, raw.relief_pressure.as_ref(), &plausible::SUPPLY_PRESSURE);
+    let bulk = cx.positive_in(&join(path, "bulk_modulus"), raw.bulk_modulus.as_ref(), &plausible::BULK_MODULUS);
+    let leakage =
+        cx.non_negative_in(&join(path, "internal_leakage"), raw.internal_leakage.as_ref(), &plausible::LEAKAGE);
     let (supply, tank) = (supply?, tank?);
     if tank >= supply {
         cx.error(
@@ -52,12 +55,12 @@ pub fn valve(cx: &mut Context, raw: &RawValve, path: &str) -> Option<Valve> {
     let rated = [&raw.rated_flow, &raw.rated_pressure_drop, &raw.rated_voltage];
     let any_rated = rated.iter().any(|r| r.is_some());
     let (flow_gain, rating) = match (&raw.flow_gain, any_rated) {
-        (Some(k), false) => (cx.positive(&join(path, "flow_gain"), Some(k), Dimension::FLOW_GAIN), None),
+        (Some(k), false) => (cx.positive_in(&join(path, "flow_gain"), Some(k), &plausible::FLOW_GAIN), None),
         (None, true) => {
-            let flow = cx.positive(&join(path, "rated_flow"), raw.rated_flow.as_ref(), Dimension::FLOW_RATE);
-            let dp =
-                cx.positive(&join(path, "rated_pressure_drop"), raw.rated_pressure_drop.as_ref(), Dimension::PRESSURE);
-            let u = cx.positive(&join(path, "rated_voltage"), raw.rated_voltage.as_ref(), Dimension::VOLTAGE);
+            let flow = cx.positive_in(&join(path, "rated_flow"), raw.rated_flow.as_ref(), &plausible::RATED_FLOW);
+            let dp_path = join(path, "rated_pressure_drop");
+            let dp = cx.positive_in(&dp_path, raw.rated_pressure_drop.as_ref(), &plausible::RATED_PRESSURE_DROP);
+            let u = cx.positive_in(&join(path, "rated_voltage"), raw.rated_voltage.as_ref(), &plausible::RATED_VOLTAGE);
             match (flow, dp, u) {
                 (Some(flow), Some(pressure_drop), Some(voltage)) => {
                     (Some(flow / (voltage * pressure_drop.sqrt())), Some(ValveRating { flow, pressure_drop, voltage }))
@@ -86,12 +89,15 @@ pub fn valve(cx: &mut Context, raw: &RawValve, path: &str) -> Option<Valve> {
     );
     let tau_path = join(path, "spool_time_constant");
     let tau = cx.optional_quantity(&tau_path, raw.spool_time_constant.as_ref(), Dimension::TIME);
-    if let Some(t) = tau
-        && t <= 0.0
-    {
-        cx.error(&tau_path, format!("must be positive (got {} s; expected a time > 0)", num(t)));
-    }
-    let [lo, hi] = range?;
+    let tau = match tau {
+        Some(t) if t <= 0.0 => {
+            cx.error(&tau_path, format!("must be positive (got {} s; expected a time > 0)", num(t)));
+            None
+        }
+        Some(t) => cx.plausible(&tau_path, raw.spool_time_constant.as_ref(), t, &plausible::SPOOL_TIME_CONSTANT),
+        None => None,
+    };
+    let [lo, hi] = cx.plausible_items(&range_path, raw.voltage_range.as_ref(), range?, &plausible::VALVE_VOLTAGE)?;
     if !(lo < 0.0 && hi > 0.0) {
         cx.error(
             &range_path,

@@ -5,6 +5,7 @@ use serde_yaml::Value;
 use super::context::{Context, join, written};
 use super::matrix;
 use crate::ir::{Bucket, Joint, JointGeometry, LinkInertia, Linkage, LinkageSource, Mat3};
+use crate::plausible;
 use crate::raw::{RawBody, RawJoint, RawLinkage};
 use crate::units::Dimension;
 
@@ -89,25 +90,10 @@ pub fn base_height(cx: &mut Context, raw: &RawLinkage, path: &str) -> Option<f64
         None => Some(0.0),
         Some(leaf) => {
             let h = cx.quantity_value(&p, leaf, Dimension::LENGTH)?;
-            if h.abs() > MAX_BASE_HEIGHT {
-                let limit = crate::fmt::number(MAX_BASE_HEIGHT);
-                cx.error(
-                    &p,
-                    format!(
-                        "implausible for an excavator (got {} m; expected within ±{limit} m of the ground)",
-                        crate::fmt::number(h)
-                    ),
-                );
-                return None;
-            }
-            Some(h)
+            cx.plausible(&p, Some(leaf), h, &plausible::BASE_HEIGHT)
         }
     }
 }
-
-/// The largest |base_height| an excavator's frame can plausibly have, m: the boom foot of
-/// the largest mining shovels stands about 5 m above the ground.
-const MAX_BASE_HEIGHT: f64 = 10.0;
 
 /// Why a boom foot at height `z` above the ground (the base frame raised by `base_height`)
 /// is not an excavator's, naming the key that fixes it.
@@ -162,8 +148,8 @@ pub fn bucket(cx: &mut Context, raw: &RawLinkage, path: &str) -> Option<Option<B
     match (&raw.bucket_width, &raw.bucket_capacity) {
         (None, None) => Some(None),
         (w, c) if w.is_some() && c.is_some() => {
-            let width = cx.positive(&join(path, "bucket_width"), w.as_ref(), Dimension::LENGTH);
-            let capacity = cx.positive(&join(path, "bucket_capacity"), c.as_ref(), Dimension::VOLUME);
+            let width = cx.positive_in(&join(path, "bucket_width"), w.as_ref(), &plausible::BUCKET_WIDTH);
+            let capacity = cx.positive_in(&join(path, "bucket_capacity"), c.as_ref(), &plausible::BUCKET_CAPACITY);
             Some(Some(Bucket { width: width?, capacity: capacity? }))
         }
         _ => {
@@ -191,10 +177,10 @@ fn joint_geometry(cx: &mut Context, raw: Option<&RawJoint>, path: &str, joint: J
             ),
         );
     }
-    let angle_offset = cx.optional_quantity(&join(path, "angle_offset"), raw.angle_offset.as_ref(), Dimension::ANGLE);
+    let angle_offset = cx.optional_in(&join(path, "angle_offset"), raw.angle_offset.as_ref(), &plausible::JOINT_ANGLE);
     let axis_sign = axis(cx, &join(path, "axis"), raw.axis.as_ref());
-    let lower = cx.quantity(&join(path, "lower"), raw.lower.as_ref(), Dimension::ANGLE);
-    let upper = cx.quantity(&join(path, "upper"), raw.upper.as_ref(), Dimension::ANGLE);
+    let lower = cx.quantity_in(&join(path, "lower"), raw.lower.as_ref(), &plausible::JOINT_ANGLE);
+    let upper = cx.quantity_in(&join(path, "upper"), raw.upper.as_ref(), &plausible::JOINT_ANGLE);
     let (lower, upper) = limits(cx, path, lower?, upper?)?;
     Some(JointGeometry {
         origin: origin?,
@@ -271,14 +257,19 @@ fn inertia_leaves(b: &RawBody) -> InertiaLeaves<'_> {
 }
 
 pub fn link_inertia(cx: &mut Context, raw: &InertiaLeaves, path: &str) -> Option<LinkInertia> {
-    let mass = cx.positive(&join(path, "mass"), raw.mass, Dimension::MASS);
+    let mass = cx.positive_in(&join(path, "mass"), raw.mass, &plausible::LINK_MASS);
     let com = cx.point(&join(path, "centre_of_mass"), raw.centre_of_mass);
     let pitch = match (raw.pitch_inertia, raw.inertia_tensor) {
-        (Some(p), None) => cx.positive(&join(path, "pitch_inertia"), Some(p), Dimension::INERTIA),
+        (Some(p), None) => cx.positive_in(&join(path, "pitch_inertia"), Some(p), &plausible::PITCH_INERTIA),
         (None, Some(t)) => {
             let tp = join(path, "inertia_tensor");
             let m = tensor(cx, &tp, t)?;
-            check_inertia_tensor(cx, &tp, &m).then_some(m[1][1])
+            if !check_inertia_tensor(cx, &tp, &m) {
+                return None;
+            }
+            // I_yy is the one the model uses; the others are bounded by the triangle
+            // inequality and positive definiteness once it is.
+            cx.plausible(&tp, None, m[1][1], &plausible::PITCH_INERTIA)
         }
         (Some(_), Some(_)) => {
             cx.error(path, "give pitch_inertia or inertia_tensor, not both");

@@ -65,6 +65,10 @@ pub fn validate(cx: &mut Context, raw: &RawSpec, files: &mut Vec<PathBuf>) -> Op
         linkage = None;
     }
 
+    if let (Some(c), Some(h)) = (cylinders.as_ref(), hydraulics.as_ref()) {
+        friction_within_force(cx, c, h);
+    }
+
     let valves: Vec<_> = match &cylinders {
         Some(c) => c.iter().map(|c| &c.valve).collect(),
         None => default_valve.iter().collect(),
@@ -115,5 +119,55 @@ fn machine(cx: &mut Context, raw: &RawMachine) -> Option<(String, String, [f64; 
         );
     }
     let [gx, gy, gz] = g?;
-    Some((name?, description?, [gx, gz])).filter(|_| gy == 0.0)
+    // A lateral component is reported above; the rest only of a planar vector.
+    let g = if gy == 0.0 { gravity(cx, [gx, gy, gz]) } else { None };
+    Some((name?, description?, g?))
+}
+
+/// Gravity as it can be where an excavator works: pointing down (−z of the base frame, z up
+/// as docs/conventions.md has it), of the Earth's magnitude, tilted no more than a machine
+/// stands; (x, z) when so.
+fn gravity(cx: &mut Context, [gx, gy, gz]: [f64; 3]) -> Option<[f64; 2]> {
+    use crate::plausible::{GRAVITY, MAX_TILT_DEG};
+    let path = "machine.gravity";
+    if gz >= 0.0 {
+        cx.error(
+            &context::item(path, 2),
+            format!(
+                "gravity must point down, along -z of the base frame (got z = {} m/s^2; z is up, so a level machine has [0, 0, -9.81 m/s^2])",
+                num(gz)
+            ),
+        );
+        return None;
+    }
+    let magnitude = (gx * gx + gy * gy + gz * gz).sqrt();
+    cx.plausible(path, None, magnitude, &GRAVITY)?;
+    let tilt = gx.abs().atan2(-gz).to_degrees();
+    if tilt > MAX_TILT_DEG {
+        let (tilt, limit) = crate::fmt::pair(tilt, MAX_TILT_DEG);
+        cx.error(
+            path,
+            format!("gravity tilts the base frame {tilt} deg from level (expected at most {limit} deg: a machine on a slope that steep would tip over)"),
+        );
+        return None;
+    }
+    Some([gx, gz])
+}
+
+/// A cylinder whose friction is at least what its head side pushes at the relief pressure
+/// never moves: the friction of a datasheet is a few per cent of that force (notes §7).
+fn friction_within_force(cx: &mut Context, cylinders: &[crate::ir::Cylinder; 3], h: &crate::ir::Hydraulics) {
+    for c in cylinders {
+        let force = c.head_area() * h.relief_pressure;
+        if c.friction.breakaway >= force {
+            let key = if c.friction.breakaway > c.friction.coulomb { "breakaway" } else { "coulomb" };
+            let (friction, force) = crate::fmt::pair(c.friction.breakaway, force);
+            cx.error(
+                &format!("cylinders.{}.friction.{key}", c.joint.key()),
+                format!(
+                    "the friction {friction} N is at least the cylinder's force at the relief pressure ({force} N, A1 × relief): it would never move"
+                ),
+            );
+        }
+    }
 }

@@ -40,6 +40,10 @@ pub struct Case {
     /// Input files that must be byte-for-byte unchanged afterwards (all inputs when empty
     /// is not assumed: list them, since some cases legitimately overwrite an output).
     pub unchanged: Vec<String>,
+    /// Each must not occur in stderr (a NaN, 300 digits).
+    pub stderr_lacks: Vec<String>,
+    /// (file, text): the file the run wrote must contain the text.
+    pub file_has: Vec<(String, String)>,
 }
 
 impl Case {
@@ -55,6 +59,8 @@ impl Case {
             may_create: Vec::new(),
             must_create: Vec::new(),
             unchanged: Vec::new(),
+            stderr_lacks: Vec::new(),
+            file_has: Vec::new(),
         }
     }
     pub fn file(mut self, path: &str, bytes: impl Into<Vec<u8>>) -> Case {
@@ -89,6 +95,15 @@ impl Case {
     pub fn unchanged(mut self, path: &str) -> Case {
         self.unchanged.push(path.to_owned());
         self
+    }
+    pub fn stderr_lacks(mut self, text: &str) -> Case {
+        self.stderr_lacks.push(text.to_owned());
+        self
+    }
+    /// The run must create `path` with `text` in it.
+    pub fn file_has(mut self, path: &str, text: &str) -> Case {
+        self.file_has.push((path.to_owned(), text.to_owned()));
+        self.must_create(path)
     }
 }
 
@@ -250,6 +265,11 @@ pub fn run_case(class: &str, case: &Case) -> Result<Ran, String> {
             return Err(format!("stderr lacks {text:?}\n{}", context()));
         }
     }
+    for text in &case.stderr_lacks {
+        if ran.stderr.contains(text.as_str()) {
+            return Err(format!("stderr has {text:?}\n{}", context()));
+        }
+    }
     for text in &case.stdout_has {
         if !ran.stdout.contains(text) {
             return Err(format!("stdout lacks {text:?}\n{}", context()));
@@ -263,6 +283,12 @@ pub fn run_case(class: &str, case: &Case) -> Result<Ran, String> {
     let missing: Vec<&String> = case.must_create.iter().filter(|p| !after.contains(*p)).collect();
     if !missing.is_empty() {
         return Err(format!("did not create {missing:?}\n{}", context()));
+    }
+    for (path, text) in &case.file_has {
+        let written = std::fs::read_to_string(dir.join(path)).unwrap_or_default();
+        if !written.contains(text.as_str()) {
+            return Err(format!("{path} lacks {text:?}\n{}", context()));
+        }
     }
     for path in &case.unchanged {
         let original = case.files.iter().find(|(p, _)| p == path).map(|(_, b)| b.as_slice());

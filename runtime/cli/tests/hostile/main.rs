@@ -10,4 +10,6 @@
 #[allow(dead_code)]
 mod harness;
 
+mod names;
+mod numbers;
 mod readers;

@@ -240,6 +240,10 @@ const CASES: &[Case] = &[
         ],
     ),
     yaml("boundary_layer_too_thin", &[("boundary_layer: sampled ", "boundary_layer: 0.1 m/s^2")]),
+    // A valve too slow for the sampled layer at twice its model gain (issue 25).
+    yaml("cylinder_loop_unstable_in_uncertainty", &[("spool_time_constant: 4 ms", "spool_time_constant: 20 ms")]),
+    yaml("uncertainty_excludes_the_model", &[("valve_gain: [0.5, 2]", "valve_gain: [1.5, 2]")]),
+    yaml("uncertainty_not_a_pair", &[("bulk_modulus: [0.7, 1.4]", "bulk_modulus: 1.4")]),
     yaml("hybrid_release_above_contact", &[("release_threshold: 200 N", "release_threshold: 600 N")]),
     yaml(
         "dead_point",
@@ -265,6 +269,15 @@ const CASES: &[Case] = &[
     urdf("urdf_inertia_not_physical", &[("ixx=\"1.79\"", "ixx=\"40\"")]),
     urdf("urdf_malformed_xml", &[("  <link name=\"bucket_tip\"/>\n", "  <link name=\"bucket_tip\">\n")]),
     urdf("urdf_broken_chain", &[("<parent link=\"arm_link\"/>", "<parent link=\"boom_link\"/>")]),
+    // Nested deeper than any URDF (urdf-rs recurses: some tens of thousands of levels
+    // overflowed the stack); 64 levels under <robot> are one too many.
+    urdf(
+        "urdf_nested_too_deep",
+        &[(
+            "</robot>",
+            "<a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a><a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></a></robot>",
+        )],
+    ),
     // URDFs as new users meet them: placeholders, each refused with the sidecar key that
     // replaces it.
     urdf("urdf_placeholder_limits", &[("lower=\"-2.553417\" upper=\"-0.542797\"", "lower=\"-1e6\" upper=\"1e6\"")]),

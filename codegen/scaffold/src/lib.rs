@@ -65,7 +65,7 @@ fn pc05() -> Result<LoadedSpec, Failure> {
         .map_err(|d| Failure::Internal(format!("the built-in PC05 does not load: {d}")))
 }
 
-/// A machine planned in memory: what `write` will create, and what to tell the user.
+/// A machine planned in memory: the files to create, and what to tell the user.
 pub struct Plan {
     root: PathBuf,
     name: String,
@@ -132,22 +132,21 @@ impl Plan {
         &self.name
     }
 
-    /// Writes every file (the manifest last, so that an interrupted write leaves no member
-    /// without its crate) and returns the report for the user.
-    pub fn write(&self) -> Result<&str, Failure> {
-        let mut written: Vec<&str> = Vec::new();
-        for (relative, text) in &self.files {
-            let path = self.root.join(relative);
-            if let Some(dir) = path.parent() {
-                std::fs::create_dir_all(dir)
-                    .map_err(|e| Failure::Usage(format!("cannot create {}: {e}", dir.display())))?;
-            }
-            std::fs::write(&path, text).map_err(|e| {
-                Failure::Usage(format!("cannot write {relative}: {e} (already written: {})", written.join(", ")))
-            })?;
-            written.push(relative);
-        }
-        Ok(&self.report)
+    /// The workspace's root, which every file's path is relative to.
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    /// Every file to write, `(path relative to the root, text)`, in the order to write
+    /// them: the workspace manifest last, so that an interrupted write leaves no member
+    /// without its crate. Writing is the caller's (the command line's safe writer).
+    pub fn files(&self) -> impl Iterator<Item = (&str, &str)> {
+        self.files.iter().map(|(p, t)| (p.as_str(), t.as_str()))
+    }
+
+    /// What to tell the user once every file is written.
+    pub fn report(&self) -> &str {
+        &self.report
     }
 }
 
@@ -305,6 +304,29 @@ mod tests {
 
     fn repository() -> PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    }
+
+    /// Class 1 (readers) of issue 18: the workspace's Cargo.toml is read as a spec is, so a
+    /// FIFO (which would block) or a link to /dev/zero (which never ends) is no workspace.
+    #[cfg(unix)]
+    #[test]
+    fn readers_a_manifest_that_is_a_fifo_or_a_device_is_not_read() {
+        let dir = std::env::temp_dir().join(format!("excavator-scaffold-manifest-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("machine-specs")).unwrap_or_else(|e| panic!("{e}"));
+        let manifest = dir.join("Cargo.toml");
+        let fifo = std::process::Command::new("mkfifo").arg(&manifest).status().is_ok_and(|s| s.success());
+        if fifo {
+            let e = read_text(&manifest, "Cargo.toml").err().map(|f| f.to_string()).unwrap_or_default();
+            assert!(e.contains("is not a regular file"), "{e}");
+            assert!(workspace_root(&dir).is_err());
+            let _ = std::fs::remove_file(&manifest);
+        }
+        std::os::unix::fs::symlink("/dev/zero", &manifest).unwrap_or_else(|e| panic!("{e}"));
+        let e = read_text(&manifest, "Cargo.toml").err().map(|f| f.to_string()).unwrap_or_default();
+        assert!(e.contains("is not a regular file"), "{e}");
+        assert!(workspace_root(&dir).is_err());
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     fn pc05() -> LoadedSpec {

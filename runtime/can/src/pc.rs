@@ -6,13 +6,10 @@
 //! controllers command every valve to zero — in the same sample in which it notices:
 //! a sensor message not heard for N samples, a frame with a bad length or an out-of-range
 //! value, a value that is not a number (in a reference or a set-point), an e-stop frame,
-//! SIGINT, or a failing bus. The safe state latches until the program is restarted. Bad
-//! frames are counted and never used; frames with identifiers the layout does not know are
-//! counted and ignored (another node's traffic is no fault). Every event is logged with
-//! its cause.
-
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+//! a signal (SIGINT, SIGTERM, SIGHUP), or a failing bus. The safe state latches until the
+//! program is restarted. Bad frames are counted and never used; frames with identifiers
+//! the layout does not know are counted and ignored (another node's traffic is no fault).
+//! Every event is logged with its cause.
 
 use excavator_control::arm::{ArmState, Flags, JointCommand, TipReference};
 use excavator_control::arm_controller::{ArmController, ArmDecision, ArmMeasurement, OuterLaw};
@@ -27,6 +24,7 @@ use crate::codec::{Codec, MAX_SIGNALS};
 use crate::frame::{Micros, micros};
 use crate::record::{EventLog, Source, Unused, clip, decode_or_count, encode_and_send, next_frame};
 use crate::roles::{Roles, Slot, setpoint_fields};
+use crate::stop::{Signal, StopFlag};
 
 /// Any of the three outer laws, chosen at run time.
 #[derive(Clone, Copy, Debug)]
@@ -86,7 +84,8 @@ pub enum Cause {
     /// A value that is not a number.
     NotANumber(String),
     EmergencyStop,
-    Interrupted,
+    /// A signal asked the run to stop (SIGINT, SIGTERM, SIGHUP).
+    Interrupted(Signal),
     /// The bus failed.
     Bus(String),
 }
@@ -98,7 +97,7 @@ impl std::fmt::Display for Cause {
             Cause::BadFrame(m) => write!(f, "bad frame: {m}"),
             Cause::NotANumber(m) => write!(f, "not a number: {m}"),
             Cause::EmergencyStop => write!(f, "emergency stop frame"),
-            Cause::Interrupted => write!(f, "interrupted (SIGINT)"),
+            Cause::Interrupted(s) => write!(f, "interrupted ({})", s.name()),
             Cause::Bus(m) => write!(f, "bus error: {m}"),
         }
     }
@@ -112,7 +111,7 @@ impl Cause {
             Cause::BadFrame(_) => "bad_frame",
             Cause::NotANumber(_) => "not_a_number",
             Cause::EmergencyStop => "emergency_stop",
-            Cause::Interrupted => "interrupted",
+            Cause::Interrupted(_) => "interrupted",
             Cause::Bus(_) => "bus_error",
         }
     }
@@ -159,8 +158,8 @@ pub struct PcConfig {
     /// N: a sensor message not heard for N controller samples (or N of its own cycles, if
     /// slower) trips the watchdog.
     pub timeout_samples: u32,
-    /// Set by a SIGINT handler.
-    pub interrupt: Option<Arc<AtomicBool>>,
+    /// Raised by a signal handler (SIGINT, SIGTERM, SIGHUP).
+    pub interrupt: Option<StopFlag>,
 }
 
 impl Default for PcConfig {
@@ -177,6 +176,46 @@ pub const DEFAULT_TIMEOUT_SAMPLES: u32 = 5;
 /// the watchdog early nor late.
 pub fn timeout_us(n: u32, cycle: f64) -> Micros {
     micros((f64::from(n) - 0.5).max(0.5) * cycle)
+}
+
+/// The smallest N with which the watchdogs can hold on a bus without faults, and why it is
+/// that, from the layout's cycle times and the controller sample `sample_time` (s).
+///
+/// A message is late when its age exceeds (N − ½)·max(cycle, T) (see [`timeout_us`]), and a
+/// message heard once a cycle is a whole cycle old just before its next frame: N must give
+/// (N − ½)·max(cycle, T) ≥ cycle for every sensor message. The axis controllers hear the
+/// set-points once a controller sample T and check them every axis sample against
+/// (N − ½)·T, which needs N ≥ 2 in the same way. With N = 1 every message is late half a
+/// cycle after each of its frames: the run always trips (on the slowest message first,
+/// the 100 ms e-stop message of the built-in machines).
+pub fn minimum_timeout_samples(layout: &excavator_ir::ir::CanLayout, sample_time: f64) -> (u32, String) {
+    let t = sample_time * 1e3;
+    let mut n = 2;
+    let mut reason = format!(
+        "the axis controllers hear the set-points once a controller sample ({t} ms), so they are {t} ms old just before each new one, and N = 1 counts them late after {} ms",
+        t / 2.0
+    );
+    // The sensor message that needs the largest N; of equals, the slowest.
+    let worst = layout
+        .messages
+        .iter()
+        .filter(|m| m.direction == excavator_ir::ir::Direction::Sensor)
+        .map(|m| {
+            // The smallest whole N with (N − ½)·max(cycle, T) ≥ cycle.
+            let need = (0.5 + m.cycle_time / m.cycle_time.max(sample_time) - 1e-9).ceil().max(1.0) as u32;
+            (need, m.cycle_time, m.name.as_str())
+        })
+        .max_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    if let Some((need, cycle, name)) = worst
+        && need >= n
+    {
+        n = need;
+        let c = cycle * 1e3;
+        reason = format!(
+            "a message counts as late when it is older than (N - 1/2) of its cycle, and {name} (cycle {c} ms) is {c} ms old just before each of its frames"
+        );
+    }
+    (n, reason)
 }
 
 pub struct PcNode<M, C> {
@@ -393,8 +432,10 @@ impl<M: Machine, C: Codec> PcNode<M, C> {
             let message = self.codec.layout().messages[m].name.clone();
             self.go_safe(now, Cause::SilentSensor { message, samples: self.config.timeout_samples });
         }
-        if self.trip.is_none() && self.config.interrupt.as_ref().is_some_and(|f| f.load(Ordering::Relaxed)) {
-            self.go_safe(now, Cause::Interrupted);
+        if self.trip.is_none()
+            && let Some(signal) = self.config.interrupt.as_ref().and_then(StopFlag::raised)
+        {
+            self.go_safe(now, Cause::Interrupted(signal));
         }
         let hold = self.last_setpoints;
         if self.trip.is_some() {

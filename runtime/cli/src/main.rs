@@ -8,6 +8,8 @@ mod eval;
 mod expand;
 mod machines;
 mod new_machine;
+mod output;
+mod signals;
 mod simulate;
 mod spec_arg;
 
@@ -31,10 +33,17 @@ enum Command {
     Check {
         /// The spec (YAML); without it, the built-in PC05 spec.
         spec: Option<PathBuf>,
+        /// `text` (the summary and margins) or `json` (the cylinder loops' margins:
+        /// {"stability": {"cylinders": {NAME: {"valve_gain_limit", "worst_pole_radius", …}}}}).
+        #[arg(long, value_enum, default_value = "text")]
+        format: spec_arg::CheckFormat,
     },
     /// Evaluate the model on JSON lines from stdin: each line {"q": [θ2, θ3, θ4], "qd":
-    /// [...], "qdd": [...]} (qdd optional, zero if absent) gives one line of D, C, C_qd, G,
-    /// tau, tip, J, Jdot_qd, y and A (the moment arms, the diagonal of Ã).
+    /// [...], "qdd": [...], "id": ...} (qdd optional, zero if absent; id optional, any JSON
+    /// value) gives one line of "line" (the input's line number), "id" (echoed, if given),
+    /// D, C, C_qd, G, tau, tip, J, Jdot_qd, y and A (the moment arms, the diagonal of Ã).
+    /// A malformed line (or one over 64 KiB) and a state at which the model is not finite
+    /// are reported on stderr with their line number and give no output; exit 1 at the end.
     #[command(group = clap::ArgGroup::new("model").required(true).args(["spec", "machine"]))]
     Eval {
         /// The spec, evaluated by the reference model.
@@ -84,7 +93,7 @@ pub enum Failure {
     BadLines(usize),
     /// The command line is wrong, or names something that is not a readable file: exit 2.
     Usage(String),
-    /// Writing the output failed (a closed pipe): exit 1.
+    /// Writing standard output failed (a closed pipe, a full disk): exit 1.
     Output(std::io::Error),
     /// A simulation could not run (a task that does not fit the machine, a plant that
     /// diverged) or its figures could not be drawn: exit 1.
@@ -98,7 +107,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         // The main job: PC05 digging sandy loam under impedance control, into out/.
         None => simulate::default_job(),
-        Some(Command::Check { spec }) => spec_arg::check(spec.as_deref()),
+        Some(Command::Check { spec, format }) => spec_arg::check(spec.as_deref(), format),
         Some(Command::Eval { spec: Some(spec), .. }) => eval::eval_spec(&spec),
         Some(Command::Eval { machine, .. }) => eval::eval_machine(machine.as_deref().unwrap_or_default()),
         Some(Command::Expand { spec }) => expand::expand(&spec),
@@ -108,6 +117,9 @@ fn main() -> ExitCode {
         Some(Command::Sim(command)) => simulate::run(command),
         Some(Command::Can(command)) => can_commands::run(command),
     };
+    // What is still buffered for stdout goes now, so that a failure to write it is reported
+    // rather than lost at exit.
+    let result = result.and_then(|()| std::io::Write::flush(&mut std::io::stdout()).map_err(Failure::Output));
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Invalid(d)) => {
@@ -124,7 +136,7 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
         Err(Failure::Output(e)) => {
-            eprintln!("error: cannot write the output: {e}");
+            eprintln!("error: cannot write the output: {}", output::reason(&e));
             ExitCode::from(1)
         }
         Err(Failure::Run(m)) => {

@@ -3,15 +3,13 @@
 //! candump log and what happened reported. The task comes from the simulator's planner,
 //! so this lives beside the virtual machine rather than in the deployable crate.
 
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
-
 use excavator_can::codec::Codec;
 use excavator_can::frame::Timestamp;
 use excavator_can::pc::{AnyLaw, PcConfig, PcNode};
 use excavator_can::realtime::{self, End, Recorded, Timing};
-use excavator_can::record::{EventLog, Recorder};
+use excavator_can::record::{EventLog, EventSink, Recorder};
 use excavator_can::socketcan_bus::SocketCanBus;
+use excavator_can::stop::StopFlag;
 use excavator_control::{ControllerKind, Machine, TipReference};
 use excavator_sim::scenario::{self, Prepared, Scenario, ScenarioError};
 use excavator_spec::ir::MachineSpec;
@@ -36,8 +34,8 @@ pub enum SessionError {
     Scenario(ScenarioError),
     /// The controller or the layout cannot be built.
     Run(String),
-    /// The log could not be written.
-    Output(String),
+    /// The candump log could not be written.
+    Output(std::io::Error),
 }
 
 pub struct Realtime<'a> {
@@ -47,7 +45,10 @@ pub struct Realtime<'a> {
     /// `None`: both nodes on the in-process virtual bus.
     pub bus: Option<SocketCanBus>,
     pub recorder: Recorder,
-    pub interrupt: Arc<AtomicBool>,
+    /// Where every event goes as it happens (the `.events` file), if anywhere.
+    pub events: Option<EventSink>,
+    /// Raised by the signal handlers: the run ends through the safe state.
+    pub interrupt: StopFlag,
     pub side: Side,
     /// The watchdog's silence limit, controller samples.
     pub timeout: u32,
@@ -57,7 +58,8 @@ pub struct RealtimeReport {
     /// What to tell the user: timing, counters, the bus load.
     pub text: String,
     pub end: End,
-    /// Both nodes' events, by time.
+    /// Both nodes' events, by time: the first of each node's (see
+    /// [`MEMORY_EVENTS`](excavator_can::record::MEMORY_EVENTS)); all of them went to the sink.
     pub events: EventLog,
 }
 
@@ -70,8 +72,13 @@ impl Realtime<'_> {
         let law = AnyLaw::new(self.scenario.controller, &gains)
             .ok_or_else(|| SessionError::Run("the controller cannot be built from the spec's gains".into()))?;
         let layout_error = |p: Vec<String>| SessionError::Run(format!("the CAN layout does not fit: {}", p.join("; ")));
-        let config = PcConfig { timeout_samples: self.timeout, interrupt: Some(Arc::clone(&self.interrupt)) };
-        let make_pc = |law| PcNode::new(m.clone(), law, &gains, self.codec.clone(), config).map_err(layout_error);
+        let config = PcConfig { timeout_samples: self.timeout, interrupt: Some(self.interrupt.clone()) };
+        let stream = || self.events.clone().map(EventLog::streaming).unwrap_or_default();
+        let make_pc = |law| {
+            let mut pc = PcNode::new(m.clone(), law, &gains, self.codec.clone(), config).map_err(layout_error)?;
+            pc.events = stream();
+            Ok(pc)
+        };
         let make_machine = || {
             MachineNode::new(
                 plant.clone(),
@@ -83,6 +90,10 @@ impl Realtime<'_> {
                 self.timeout,
                 Some(task.clone()),
             )
+            .map(|mut machine| {
+                machine.events = stream();
+                machine
+            })
             .map_err(layout_error)
         };
         let hybrid = self.scenario.controller == ControllerKind::Hybrid;
@@ -95,6 +106,10 @@ impl Realtime<'_> {
         };
         let mut text = String::new();
         let mut events = EventLog::default();
+        // The bus load is over the time the loop actually ran: SIGINT, the safe state or a
+        // failed plant end it before `duration`.
+        let began = std::time::Instant::now();
+        let ran: f64;
         let (end, meter) = match (self.bus, self.side) {
             (None, _) => {
                 let mut pc = make_pc(law)?;
@@ -103,6 +118,7 @@ impl Realtime<'_> {
                 bus.set_recorder(self.recorder);
                 let (pc_timing, tick, end) =
                     crate::realtime::run_both(&mut pc, &mut machine, &bus, &reference, duration);
+                ran = began.elapsed().as_secs_f64();
                 text.push_str(&format!(
                     "controller and virtual machine on the in-process virtual bus, in real time ({})\n",
                     self.codec.describe()
@@ -120,6 +136,7 @@ impl Realtime<'_> {
                 let mut pc = make_pc(law)?;
                 let mut bus = Recorded { bus, recorder: self.recorder };
                 let (timing, end) = realtime::run_pc(&mut pc, &mut bus, &reference, duration);
+                ran = began.elapsed().as_secs_f64();
                 text.push_str(&timing_line(&timing, "controller"));
                 text.push_str(&counters(&pc, None));
                 events = pc.events.clone();
@@ -129,6 +146,7 @@ impl Realtime<'_> {
                 let mut machine = make_machine()?;
                 let mut bus = Recorded { bus, recorder: self.recorder };
                 let (timing, end) = crate::realtime::run_machine(&mut machine, &mut bus, duration, &self.interrupt);
+                ran = began.elapsed().as_secs_f64();
                 text.push_str(&timing_line(&timing, "virtual machine"));
                 text.push_str(&format!(
                     "machine: {} frames received, {} bad, {} unknown IDs; {} axis samples with the valves held at zero\n",
@@ -139,13 +157,17 @@ impl Realtime<'_> {
             }
         };
         if let Some(meter) = meter {
-            let (actual, worst) = meter.load(duration, self.spec.can.bitrate);
-            text.push_str(&format!(
-                "bus load (frames this node saw): {:.1} % measured, {:.1} % worst-case stuffing; predicted {:.1} %\n",
-                actual * 100.0,
-                worst * 100.0,
-                excavator_spec::can::bus_load(&self.spec.can) * 100.0
-            ));
+            let predicted = excavator_spec::can::bus_load(&self.spec.can) * 100.0;
+            match meter.load(ran, self.spec.can.bitrate) {
+                Some((actual, worst)) => text.push_str(&format!(
+                    "bus load (frames this node saw) over the {ran:.2} s run: {:.1} % measured, {:.1} % worst-case stuffing; predicted {predicted:.1} %\n",
+                    actual * 100.0,
+                    worst * 100.0,
+                )),
+                None => text.push_str(&format!(
+                    "bus load (frames this node saw): n/a (the run took no time); predicted {predicted:.1} %\n"
+                )),
+            }
         }
         events.events.sort_by_key(|e| e.time);
         Ok(RealtimeReport { text, end, events })
@@ -160,7 +182,7 @@ fn timing_line(t: &Timing, what: &str) -> String {
 fn finish(rec: &mut Option<Recorder>) -> Result<Option<excavator_can::meter::BusMeter>, SessionError> {
     match rec.take() {
         Some(mut r) => {
-            r.finish().map_err(|e| SessionError::Output(format!("cannot write the candump log: {e}")))?;
+            r.finish().map_err(SessionError::Output)?;
             Ok(Some(r.meter))
         }
         None => Ok(None),

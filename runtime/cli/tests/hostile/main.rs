@@ -10,6 +10,11 @@
 #[allow(dead_code)]
 mod harness;
 
+mod eval;
+mod logs;
 mod names;
 mod numbers;
+mod outputs;
 mod readers;
+mod signals;
+mod summaries;

@@ -19,12 +19,20 @@ fn edit(base: &str, edits: &[(&str, &str)]) -> String {
     text
 }
 
-/// `excavator check spec.yaml` on the PC05 with `edits`: refused (exit 1) with `message`.
+/// The 1-based line of `text` on which `needle` starts.
+fn line_of(text: &str, needle: &str) -> usize {
+    text.find(needle).map_or(0, |i| text[..i].lines().count() + usize::from(text[..i].ends_with('\n') || i == 0))
+}
+
+/// `excavator check spec.yaml` on the PC05 with `edits`: refused (exit 1) with `message`,
+/// in which `{line}` is the line of the first edit.
 fn check(name: &str, edits: &[(&str, &str)], message: &str) -> Case {
+    let base = read("machine-specs/pc05.yaml");
+    let message = message.replace("{line}", &line_of(&base, edits[0].0).to_string());
     Case::new(name, &["check", "spec.yaml"])
-        .file("spec.yaml", edit(&read("machine-specs/pc05.yaml"), edits))
+        .file("spec.yaml", edit(&base, edits))
         .exit(1)
-        .stderr_has(message)
+        .stderr_has(&message)
         .unchanged("spec.yaml")
 }
 
@@ -79,14 +87,14 @@ pub fn cases() -> Vec<Case> {
         .iter()
         .zip(messages)
         .map(|((name, (from, to)), message)| {
-            check(name, &[(from, to.as_str())], &format!("spec.yaml:22:9: machine.name: {}", message))
+            check(name, &[(from, to.as_str())], &format!("spec.yaml:{{line}}:9: machine.name: {message}"))
         })
         .collect();
     cases.extend([
         check(
             "message-dbc-keyword",
             &[("    - name: boom_status\n", "    - name: BO_\n")],
-            "spec.yaml:164:13: can.messages[0].name: \"BO_\" is a DBC keyword",
+            "spec.yaml:{line}:13: can.messages[0].name: \"BO_\" is a DBC keyword",
         ),
         check(
             "message-dbc-keyword-version",
@@ -96,7 +104,7 @@ pub fn cases() -> Vec<Case> {
         check(
             "message-shadows-can-module",
             &[("    - name: rod_pressures\n", "    - name: can_error\n")],
-            "spec.yaml:194:13: can.messages[3].name: the message name \"can_error\" would name the generated type CanError",
+            "spec.yaml:{line}:13: can.messages[3].name: the message name \"can_error\" would name the generated type CanError",
         ),
         check(
             "message-shadows-prelude",
@@ -131,7 +139,7 @@ pub fn cases() -> Vec<Case> {
         check(
             "signal-dbc-keyword",
             &[("- { name: supply, carries:", "- { name: SG_, carries:")],
-            "spec.yaml:203:19: can.messages[3].signals[3].name: \"SG_\" is a DBC keyword",
+            "spec.yaml:{line}:19: can.messages[3].signals[3].name: \"SG_\" is a DBC keyword",
         ),
         check(
             "signal-dbc-keyword-filter",

@@ -20,12 +20,20 @@ fn edit(base: &str, edits: &[(&str, &str)]) -> String {
     text
 }
 
-/// `excavator check spec.yaml` on the PC05 with `edits`: refused (exit 1) with `message`.
+/// The 1-based line of `text` on which `needle` starts.
+fn line_of(text: &str, needle: &str) -> usize {
+    text.find(needle).map_or(0, |i| text[..i].lines().count() + usize::from(text[..i].ends_with('\n') || i == 0))
+}
+
+/// `excavator check spec.yaml` on the PC05 with `edits`: refused (exit 1) with `message`,
+/// in which `{line}` is the line of the first edit.
 fn check(name: &str, edits: &[(&str, &str)], message: &str) -> Case {
+    let base = read("machine-specs/pc05.yaml");
+    let message = message.replace("{line}", &line_of(&base, edits[0].0).to_string());
     Case::new(name, &["check", "spec.yaml"])
-        .file("spec.yaml", edit(&read("machine-specs/pc05.yaml"), edits))
+        .file("spec.yaml", edit(&base, edits))
         .exit(1)
-        .stderr_has(message)
+        .stderr_has(&message)
         .stderr_lacks("panicked")
         .unchanged("spec.yaml")
 }
@@ -51,72 +59,72 @@ pub fn cases() -> Vec<Case> {
         check(
             "bore-bare-integer",
             &[BARE_BORE],
-            "spec.yaml:62:11: cylinders.boom.bore: implausible for a cylinder bore (got 70: a bare number is SI, 70 m",
+            "spec.yaml:{line}:11: cylinders.boom.bore: implausible for a cylinder bore (got 70: a bare number is SI, 70 m",
         )
         .stderr_has("did you mean \"70 mm\"?"),
         check(
             "sample-time-one-second",
             &[("sample_time: 10 ms", "sample_time: 1 s")],
-            "spec.yaml:124:16: controller.sample_time: implausible for a controller sample time",
+            "spec.yaml:{line}:16: controller.sample_time: implausible for a controller sample time",
         ),
         check(
             "leakage-one",
             &[("internal_leakage: 5e-13 m^3/(s Pa)", "internal_leakage: 1 m^3/(s Pa)")],
-            "spec.yaml:115:21: hydraulics.internal_leakage: implausible",
+            "spec.yaml:{line}:21: hydraulics.internal_leakage: implausible",
         ),
-        check("bulk-modulus-1e300", &[HUGE_BULK], "spec.yaml:114:17: hydraulics.bulk_modulus: implausible")
+        check("bulk-modulus-1e300", &[HUGE_BULK], "spec.yaml:{line}:17: hydraulics.bulk_modulus: implausible")
             .stderr_has("1e300 Pa = 1e291 GPa")
             .stderr_lacks("0000000000"),
-        check("gravity-up", &[GRAVITY_UP], "spec.yaml:24:19: machine.gravity[2]: gravity must point down"),
+        check("gravity-up", &[GRAVITY_UP], "spec.yaml:{line}:19: machine.gravity[2]: gravity must point down"),
         check(
             "estop-cycle-1e300",
             &[ESTOP_CYCLE],
-            "spec.yaml:244:19: can.messages[8].cycle_time: implausible for a message cycle time",
+            "spec.yaml:{line}:19: can.messages[8].cycle_time: implausible for a message cycle time",
         )
         .stderr_has("1e303 ms")
         .stderr_lacks("0000000000"),
         check(
             "mass-subnormal",
             &[("mass: 38.6 kg ", "mass: 5e-324 kg")],
-            "spec.yaml:51:11: linkage.bucket.mass: implausible for the mass of a link (got \"5e-324 kg\"",
+            "spec.yaml:{line}:11: linkage.bucket.mass: implausible for the mass of a link (got \"5e-324 kg\"",
         )
         .stderr_lacks("NaN"),
         check(
             "mass-1e-320-bare",
             &[("mass: 38.6 kg ", "mass: 1e-320 ")],
-            "spec.yaml:51:11: linkage.bucket.mass: implausible",
+            "spec.yaml:{line}:11: linkage.bucket.mass: implausible",
         )
         .stderr_lacks("NaN"),
         // NaN and infinities in YAML, in every form a leaf takes.
         check(
             "mass-yaml-nan",
             &[("mass: 94.9 kg", "mass: .nan")],
-            "spec.yaml:42:11: linkage.arm.mass: is not a finite number",
+            "spec.yaml:{line}:11: linkage.arm.mass: is not a finite number",
         ),
         check(
             "stroke-minus-inf",
             &[("    stroke: 0.46 m ", "    stroke: -.inf ")],
-            "spec.yaml:79:13: cylinders.arm.stroke: is not a finite number",
+            "spec.yaml:{line}:13: cylinders.arm.stroke: is not a finite number",
         ),
         check(
             "mass-nan-with-unit",
             &[("mass: 94.9 kg", "mass: \"NaN kg\"")],
-            "spec.yaml:42:11: linkage.arm.mass: \"NaN kg\" is not a finite number",
+            "spec.yaml:{line}:11: linkage.arm.mass: \"NaN kg\" is not a finite number",
         ),
         check(
             "pressure-inf-with-unit",
             &[("supply_pressure: 160 bar", "supply_pressure: \"inf bar\"")],
-            "spec.yaml:111:20: hydraulics.supply_pressure: \"inf bar\" is not a finite number",
+            "spec.yaml:{line}:20: hydraulics.supply_pressure: \"inf bar\" is not a finite number",
         ),
         check(
             "hose-overflows-once-converted",
             &[("hose_volume: 0.1 L                  # EST: 1-2 m", "hose_volume: 1e400 L              # EST: 1-2 m")],
-            "spec.yaml:66:18: cylinders.boom.hose_volume: \"1e400 L\" is not a finite number",
+            "spec.yaml:{line}:18: cylinders.boom.hose_volume: \"1e400 L\" is not a finite number",
         ),
         check(
             "gravity-item-nan",
             &[("gravity: [0, 0, -9.81 m/s^2]", "gravity: [0, 0, .nan]")],
-            "spec.yaml:24:19: machine.gravity[2]: is not a finite number",
+            "spec.yaml:{line}:19: machine.gravity[2]: is not a finite number",
         ),
         check(
             "impedance-diagonal-nan",
@@ -126,7 +134,7 @@ pub fn cases() -> Vec<Case> {
         check(
             "observer-gain-1e999",
             &[("l2: 2500", "l2: 1e999")],
-            "spec.yaml:140:9: controller.observer.l2: \"1e999\" is not a finite number",
+            "spec.yaml:{line}:9: controller.observer.l2: \"1e999\" is not a finite number",
         ),
         check(
             "joint-limit-minus-infinity-string",
@@ -137,19 +145,19 @@ pub fn cases() -> Vec<Case> {
         check(
             "supply-bare-pascal",
             &[("supply_pressure: 160 bar", "supply_pressure: 160")],
-            "spec.yaml:111:20: hydraulics.supply_pressure: implausible",
+            "spec.yaml:{line}:20: hydraulics.supply_pressure: implausible",
         )
         .stderr_has("did you mean \"160 bar\"?"),
         check(
             "origin-bare-millimetres",
             &[("origin: [1.845 m, 0 m]", "origin: [1845, 0 m]")],
-            "spec.yaml:38:16: linkage.arm.joint.origin[0]: implausible for a coordinate",
+            "spec.yaml:{line}:16: linkage.arm.joint.origin[0]: implausible for a coordinate",
         )
         .stderr_has("did you mean \"1845 mm\"?"),
         check(
             "gravity-ten-g",
             &[("gravity: [0, 0, -9.81 m/s^2]", "gravity: [0, 0, -98.1 m/s^2]")],
-            "spec.yaml:24:3: machine.gravity: implausible for the magnitude of gravity",
+            "spec.yaml:{line}:3: machine.gravity: implausible for the magnitude of gravity",
         ),
         check(
             "gravity-tilted",
@@ -259,18 +267,16 @@ pub fn cases() -> Vec<Case> {
     ];
     // Every command that loads a spec refuses an implausible one, before writing anything.
     let refused = |name: &str, args: &[&str], edits: &[(&str, &str)], message: &str| {
-        Case::new(name, args)
-            .file("spec.yaml", edit(&read("machine-specs/pc05.yaml"), edits))
-            .exit(1)
-            .stderr_has(message)
-            .unchanged("spec.yaml")
+        let base = read("machine-specs/pc05.yaml");
+        let message = message.replace("{line}", &line_of(&base, edits[0].0).to_string());
+        Case::new(name, args).file("spec.yaml", edit(&base, edits)).exit(1).stderr_has(&message).unchanged("spec.yaml")
     };
     cases.extend([
         refused(
             "simulate-bare-bore",
             &["simulate", "--spec", "spec.yaml", "--out", "out", "--no-plots"],
             &[BARE_BORE],
-            "spec.yaml:62:11: cylinders.boom.bore: implausible",
+            "spec.yaml:{line}:11: cylinders.boom.bore: implausible",
         ),
         refused("eval-gravity-up", &["eval", "--spec", "spec.yaml"], &[GRAVITY_UP], "machine.gravity[2]"),
         refused("dbc-estop-cycle", &["dbc", "spec.yaml"], &[ESTOP_CYCLE], "can.messages[8].cycle_time: implausible"),
@@ -288,7 +294,10 @@ pub fn cases() -> Vec<Case> {
         Case::new("bare-bore-in-metres-warns", &["check", "spec.yaml"])
             .file("spec.yaml", edit(&read("machine-specs/pc05.yaml"), &[("bore: 60 mm", "bore: 0.06")]))
             .exit(0)
-            .stderr_has("warning: spec.yaml:62:11: cylinders.boom.bore: the bare number 0.06 is read in SI, as 0.06 m")
+            .stderr_has(&format!(
+                "warning: spec.yaml:{}:11: cylinders.boom.bore: the bare number 0.06 is read in SI, as 0.06 m",
+                line_of(&read("machine-specs/pc05.yaml"), "bore: 60 mm")
+            ))
             .stdout_has("ok: spec.yaml is a valid machine spec"),
     );
     cases

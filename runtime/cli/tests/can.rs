@@ -88,7 +88,7 @@ fn bad_arguments_are_usage_errors() {
         (vec!["sil"], "--log <FILE>"),
         (vec!["sil", "--machine", "nope", "--log", log], "no built-in machine is called \"nope\""),
         (vec!["sil", "--duration", "-1", "--log", log], "--duration: must be a positive number"),
-        (vec!["sil", "--duration", "1e9", "--log", log], "would record 1000000000000 samples"),
+        (vec!["sil", "--duration", "1e9", "--log", log], "would record 1e12 samples"),
         (vec!["run", "--can", "virtual", "--duration", "1e-9", "--log", log], "would take no axis sample"),
         (vec!["sil", "--soil", "mud", "--log", log], "no soil is called \"mud\""),
         (vec!["sil", "--timeout-samples", "0", "--log", log], "--timeout-samples"),

@@ -122,7 +122,7 @@ fn bad_arguments_exit_2_with_a_message() {
         (&["simulate", "--perturb", "mass=-100%"], "above -100 %"),
         (&["simulate", "--duration", "-1"], "--duration: must be a positive number of seconds (got -1)"),
         (&["simulate", "--duration", "soon"], "invalid value 'soon' for '--duration"),
-        (&["simulate", "--duration", "1e9"], "the duration of 1000000000 s would record 1000000000000 samples"),
+        (&["simulate", "--duration", "1e9"], "the duration of 1e9 s would record 1e12 samples"),
         (&["compare", "--duration", "8000", "--no-plots"], "a run records at most 7354 s (4 GiB)"),
         (&["simulate", "--duration", "1e-9"], "the run would take no axis sample"),
         (&["simulate", "--plant-step", "0.5"], "--plant-step: must be a time from 1e-6 to 0.01 s (got 0.5)"),

@@ -30,6 +30,10 @@ pub struct Perturbation {
     pub valve_gain: f64,
 }
 
+/// The largest change `--perturb` makes, %: robustness runs change parameters by tens of
+/// per cent (docs/results.md's worst case is ±50 %).
+pub const MAX_PERTURBATION_PERCENT: f64 = 1000.0;
+
 /// The names `Perturbation::parse` accepts.
 pub const PERTURBATION_NAMES: &[&str] = &["mass", "inertia", "friction", "bulk-modulus", "valve-gain"];
 
@@ -45,8 +49,13 @@ impl Perturbation {
                 .strip_suffix('%')
                 .ok_or_else(|| format!("{item:?}: the change must be a percentage, e.g. {}=+20%", name.trim()))?;
             let percent: f64 = number.trim().parse().map_err(|_| format!("{item:?}: {number:?} is not a number"))?;
-            if !percent.is_finite() || percent <= -100.0 {
-                return Err(format!("{item:?}: a change must be finite and above -100 %"));
+            // Above +1000 % (the parameter × 11) the plant is another machine, not a
+            // perturbed one, and ×1e300 overflows its dynamics into a "singular inertia".
+            if !percent.is_finite() || percent <= -100.0 || percent > MAX_PERTURBATION_PERCENT {
+                return Err(format!(
+                    "{item:?}: a change must be finite, above -100 % and at most +{} %",
+                    excavator_spec::fmt::number(MAX_PERTURBATION_PERCENT)
+                ));
             }
             let slot = match name.trim() {
                 "mass" => &mut p.mass,
@@ -192,12 +201,18 @@ pub fn recording_fits<T>(duration: f64, sample_time: f64) -> Result<(), Scenario
         return Ok(());
     }
     let gib = |bytes: f64| bytes / f64::from(1u32 << 30);
+    // Four digits, in exponent form when large: a duration of 1e300 s is "1e300 s", not 300
+    // digits (and its samples and GiB with it).
+    let n = excavator_spec::fmt::number;
     Err(ScenarioError::Settings(format!(
-        "the duration of {duration} s would record {samples:.0} samples of {bytes_per_sample} bytes ({:.1} GiB) at \
-         the {sample_time} s axis sample time; a run records at most {:.0} s ({:.0} GiB)",
-        gib(samples * bytes_per_sample as f64),
-        limit * sample_time,
-        gib(MAX_RECORDING_BYTES as f64),
+        "the duration of {} s would record {} samples of {bytes_per_sample} bytes ({} GiB) at \
+         the {} s axis sample time; a run records at most {} s ({} GiB)",
+        n(duration),
+        n(samples.round()),
+        n(gib(samples * bytes_per_sample as f64)),
+        n(sample_time),
+        n((limit * sample_time).floor()),
+        n(gib(MAX_RECORDING_BYTES as f64)),
     )))
 }
 

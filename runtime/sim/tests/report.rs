@@ -19,9 +19,13 @@ fn perturbations_parse_print_and_scale_the_plant() {
     assert_eq!(Perturbation::parse(&p.to_string()), Ok(p));
     assert_eq!(Perturbation::parse(""), Ok(Perturbation::default()));
     assert_eq!(Perturbation::default().to_string(), "none");
-    for bad in ["mass", "mass=20", "mass=lots%", "mass=-100%", "mass=inf%", "weight=+1%"] {
+    for bad in ["mass", "mass=20", "mass=lots%", "mass=-100%", "mass=inf%", "weight=+1%", "mass=nan%", "mass=1e300%"] {
         assert!(Perturbation::parse(bad).is_err(), "{bad} parsed");
     }
+    // Numbers (issue 18, class 2): a change that makes another machine is refused by name.
+    let e = Perturbation::parse("mass=+1001%").err().unwrap_or_default();
+    assert!(e.contains("at most +1000 %"), "{e}");
+    assert!(Perturbation::parse("mass=+1000%").is_ok());
     let spec = pc05();
     let q = p.apply(&spec);
     assert!((q.linkage.links[0].mass - 1.2 * spec.linkage.links[0].mass).abs() < 1e-9);

@@ -289,6 +289,24 @@ pub fn cases() -> Vec<Case> {
         ),
         refused("urdf-export-bare-bore", &["urdf", "spec.yaml"], &[BARE_BORE], "cylinders.boom.bore: implausible"),
     ]);
+    // Numbers on the command line: printed in exponent form, refused before anything runs.
+    cases.extend([
+        Case::new("simulate-duration-1e300", &["simulate", "--duration", "1e300", "--no-plots", "--out", "out"])
+            .exit(2)
+            .stderr_has("the duration of 1e300 s would record 1e303 samples")
+            .stderr_lacks("0000000000"),
+        Case::new("sil-duration-1e300", &["sil", "--duration", "1e300", "--log", "bus.log"])
+            .exit(2)
+            .stderr_has("the duration of 1e300 s would record")
+            .stderr_lacks("0000000000"),
+        Case::new(
+            "perturb-mass-1e300-percent",
+            &["simulate", "--perturb", "mass=1e300%", "--no-plots", "--out", "out"],
+        )
+        .exit(2)
+        .stderr_has("\"mass=1e300%\": a change must be finite, above -100 % and at most +1000 %")
+        .stderr_lacks("singular"),
+    ]);
     // A bare number that is plausible is read in SI, with a warning at its position.
     cases.push(
         Case::new("bare-bore-in-metres-warns", &["check", "spec.yaml"])

@@ -79,13 +79,18 @@ impl<'a> Context<'a> {
 
     /// Reports `message` at the node `path`.
     pub fn error(&mut self, path: &str, message: impl Into<String>) {
-        let location = self.index.locate(path);
-        self.diagnostics.push(Diagnostic {
+        let d = self.at(path, message.into());
+        self.diagnostics.push(d);
+    }
+
+    /// A diagnostic at the node `path`.
+    fn at(&self, path: &str, message: String) -> Diagnostic {
+        Diagnostic {
             file: self.source.display.clone(),
-            location,
+            location: self.index.locate(path),
             path: path.to_owned(),
-            message: message.into(),
-        });
+            message,
+        }
     }
 
     /// Reports `message` at the key of `path` (for an entry that must not be there).
@@ -163,13 +168,8 @@ impl<'a> Context<'a> {
     /// Reports a warning at the node `path`: something the user should know that is no
     /// reason to refuse the spec.
     pub fn warn(&mut self, path: &str, message: impl Into<String>) {
-        let location = self.index.locate(path);
-        self.warnings.push(Diagnostic {
-            file: self.source.display.clone(),
-            location,
-            path: path.to_owned(),
-            message: message.into(),
-        });
+        let d = self.at(path, message.into());
+        self.warnings.push(d);
     }
 
     /// `x`, read from `leaf` at `path`, when it lies in `range` (where a real excavator's

@@ -15,6 +15,7 @@ mod logs;
 mod names;
 mod numbers;
 mod outputs;
+mod pc05_edits;
 mod readers;
 mod signals;
 mod summaries;

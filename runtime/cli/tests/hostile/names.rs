@@ -4,37 +4,8 @@
 //! the same machine names; every odd name that is accepted expands, and is the same name in
 //! the code, the DBC and the CSV.
 
-use crate::harness::{Case, run_class, workspace_root};
-
-fn read(path: &str) -> String {
-    std::fs::read_to_string(workspace_root().join(path)).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
-
-fn edit(base: &str, edits: &[(&str, &str)]) -> String {
-    let mut text = base.to_owned();
-    for (from, to) in edits {
-        assert_eq!(text.matches(from).count(), 1, "{from:?} must occur once");
-        text = text.replacen(from, to, 1);
-    }
-    text
-}
-
-/// The 1-based line of `text` on which `needle` starts.
-fn line_of(text: &str, needle: &str) -> usize {
-    text.find(needle).map_or(0, |i| text[..i].lines().count() + usize::from(text[..i].ends_with('\n') || i == 0))
-}
-
-/// `excavator check spec.yaml` on the PC05 with `edits`: refused (exit 1) with `message`,
-/// in which `{line}` is the line of the first edit.
-fn check(name: &str, edits: &[(&str, &str)], message: &str) -> Case {
-    let base = read("machine-specs/pc05.yaml");
-    let message = message.replace("{line}", &line_of(&base, edits[0].0).to_string());
-    Case::new(name, &["check", "spec.yaml"])
-        .file("spec.yaml", edit(&base, edits))
-        .exit(1)
-        .stderr_has(&message)
-        .unchanged("spec.yaml")
-}
+use crate::harness::{Case, run_class};
+use crate::pc05_edits::{check, refused};
 
 fn machine(name: &str) -> (&'static str, String) {
     ("  name: pc05\n", format!("  name: {name}\n"))
@@ -167,19 +138,25 @@ pub fn cases() -> Vec<Case> {
             "can.messages[3].signals[3].name: expected a signal name: letters, digits and _",
         ),
         // Every command that loads a spec refuses such a name, before writing anything.
-        Case::new("dbc-refuses-a-keyword", &["dbc", "spec.yaml"])
-            .file("spec.yaml", edit(&read("machine-specs/pc05.yaml"), &[("- { name: supply, carries:", "- { name: VAL_, carries:")]))
-            .exit(1)
-            .stderr_has("can.messages[3].signals[3].name: \"VAL_\" is a DBC keyword"),
-        Case::new("replay-refuses-the-time-column", &["replay", "--spec", "spec.yaml", "bus.log", "--out", "replay"])
-            .file("spec.yaml", edit(&read("machine-specs/pc05.yaml"), &[("- { name: supply, carries:", "- { name: time, carries:")]))
-            .file("bus.log", ODD_LOG)
-            .exit(1)
-            .stderr_has("\"time\" is the first column"),
-        Case::new("expand-refuses-a-shadowing-machine", &["expand", "spec.yaml"])
-            .file("spec.yaml", edit(&read("machine-specs/pc05.yaml"), &[("  name: pc05\n", "  name: option\n")]))
-            .exit(1)
-            .stderr_has("machine.name: \"option\" would name the generated type Option"),
+        refused(
+            "dbc-refuses-a-keyword",
+            &["dbc", "spec.yaml"],
+            &[("- { name: supply, carries:", "- { name: VAL_, carries:")],
+            "spec.yaml:{line}:19: can.messages[3].signals[3].name: \"VAL_\" is a DBC keyword",
+        ),
+        refused(
+            "replay-refuses-the-time-column",
+            &["replay", "--spec", "spec.yaml", "bus.log", "--out", "replay"],
+            &[("- { name: supply, carries:", "- { name: time, carries:")],
+            "\"time\" is the first column",
+        )
+        .file("bus.log", ODD_LOG),
+        refused(
+            "expand-refuses-a-shadowing-machine",
+            &["expand", "spec.yaml"],
+            &[("  name: pc05\n", "  name: option\n")],
+            "spec.yaml:{line}:9: machine.name: \"option\" would name the generated type Option",
+        ),
         // `excavator new` refuses what `check` refuses.
         new("new-keyword", "async", "is a Rust keyword"),
         new("new-standard-crate", "core", "is the name of a standard crate"),

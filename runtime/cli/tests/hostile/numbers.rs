@@ -4,39 +4,8 @@
 //! values printed in exponent form, never 300 digits or NaN; a bare number is SI, with a
 //! warning where datasheets use other units.
 
-use crate::harness::{Case, run_class, workspace_root};
-
-fn read(path: &str) -> String {
-    std::fs::read_to_string(workspace_root().join(path)).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
-
-/// `base` with each `(from, to)` replaced; each `from` must occur exactly once.
-fn edit(base: &str, edits: &[(&str, &str)]) -> String {
-    let mut text = base.to_owned();
-    for (from, to) in edits {
-        assert_eq!(text.matches(from).count(), 1, "{from:?} must occur once");
-        text = text.replacen(from, to, 1);
-    }
-    text
-}
-
-/// The 1-based line of `text` on which `needle` starts.
-fn line_of(text: &str, needle: &str) -> usize {
-    text.find(needle).map_or(0, |i| text[..i].lines().count() + usize::from(text[..i].ends_with('\n') || i == 0))
-}
-
-/// `excavator check spec.yaml` on the PC05 with `edits`: refused (exit 1) with `message`,
-/// in which `{line}` is the line of the first edit.
-fn check(name: &str, edits: &[(&str, &str)], message: &str) -> Case {
-    let base = read("machine-specs/pc05.yaml");
-    let message = message.replace("{line}", &line_of(&base, edits[0].0).to_string());
-    Case::new(name, &["check", "spec.yaml"])
-        .file("spec.yaml", edit(&base, edits))
-        .exit(1)
-        .stderr_has(&message)
-        .stderr_lacks("panicked")
-        .unchanged("spec.yaml")
-}
+use crate::harness::{Case, run_class};
+use crate::pc05_edits::{check, edit, line_of, read, refused};
 
 /// `excavator check pc05_urdf.yaml` on the PC05's URDF twin with `edits` to its URDF.
 fn check_urdf(name: &str, edits: &[(&str, &str)], message: &str) -> Case {
@@ -266,11 +235,6 @@ pub fn cases() -> Vec<Case> {
         ),
     ];
     // Every command that loads a spec refuses an implausible one, before writing anything.
-    let refused = |name: &str, args: &[&str], edits: &[(&str, &str)], message: &str| {
-        let base = read("machine-specs/pc05.yaml");
-        let message = message.replace("{line}", &line_of(&base, edits[0].0).to_string());
-        Case::new(name, args).file("spec.yaml", edit(&base, edits)).exit(1).stderr_has(&message).unchanged("spec.yaml")
-    };
     cases.extend([
         refused(
             "simulate-bare-bore",

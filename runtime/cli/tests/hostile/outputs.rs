@@ -42,7 +42,7 @@ fn workspace(case: Case) -> Case {
 /// Runs refused before anything is written, with an old log `x.log` (and its side files)
 /// in place: (name, arguments, message).
 const REFUSED_WITH_A_LOG: &[(&str, &[&str], &str)] = &[
-    ("sil-duration-too-long-keeps-the-log", &["sil", "--duration", "1e9"], "would record 1000000000000 samples"),
+    ("sil-duration-too-long-keeps-the-log", &["sil", "--duration", "1e9"], "would record 1e12 samples"),
     ("sil-negative-duration-keeps-the-log", &["sil", "--duration", "-1"], "--duration"),
     ("sil-bad-soil-keeps-the-log", &["sil", "--soil", "mud"], "no soil is called"),
     ("sil-unknown-machine-keeps-the-log", &["sil", "--machine", "nope"], "no built-in machine"),

@@ -12,7 +12,10 @@ mod harness;
 
 mod eval;
 mod logs;
+mod names;
+mod numbers;
 mod outputs;
+mod pc05_edits;
 mod readers;
 mod signals;
 mod summaries;

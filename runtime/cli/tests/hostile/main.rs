@@ -29,6 +29,8 @@ fn the_suite_has_at_least_150_cases() {
         ("logs", logs::cases().len()),
         ("eval", eval::cases().len()),
         ("summaries", summaries::cases().len()),
+        ("numbers", numbers::cases().len()),
+        ("names", names::cases().len()),
         ("outputs", outputs::cases().len()),
         ("signals", signals::cases().len()),
     ];

@@ -779,11 +779,11 @@ pub mod machine {
         }
     }
 }
-/// The machine's CAN layout: one type per message, `decode` and `encode` with the
-/// scaling of every signal folded in.
+/// The machine's CAN layout: one type per message, `decode` and `encode` through
+/// the signal tables below (`excavator::__private::codec` walks them).
 pub mod can {
     pub use ::excavator::can::CanError;
-    use ::excavator::__private::{frame, put_bytes, put_values, round, signal_values};
+    use ::excavator::__private::codec;
     /// `boom_status`: ID 0x181, 8 bytes, every 0.01 s, from the machine to the controller.
     #[derive(Clone, Copy, Debug, Default, PartialEq)]
     pub struct BoomStatus {
@@ -823,7 +823,7 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let values = decode_layout_0(Self::NAME, &Self::SIGNALS, data)?;
+            let values = codec::decode(&Self::INFO, &LAYOUT_0, data)?;
             Ok(Self {
                 boom_angle: values[0],
                 boom_ram_force: values[1],
@@ -834,9 +834,9 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            encode_layout_0(
-                Self::NAME,
-                &Self::SIGNALS,
+            codec::encode(
+                &Self::INFO,
+                &LAYOUT_0,
                 [
                     self.boom_angle,
                     self.boom_ram_force,
@@ -885,7 +885,7 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let values = decode_layout_0(Self::NAME, &Self::SIGNALS, data)?;
+            let values = codec::decode(&Self::INFO, &LAYOUT_0, data)?;
             Ok(Self {
                 arm_angle: values[0],
                 arm_ram_force: values[1],
@@ -896,9 +896,9 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            encode_layout_0(
-                Self::NAME,
-                &Self::SIGNALS,
+            codec::encode(
+                &Self::INFO,
+                &LAYOUT_0,
                 [
                     self.arm_angle,
                     self.arm_ram_force,
@@ -947,7 +947,7 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let values = decode_layout_0(Self::NAME, &Self::SIGNALS, data)?;
+            let values = codec::decode(&Self::INFO, &LAYOUT_0, data)?;
             Ok(Self {
                 bucket_angle: values[0],
                 bucket_ram_force: values[1],
@@ -958,9 +958,9 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            encode_layout_0(
-                Self::NAME,
-                &Self::SIGNALS,
+            codec::encode(
+                &Self::INFO,
+                &LAYOUT_0,
                 [
                     self.bucket_angle,
                     self.bucket_ram_force,
@@ -1009,7 +1009,7 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let values = decode_layout_1(Self::NAME, &Self::SIGNALS, data)?;
+            let values = codec::decode(&Self::INFO, &LAYOUT_1, data)?;
             Ok(Self {
                 boom_rod_pressure: values[0],
                 arm_rod_pressure: values[1],
@@ -1020,9 +1020,9 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            encode_layout_1(
-                Self::NAME,
-                &Self::SIGNALS,
+            codec::encode(
+                &Self::INFO,
+                &LAYOUT_1,
                 [
                     self.boom_rod_pressure,
                     self.arm_rod_pressure,
@@ -1060,13 +1060,13 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let values = decode_layout_2(Self::NAME, &Self::SIGNALS, data)?;
+            let values = codec::decode(&Self::INFO, &LAYOUT_2, data)?;
             Ok(Self { enable: values[0] })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 1], CanError> {
-            encode_layout_2(Self::NAME, &Self::SIGNALS, [self.enable])
+            codec::encode(&Self::INFO, &LAYOUT_2, [self.enable])
         }
     }
     /// `boom_setpoint`: ID 0x201, 8 bytes, every 0.01 s, from the controller to the machine.
@@ -1108,7 +1108,7 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let values = decode_layout_3(Self::NAME, &Self::SIGNALS, data)?;
+            let values = codec::decode(&Self::INFO, &LAYOUT_3, data)?;
             Ok(Self {
                 boom_position_setpoint: values[0],
                 boom_velocity_setpoint: values[1],
@@ -1119,9 +1119,9 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            encode_layout_3(
-                Self::NAME,
-                &Self::SIGNALS,
+            codec::encode(
+                &Self::INFO,
+                &LAYOUT_3,
                 [
                     self.boom_position_setpoint,
                     self.boom_velocity_setpoint,
@@ -1170,7 +1170,7 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let values = decode_layout_3(Self::NAME, &Self::SIGNALS, data)?;
+            let values = codec::decode(&Self::INFO, &LAYOUT_3, data)?;
             Ok(Self {
                 arm_position_setpoint: values[0],
                 arm_velocity_setpoint: values[1],
@@ -1181,9 +1181,9 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            encode_layout_3(
-                Self::NAME,
-                &Self::SIGNALS,
+            codec::encode(
+                &Self::INFO,
+                &LAYOUT_3,
                 [
                     self.arm_position_setpoint,
                     self.arm_velocity_setpoint,
@@ -1232,7 +1232,7 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let values = decode_layout_3(Self::NAME, &Self::SIGNALS, data)?;
+            let values = codec::decode(&Self::INFO, &LAYOUT_3, data)?;
             Ok(Self {
                 bucket_position_setpoint: values[0],
                 bucket_velocity_setpoint: values[1],
@@ -1243,9 +1243,9 @@ pub mod can {
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 8], CanError> {
-            encode_layout_3(
-                Self::NAME,
-                &Self::SIGNALS,
+            codec::encode(
+                &Self::INFO,
+                &LAYOUT_3,
                 [
                     self.bucket_position_setpoint,
                     self.bucket_velocity_setpoint,
@@ -1283,462 +1283,79 @@ pub mod can {
         /// The message from its data bytes: every signal scaled to SI and checked against
         /// its declared range.
         pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-            let values = decode_layout_2(Self::NAME, &Self::SIGNALS, data)?;
+            let values = codec::decode(&Self::INFO, &LAYOUT_2, data)?;
             Ok(Self { stop: values[0] })
         }
         /// The data bytes of the message; a signal outside its declared range (or not a
         /// number) is an error, never a wrapped or saturated value.
         pub fn encode(&self) -> Result<[u8; 1], CanError> {
-            encode_layout_2(Self::NAME, &Self::SIGNALS, [self.stop])
+            codec::encode(&Self::INFO, &LAYOUT_2, [self.stop])
         }
     }
-    /// The signals of `boom_status`, `arm_status`, `bucket_status` from their data bytes, scaled to SI and checked against their ranges (`message` and `signals` name them in the errors).
-    #[inline(always)]
-    fn decode_layout_0(
-        message: &'static str,
-        signals: &[&'static str; 4],
-        data: &[u8],
-    ) -> Result<[f64; 4], CanError> {
-        if data.len() != 8 {
-            return Err(CanError::WrongLength {
-                message,
-                expected: 8,
-                got: data.len(),
-            });
-        }
-        let signal_0 = {
-            let raw = ((u64::from(data[0]) | (u64::from(data[1]) << 8)) << 48) as i64
-                >> 48;
-            if !(-30000..=30000).contains(&raw) {
-                return Err(CanError::OutOfRange {
-                    message,
-                    signal: signals[0],
-                    value: 0.0001 * raw as f64,
-                    min: -3.0,
-                    max: 3.0,
-                });
-            }
-            0.0001 * raw as f64
-        };
-        let signal_1 = {
-            let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
-                >> 48;
-            if !(-30000..=30000).contains(&raw) {
-                return Err(CanError::OutOfRange {
-                    message,
-                    signal: signals[1],
-                    value: 4.0 * raw as f64,
-                    min: -120000.0,
-                    max: 120000.0,
-                });
-            }
-            4.0 * raw as f64
-        };
-        let signal_2 = {
-            let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
-                >> 48;
-            if !(-30000..=30000).contains(&raw) {
-                return Err(CanError::OutOfRange {
-                    message,
-                    signal: signals[2],
-                    value: 0.0001 * raw as f64,
-                    min: -3.0,
-                    max: 3.0,
-                });
-            }
-            0.0001 * raw as f64
-        };
-        let signal_3 = {
-            let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
-            if !(0..=25000).contains(&raw) {
-                return Err(CanError::OutOfRange {
-                    message,
-                    signal: signals[3],
-                    value: 1000.0 * raw as f64,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            1000.0 * raw as f64
-        };
-        Ok([signal_0, signal_1, signal_2, signal_3])
-    }
-    /// The data bytes of `boom_status`, `arm_status`, `bucket_status`; a signal outside its declared range (or not a number) is an error, never a wrapped or saturated value.
-    #[inline(always)]
-    fn encode_layout_0(
-        message: &'static str,
-        signals: &[&'static str; 4],
-        values: [f64; 4],
-    ) -> Result<[u8; 8], CanError> {
-        let mut data = [0u8; 8];
-        let value = values[0];
-        if !(-3.0..=3.0).contains(&value) {
-            return Err(CanError::OutOfRange {
-                message,
-                signal: signals[0],
-                value,
-                min: -3.0,
-                max: 3.0,
-            });
-        }
-        let raw = round(value / 0.0001) as i64;
-        data[0] |= raw as u8;
-        data[1] |= (raw >> 8) as u8;
-        let value = values[1];
-        if !(-120000.0..=120000.0).contains(&value) {
-            return Err(CanError::OutOfRange {
-                message,
-                signal: signals[1],
-                value,
-                min: -120000.0,
-                max: 120000.0,
-            });
-        }
-        let raw = round(value / 4.0) as i64;
-        data[2] |= raw as u8;
-        data[3] |= (raw >> 8) as u8;
-        let value = values[2];
-        if !(-3.0..=3.0).contains(&value) {
-            return Err(CanError::OutOfRange {
-                message,
-                signal: signals[2],
-                value,
-                min: -3.0,
-                max: 3.0,
-            });
-        }
-        let raw = round(value / 0.0001) as i64;
-        data[4] |= raw as u8;
-        data[5] |= (raw >> 8) as u8;
-        let value = values[3];
-        if !(0.0..=25000000.0).contains(&value) {
-            return Err(CanError::OutOfRange {
-                message,
-                signal: signals[3],
-                value,
-                min: 0.0,
-                max: 25000000.0,
-            });
-        }
-        let raw = round(value / 1000.0) as i64;
-        data[6] |= raw as u8;
-        data[7] |= (raw >> 8) as u8;
-        Ok(data)
-    }
-    /// The signals of `rod_pressures` from their data bytes, scaled to SI and checked against their ranges (`message` and `signals` name them in the errors).
-    #[inline(always)]
-    fn decode_layout_1(
-        message: &'static str,
-        signals: &[&'static str; 4],
-        data: &[u8],
-    ) -> Result<[f64; 4], CanError> {
-        if data.len() != 8 {
-            return Err(CanError::WrongLength {
-                message,
-                expected: 8,
-                got: data.len(),
-            });
-        }
-        let signal_0 = {
-            let raw = (u64::from(data[0]) | (u64::from(data[1]) << 8)) as i64;
-            if !(0..=25000).contains(&raw) {
-                return Err(CanError::OutOfRange {
-                    message,
-                    signal: signals[0],
-                    value: 1000.0 * raw as f64,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            1000.0 * raw as f64
-        };
-        let signal_1 = {
-            let raw = (u64::from(data[2]) | (u64::from(data[3]) << 8)) as i64;
-            if !(0..=25000).contains(&raw) {
-                return Err(CanError::OutOfRange {
-                    message,
-                    signal: signals[1],
-                    value: 1000.0 * raw as f64,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            1000.0 * raw as f64
-        };
-        let signal_2 = {
-            let raw = (u64::from(data[4]) | (u64::from(data[5]) << 8)) as i64;
-            if !(0..=25000).contains(&raw) {
-                return Err(CanError::OutOfRange {
-                    message,
-                    signal: signals[2],
-                    value: 1000.0 * raw as f64,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            1000.0 * raw as f64
-        };
-        let signal_3 = {
-            let raw = (u64::from(data[6]) | (u64::from(data[7]) << 8)) as i64;
-            if !(0..=25000).contains(&raw) {
-                return Err(CanError::OutOfRange {
-                    message,
-                    signal: signals[3],
-                    value: 1000.0 * raw as f64,
-                    min: 0.0,
-                    max: 25000000.0,
-                });
-            }
-            1000.0 * raw as f64
-        };
-        Ok([signal_0, signal_1, signal_2, signal_3])
-    }
-    /// The data bytes of `rod_pressures`; a signal outside its declared range (or not a number) is an error, never a wrapped or saturated value.
-    #[inline(always)]
-    fn encode_layout_1(
-        message: &'static str,
-        signals: &[&'static str; 4],
-        values: [f64; 4],
-    ) -> Result<[u8; 8], CanError> {
-        let mut data = [0u8; 8];
-        let value = values[0];
-        if !(0.0..=25000000.0).contains(&value) {
-            return Err(CanError::OutOfRange {
-                message,
-                signal: signals[0],
-                value,
-                min: 0.0,
-                max: 25000000.0,
-            });
-        }
-        let raw = round(value / 1000.0) as i64;
-        data[0] |= raw as u8;
-        data[1] |= (raw >> 8) as u8;
-        let value = values[1];
-        if !(0.0..=25000000.0).contains(&value) {
-            return Err(CanError::OutOfRange {
-                message,
-                signal: signals[1],
-                value,
-                min: 0.0,
-                max: 25000000.0,
-            });
-        }
-        let raw = round(value / 1000.0) as i64;
-        data[2] |= raw as u8;
-        data[3] |= (raw >> 8) as u8;
-        let value = values[2];
-        if !(0.0..=25000000.0).contains(&value) {
-            return Err(CanError::OutOfRange {
-                message,
-                signal: signals[2],
-                value,
-                min: 0.0,
-                max: 25000000.0,
-            });
-        }
-        let raw = round(value / 1000.0) as i64;
-        data[4] |= raw as u8;
-        data[5] |= (raw >> 8) as u8;
-        let value = values[3];
-        if !(0.0..=25000000.0).contains(&value) {
-            return Err(CanError::OutOfRange {
-                message,
-                signal: signals[3],
-                value,
-                min: 0.0,
-                max: 25000000.0,
-            });
-        }
-        let raw = round(value / 1000.0) as i64;
-        data[6] |= raw as u8;
-        data[7] |= (raw >> 8) as u8;
-        Ok(data)
-    }
-    /// The signals of `axis_command`, `emergency_stop` from their data bytes, scaled to SI and checked against their ranges (`message` and `signals` name them in the errors).
-    #[inline(always)]
-    fn decode_layout_2(
-        message: &'static str,
-        signals: &[&'static str; 1],
-        data: &[u8],
-    ) -> Result<[f64; 1], CanError> {
-        if data.len() != 1 {
-            return Err(CanError::WrongLength {
-                message,
-                expected: 1,
-                got: data.len(),
-            });
-        }
-        let signal_0 = {
-            let raw = ((u64::from(data[0]) & 1)) as i64;
-            if !(0..=1).contains(&raw) {
-                return Err(CanError::OutOfRange {
-                    message,
-                    signal: signals[0],
-                    value: 1.0 * raw as f64,
-                    min: 0.0,
-                    max: 1.0,
-                });
-            }
-            1.0 * raw as f64
-        };
-        Ok([signal_0])
-    }
-    /// The data bytes of `axis_command`, `emergency_stop`; a signal outside its declared range (or not a number) is an error, never a wrapped or saturated value.
-    #[inline(always)]
-    fn encode_layout_2(
-        message: &'static str,
-        signals: &[&'static str; 1],
-        values: [f64; 1],
-    ) -> Result<[u8; 1], CanError> {
-        let mut data = [0u8; 1];
-        let value = values[0];
-        if !(0.0..=1.0).contains(&value) {
-            return Err(CanError::OutOfRange {
-                message,
-                signal: signals[0],
-                value,
-                min: 0.0,
-                max: 1.0,
-            });
-        }
-        let raw = round(value / 1.0) as i64;
-        data[0] |= (raw as u8 & 1);
-        Ok(data)
-    }
-    /// The signals of `boom_setpoint`, `arm_setpoint`, `bucket_setpoint` from their data bytes, scaled to SI and checked against their ranges (`message` and `signals` name them in the errors).
-    #[inline(always)]
-    fn decode_layout_3(
-        message: &'static str,
-        signals: &[&'static str; 4],
-        data: &[u8],
-    ) -> Result<[f64; 4], CanError> {
-        if data.len() != 8 {
-            return Err(CanError::WrongLength {
-                message,
-                expected: 8,
-                got: data.len(),
-            });
-        }
-        let signal_0 = {
-            let raw = (u64::from(data[0]) | (u64::from(data[1]) << 8)) as i64;
-            if !(0..=60000).contains(&raw) {
-                return Err(CanError::OutOfRange {
-                    message,
-                    signal: signals[0],
-                    value: 1e-5 * raw as f64,
-                    min: 0.0,
-                    max: 0.6,
-                });
-            }
-            1e-5 * raw as f64
-        };
-        let signal_1 = {
-            let raw = ((u64::from(data[2]) | (u64::from(data[3]) << 8)) << 48) as i64
-                >> 48;
-            if !(-30000..=30000).contains(&raw) {
-                return Err(CanError::OutOfRange {
-                    message,
-                    signal: signals[1],
-                    value: 0.0001 * raw as f64,
-                    min: -3.0,
-                    max: 3.0,
-                });
-            }
-            0.0001 * raw as f64
-        };
-        let signal_2 = {
-            let raw = ((u64::from(data[4]) | (u64::from(data[5]) << 8)) << 48) as i64
-                >> 48;
-            if !(-30000..=30000).contains(&raw) {
-                return Err(CanError::OutOfRange {
-                    message,
-                    signal: signals[2],
-                    value: 0.001 * raw as f64,
-                    min: -30.0,
-                    max: 30.0,
-                });
-            }
-            0.001 * raw as f64
-        };
-        let signal_3 = {
-            let raw = ((u64::from(data[6]) | (u64::from(data[7]) << 8)) << 48) as i64
-                >> 48;
-            if !(-30000..=30000).contains(&raw) {
-                return Err(CanError::OutOfRange {
-                    message,
-                    signal: signals[3],
-                    value: 4.0 * raw as f64,
-                    min: -120000.0,
-                    max: 120000.0,
-                });
-            }
-            4.0 * raw as f64
-        };
-        Ok([signal_0, signal_1, signal_2, signal_3])
-    }
-    /// The data bytes of `boom_setpoint`, `arm_setpoint`, `bucket_setpoint`; a signal outside its declared range (or not a number) is an error, never a wrapped or saturated value.
-    #[inline(always)]
-    fn encode_layout_3(
-        message: &'static str,
-        signals: &[&'static str; 4],
-        values: [f64; 4],
-    ) -> Result<[u8; 8], CanError> {
-        let mut data = [0u8; 8];
-        let value = values[0];
-        if !(0.0..=0.6).contains(&value) {
-            return Err(CanError::OutOfRange {
-                message,
-                signal: signals[0],
-                value,
-                min: 0.0,
-                max: 0.6,
-            });
-        }
-        let raw = round(value / 1e-5) as i64;
-        data[0] |= raw as u8;
-        data[1] |= (raw >> 8) as u8;
-        let value = values[1];
-        if !(-3.0..=3.0).contains(&value) {
-            return Err(CanError::OutOfRange {
-                message,
-                signal: signals[1],
-                value,
-                min: -3.0,
-                max: 3.0,
-            });
-        }
-        let raw = round(value / 0.0001) as i64;
-        data[2] |= raw as u8;
-        data[3] |= (raw >> 8) as u8;
-        let value = values[2];
-        if !(-30.0..=30.0).contains(&value) {
-            return Err(CanError::OutOfRange {
-                message,
-                signal: signals[2],
-                value,
-                min: -30.0,
-                max: 30.0,
-            });
-        }
-        let raw = round(value / 0.001) as i64;
-        data[4] |= raw as u8;
-        data[5] |= (raw >> 8) as u8;
-        let value = values[3];
-        if !(-120000.0..=120000.0).contains(&value) {
-            return Err(CanError::OutOfRange {
-                message,
-                signal: signals[3],
-                value,
-                min: -120000.0,
-                max: 120000.0,
-            });
-        }
-        let raw = round(value / 4.0) as i64;
-        data[6] |= raw as u8;
-        data[7] |= (raw >> 8) as u8;
-        Ok(data)
-    }
+    /// The signals of `boom_status`, `arm_status`, `bucket_status`: start bit, length, signed, scale, offset, min, max.
+    const LAYOUT_0: [codec::Signal; 4] = [
+        codec::little_endian(0, 16, true, 0.0001, 0.0, -3.0, 3.0),
+        codec::little_endian(16, 16, true, 4.0, 0.0, -120000.0, 120000.0),
+        codec::little_endian(32, 16, true, 0.0001, 0.0, -3.0, 3.0),
+        codec::little_endian(48, 16, false, 1000.0, 0.0, 0.0, 25000000.0),
+    ];
+    /// The signals of `rod_pressures`: start bit, length, signed, scale, offset, min, max.
+    const LAYOUT_1: [codec::Signal; 4] = [
+        codec::little_endian(0, 16, false, 1000.0, 0.0, 0.0, 25000000.0),
+        codec::little_endian(16, 16, false, 1000.0, 0.0, 0.0, 25000000.0),
+        codec::little_endian(32, 16, false, 1000.0, 0.0, 0.0, 25000000.0),
+        codec::little_endian(48, 16, false, 1000.0, 0.0, 0.0, 25000000.0),
+    ];
+    /// The signals of `axis_command`, `emergency_stop`: start bit, length, signed, scale, offset, min, max.
+    const LAYOUT_2: [codec::Signal; 1] = [
+        codec::little_endian(0, 1, false, 1.0, 0.0, 0.0, 1.0),
+    ];
+    /// The signals of `boom_setpoint`, `arm_setpoint`, `bucket_setpoint`: start bit, length, signed, scale, offset, min, max.
+    const LAYOUT_3: [codec::Signal; 4] = [
+        codec::little_endian(0, 16, false, 1e-5, 0.0, 0.0, 0.6),
+        codec::little_endian(16, 16, true, 0.0001, 0.0, -3.0, 3.0),
+        codec::little_endian(32, 16, true, 0.001, 0.0, -30.0, 30.0),
+        codec::little_endian(48, 16, true, 4.0, 0.0, -120000.0, 120000.0),
+    ];
+    /// Every message with its signal table, by index in the spec's order.
+    const BY_INDEX: [codec::Message; 9] = [
+        codec::Message {
+            info: BoomStatus::INFO,
+            signals: &LAYOUT_0,
+        },
+        codec::Message {
+            info: ArmStatus::INFO,
+            signals: &LAYOUT_0,
+        },
+        codec::Message {
+            info: BucketStatus::INFO,
+            signals: &LAYOUT_0,
+        },
+        codec::Message {
+            info: RodPressures::INFO,
+            signals: &LAYOUT_1,
+        },
+        codec::Message {
+            info: AxisCommand::INFO,
+            signals: &LAYOUT_2,
+        },
+        codec::Message {
+            info: BoomSetpoint::INFO,
+            signals: &LAYOUT_3,
+        },
+        codec::Message {
+            info: ArmSetpoint::INFO,
+            signals: &LAYOUT_3,
+        },
+        codec::Message {
+            info: BucketSetpoint::INFO,
+            signals: &LAYOUT_3,
+        },
+        codec::Message {
+            info: EmergencyStop::INFO,
+            signals: &LAYOUT_2,
+        },
+    ];
     /// Any message of the layout.
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub enum Message {
@@ -1792,31 +1409,29 @@ pub mod can {
             Ok(
                 match self {
                     Message::BoomStatus(m) => {
-                        frame(BoomStatus::ID, BoomStatus::EXTENDED, &m.encode()?)
+                        codec::frame(&BoomStatus::INFO, &m.encode()?)
                     }
-                    Message::ArmStatus(m) => {
-                        frame(ArmStatus::ID, ArmStatus::EXTENDED, &m.encode()?)
-                    }
+                    Message::ArmStatus(m) => codec::frame(&ArmStatus::INFO, &m.encode()?),
                     Message::BucketStatus(m) => {
-                        frame(BucketStatus::ID, BucketStatus::EXTENDED, &m.encode()?)
+                        codec::frame(&BucketStatus::INFO, &m.encode()?)
                     }
                     Message::RodPressures(m) => {
-                        frame(RodPressures::ID, RodPressures::EXTENDED, &m.encode()?)
+                        codec::frame(&RodPressures::INFO, &m.encode()?)
                     }
                     Message::AxisCommand(m) => {
-                        frame(AxisCommand::ID, AxisCommand::EXTENDED, &m.encode()?)
+                        codec::frame(&AxisCommand::INFO, &m.encode()?)
                     }
                     Message::BoomSetpoint(m) => {
-                        frame(BoomSetpoint::ID, BoomSetpoint::EXTENDED, &m.encode()?)
+                        codec::frame(&BoomSetpoint::INFO, &m.encode()?)
                     }
                     Message::ArmSetpoint(m) => {
-                        frame(ArmSetpoint::ID, ArmSetpoint::EXTENDED, &m.encode()?)
+                        codec::frame(&ArmSetpoint::INFO, &m.encode()?)
                     }
                     Message::BucketSetpoint(m) => {
-                        frame(BucketSetpoint::ID, BucketSetpoint::EXTENDED, &m.encode()?)
+                        codec::frame(&BucketSetpoint::INFO, &m.encode()?)
                     }
                     Message::EmergencyStop(m) => {
-                        frame(EmergencyStop::ID, EmergencyStop::EXTENDED, &m.encode()?)
+                        codec::frame(&EmergencyStop::INFO, &m.encode()?)
                     }
                 },
             )
@@ -1844,237 +1459,14 @@ pub mod can {
             data: &[u8],
             values: &mut [f64],
         ) -> Result<usize, CanError> {
-            match (id, extended) {
-                (BoomStatus::ID, false) => {
-                    let m = BoomStatus::decode(data)?;
-                    put_values(
-                        values,
-                        &[
-                            m.boom_angle,
-                            m.boom_ram_force,
-                            m.boom_piston_velocity,
-                            m.boom_head_pressure,
-                        ],
-                    );
-                    Ok(0)
-                }
-                (ArmStatus::ID, false) => {
-                    let m = ArmStatus::decode(data)?;
-                    put_values(
-                        values,
-                        &[
-                            m.arm_angle,
-                            m.arm_ram_force,
-                            m.arm_piston_velocity,
-                            m.arm_head_pressure,
-                        ],
-                    );
-                    Ok(1)
-                }
-                (BucketStatus::ID, false) => {
-                    let m = BucketStatus::decode(data)?;
-                    put_values(
-                        values,
-                        &[
-                            m.bucket_angle,
-                            m.bucket_ram_force,
-                            m.bucket_piston_velocity,
-                            m.bucket_head_pressure,
-                        ],
-                    );
-                    Ok(2)
-                }
-                (RodPressures::ID, false) => {
-                    let m = RodPressures::decode(data)?;
-                    put_values(
-                        values,
-                        &[
-                            m.boom_rod_pressure,
-                            m.arm_rod_pressure,
-                            m.bucket_rod_pressure,
-                            m.supply,
-                        ],
-                    );
-                    Ok(3)
-                }
-                (AxisCommand::ID, false) => {
-                    let m = AxisCommand::decode(data)?;
-                    put_values(values, &[m.enable]);
-                    Ok(4)
-                }
-                (BoomSetpoint::ID, false) => {
-                    let m = BoomSetpoint::decode(data)?;
-                    put_values(
-                        values,
-                        &[
-                            m.boom_position_setpoint,
-                            m.boom_velocity_setpoint,
-                            m.boom_acceleration_setpoint,
-                            m.boom_force_setpoint,
-                        ],
-                    );
-                    Ok(5)
-                }
-                (ArmSetpoint::ID, false) => {
-                    let m = ArmSetpoint::decode(data)?;
-                    put_values(
-                        values,
-                        &[
-                            m.arm_position_setpoint,
-                            m.arm_velocity_setpoint,
-                            m.arm_acceleration_setpoint,
-                            m.arm_force_setpoint,
-                        ],
-                    );
-                    Ok(6)
-                }
-                (BucketSetpoint::ID, false) => {
-                    let m = BucketSetpoint::decode(data)?;
-                    put_values(
-                        values,
-                        &[
-                            m.bucket_position_setpoint,
-                            m.bucket_velocity_setpoint,
-                            m.bucket_acceleration_setpoint,
-                            m.bucket_force_setpoint,
-                        ],
-                    );
-                    Ok(7)
-                }
-                (EmergencyStop::ID, false) => {
-                    let m = EmergencyStop::decode(data)?;
-                    put_values(values, &[m.stop]);
-                    Ok(8)
-                }
-                _ => {
-                    Err(CanError::UnknownId {
-                        id,
-                        extended,
-                    })
-                }
-            }
+            codec::decode_values(&BY_INDEX, id, extended, data, values)
         }
         fn encode_values(
             index: usize,
             values: &[f64],
             data: &mut [u8; 8],
         ) -> Result<usize, CanError> {
-            match index {
-                0 => {
-                    let values: [f64; 4] = signal_values(BoomStatus::NAME, values)?;
-                    Ok(
-                        put_bytes(
-                            data,
-                            &BoomStatus {
-                                boom_angle: values[0],
-                                boom_ram_force: values[1],
-                                boom_piston_velocity: values[2],
-                                boom_head_pressure: values[3],
-                            }
-                                .encode()?,
-                        ),
-                    )
-                }
-                1 => {
-                    let values: [f64; 4] = signal_values(ArmStatus::NAME, values)?;
-                    Ok(
-                        put_bytes(
-                            data,
-                            &ArmStatus {
-                                arm_angle: values[0],
-                                arm_ram_force: values[1],
-                                arm_piston_velocity: values[2],
-                                arm_head_pressure: values[3],
-                            }
-                                .encode()?,
-                        ),
-                    )
-                }
-                2 => {
-                    let values: [f64; 4] = signal_values(BucketStatus::NAME, values)?;
-                    Ok(
-                        put_bytes(
-                            data,
-                            &BucketStatus {
-                                bucket_angle: values[0],
-                                bucket_ram_force: values[1],
-                                bucket_piston_velocity: values[2],
-                                bucket_head_pressure: values[3],
-                            }
-                                .encode()?,
-                        ),
-                    )
-                }
-                3 => {
-                    let values: [f64; 4] = signal_values(RodPressures::NAME, values)?;
-                    Ok(
-                        put_bytes(
-                            data,
-                            &RodPressures {
-                                boom_rod_pressure: values[0],
-                                arm_rod_pressure: values[1],
-                                bucket_rod_pressure: values[2],
-                                supply: values[3],
-                            }
-                                .encode()?,
-                        ),
-                    )
-                }
-                4 => {
-                    let values: [f64; 1] = signal_values(AxisCommand::NAME, values)?;
-                    Ok(put_bytes(data, &AxisCommand { enable: values[0] }.encode()?))
-                }
-                5 => {
-                    let values: [f64; 4] = signal_values(BoomSetpoint::NAME, values)?;
-                    Ok(
-                        put_bytes(
-                            data,
-                            &BoomSetpoint {
-                                boom_position_setpoint: values[0],
-                                boom_velocity_setpoint: values[1],
-                                boom_acceleration_setpoint: values[2],
-                                boom_force_setpoint: values[3],
-                            }
-                                .encode()?,
-                        ),
-                    )
-                }
-                6 => {
-                    let values: [f64; 4] = signal_values(ArmSetpoint::NAME, values)?;
-                    Ok(
-                        put_bytes(
-                            data,
-                            &ArmSetpoint {
-                                arm_position_setpoint: values[0],
-                                arm_velocity_setpoint: values[1],
-                                arm_acceleration_setpoint: values[2],
-                                arm_force_setpoint: values[3],
-                            }
-                                .encode()?,
-                        ),
-                    )
-                }
-                7 => {
-                    let values: [f64; 4] = signal_values(BucketSetpoint::NAME, values)?;
-                    Ok(
-                        put_bytes(
-                            data,
-                            &BucketSetpoint {
-                                bucket_position_setpoint: values[0],
-                                bucket_velocity_setpoint: values[1],
-                                bucket_acceleration_setpoint: values[2],
-                                bucket_force_setpoint: values[3],
-                            }
-                                .encode()?,
-                        ),
-                    )
-                }
-                8 => {
-                    let values: [f64; 1] = signal_values(EmergencyStop::NAME, values)?;
-                    Ok(put_bytes(data, &EmergencyStop { stop: values[0] }.encode()?))
-                }
-                _ => Err(CanError::NoSuchMessage { index }),
-            }
+            codec::encode_values(&BY_INDEX, index, values, data)
         }
     }
 }

@@ -1,111 +1,27 @@
 //! The CAN layout as code: one struct per message with its signals in SI, `decode` from the
-//! data bytes and `encode` to them, the bit layout (Intel or Motorola sawtooth, from
-//! `excavator_spec::can::signal_bits`) unrolled into byte-wise shifts and masks and the
-//! scaling folded in. Messages of the same layout (the boom's, arm's and bucket's status
-//! frames) share one pair of inline layout functions, which take the names for the errors.
+//! data bytes and `encode` to them, and one const table per layout of each signal's bits,
+//! scaling and range. The bit arithmetic is not generated: `excavator::__private::codec`
+//! walks the tables, so each message's code is its names and numbers. Messages of the same
+//! layout (the boom's, arm's and bucket's status frames) share one table.
 
-use excavator_spec::can::signal_bits;
-use excavator_spec::ir::{CanMessage, Direction, Signal};
+use excavator_spec::ir::{ByteOrder, CanMessage, Direction, Signal};
 use excavator_spec::{Diagnostics, LoadedSpec};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 
-use crate::expr::{Expr, add, int, lit, sub, var};
+use crate::expr::{int, lit};
 use crate::names::{message_type, signal_field};
 
-/// A run of value bits that sit next to each other in one byte of the frame.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Run {
-    byte: usize,
-    /// The run's lowest bit within the byte.
-    bit: u32,
-    len: u32,
-    /// The value bit the run starts at.
-    shift: u32,
-}
-
-/// The runs of a signal, from the value's least significant bit up.
-fn runs(bits: &[u16]) -> Vec<Run> {
-    let mut out: Vec<Run> = Vec::new();
-    for (i, &b) in bits.iter().enumerate() {
-        let (byte, bit) = (usize::from(b / 8), u32::from(b % 8));
-        match out.last_mut() {
-            Some(r) if r.byte == byte && r.bit + r.len == bit => r.len += 1,
-            _ => out.push(Run { byte, bit, len: 1, shift: i as u32 }),
-        }
-    }
-    out
-}
-
-fn mask(len: u32) -> u64 {
-    if len >= 64 { u64::MAX } else { (1u64 << len) - 1 }
-}
-
-fn u8_lit(x: u64) -> TokenStream {
-    let l = Literal::u8_unsuffixed(x as u8);
-    quote!(#l)
-}
-
-fn u32_lit(x: u32) -> TokenStream {
-    let l = Literal::u32_unsuffixed(x);
-    quote!(#l)
-}
-
-/// The raw value of a signal read from `data`, as a `u64` (bit patterns) expression.
-fn read_raw(runs: &[Run]) -> TokenStream {
-    let parts = runs.iter().map(|r| {
-        let byte = int(r.byte);
-        let mut e = quote!(u64::from(data[#byte]));
-        if r.bit > 0 {
-            let b = u32_lit(r.bit);
-            e = quote!((#e >> #b));
-        }
-        if r.bit + r.len < 8 {
-            let m = u8_lit(mask(r.len));
-            e = quote!((#e & #m));
-        }
-        if r.shift > 0 {
-            let s = u32_lit(r.shift);
-            e = quote!((#e << #s));
-        }
-        e
-    });
-    quote!(#(#parts)|*)
-}
-
-/// Statements or-ing the `i64` `raw` into `data`.
-fn write_raw(runs: &[Run]) -> TokenStream {
-    let parts = runs.iter().map(|r| {
-        let byte = int(r.byte);
-        let mut e = if r.shift > 0 {
-            let s = u32_lit(r.shift);
-            quote!((raw >> #s) as u8)
-        } else {
-            quote!(raw as u8)
-        };
-        if r.len < 8 {
-            let m = u8_lit(mask(r.len));
-            e = quote!((#e & #m));
-        }
-        if r.bit > 0 {
-            let b = u32_lit(r.bit);
-            e = quote!((#e << #b));
-        }
-        quote!(data[#byte] |= #e;)
-    });
-    quote!(#(#parts)*)
-}
-
-/// The raw integers whose physical values lie in the declared range (to half a count).
-fn raw_bounds(s: &Signal) -> (i64, i64) {
-    let a = ((s.min - s.offset) / s.scale).round();
-    let b = ((s.max - s.offset) / s.scale).round();
-    (a.min(b) as i64, a.max(b) as i64)
-}
-
-fn i64_lit(x: i64) -> TokenStream {
-    let l = Literal::i64_unsuffixed(x.abs());
-    if x < 0 { quote!(-#l) } else { quote!(#l) }
+/// A row of a layout's signal table: `codec::little_endian(start bit, length, signed,
+/// scale, offset, min, max)`, or `big_endian`.
+fn signal_row(s: &Signal) -> TokenStream {
+    let order = match s.byte_order {
+        ByteOrder::LittleEndian => quote!(little_endian),
+        ByteOrder::BigEndian => quote!(big_endian),
+    };
+    let (start, length, signed) = (Literal::u16_unsuffixed(s.start_bit), Literal::u16_unsuffixed(s.length), s.signed);
+    let numbers = [s.scale, s.offset, s.min, s.max].map(lit);
+    quote!(codec::#order(#start, #length, #signed, #(#numbers),*))
 }
 
 /// The local that holds a message's signal values (`_` when it has none) and the indices
@@ -121,6 +37,8 @@ struct MessageCode {
     items: TokenStream,
     variant: Ident,
     name: Ident,
+    /// The index of its signal table.
+    layout: usize,
 }
 
 /// What makes two messages' codecs the same code: the length and each signal's bits,
@@ -137,87 +55,20 @@ fn layout_key(m: &CanMessage) -> String {
     format!("{}:{}", m.length, signals.join(";"))
 }
 
-fn layout_names(index: usize) -> (Ident, Ident) {
-    (quote::format_ident!("decode_layout_{index}"), quote::format_ident!("encode_layout_{index}"))
+fn layout_name(index: usize) -> Ident {
+    quote::format_ident!("LAYOUT_{index}")
 }
 
-/// The decode and encode functions of one layout, shared by the messages that have it: the
-/// bit layout unrolled into byte-wise shifts and masks and the scaling folded in, the
-/// message's and signals' names (for the errors) passed in.
-fn layout_functions(m: &CanMessage, index: usize, users: &[&str]) -> TokenStream {
-    let (decode_name, encode_name) = layout_names(index);
-    let length = int(usize::from(m.length));
+/// The signal table of one layout, shared by the messages that have it.
+fn layout_table(m: &CanMessage, index: usize, users: &[&str]) -> TokenStream {
+    let name = layout_name(index);
     let n = int(m.signals.len());
-    let mut decode = Vec::new();
-    let mut encode = Vec::new();
-    let mut decoded = Vec::new();
-    for (k, s) in m.signals.iter().enumerate() {
-        let bits = signal_bits(s.start_bit, s.length, s.byte_order, m.length).unwrap_or_default();
-        let runs = runs(&bits);
-        let (min, max) = (lit(s.min), lit(s.max));
-        let (raw_lo, raw_hi) = raw_bounds(s);
-        let (raw_lo, raw_hi) = (i64_lit(raw_lo), i64_lit(raw_hi));
-        let k_lit = int(k);
-        let read = read_raw(&runs);
-        let bits_n = u32::from(s.length);
-        let raw = if s.signed {
-            let unused = u32_lit(64 - bits_n);
-            quote!(((#read) << #unused) as i64 >> #unused)
-        } else {
-            quote!((#read) as i64)
-        };
-        let physical = add(&Expr::num(s.offset), &(Expr::num(s.scale) * var("raw").as_float())).tokens();
-        let value = quote::format_ident!("signal_{k}");
-        decode.push(quote! {
-            let #value = {
-                let raw = #raw;
-                if !(#raw_lo..=#raw_hi).contains(&raw) {
-                    return Err(CanError::OutOfRange { message, signal: signals[#k_lit], value: #physical, min: #min, max: #max });
-                }
-                #physical
-            };
-        });
-        decoded.push(value);
-        let raw_value = (sub(&var("value"), &Expr::num(s.offset)) / Expr::num(s.scale)).tokens();
-        let write = write_raw(&runs);
-        encode.push(quote! {
-            let value = values[#k_lit];
-            if !(#min..=#max).contains(&value) {
-                return Err(CanError::OutOfRange { message, signal: signals[#k_lit], value, min: #min, max: #max });
-            }
-            let raw = round(#raw_value) as i64;
-            #write
-        });
-    }
+    let rows = m.signals.iter().map(signal_row);
     let users = users.iter().map(|u| format!("`{u}`")).collect::<Vec<_>>().join(", ");
-    let decode_doc = format!(
-        " The signals of {users} from their data bytes, scaled to SI and checked against their ranges (`message` and `signals` name them in the errors)."
-    );
-    let encode_doc = format!(
-        " The data bytes of {users}; a signal outside its declared range (or not a number) is an error, never a wrapped or saturated value."
-    );
-    let signals_param = if m.signals.is_empty() { quote!(_signals) } else { quote!(signals) };
-    let values_param = if m.signals.is_empty() { quote!(_values) } else { quote!(values) };
-    let data =
-        if m.signals.is_empty() { quote!(let data = [0u8; #length];) } else { quote!(let mut data = [0u8; #length];) };
+    let doc = format!(" The signals of {users}: start bit, length, signed, scale, offset, min, max.");
     quote! {
-        #[doc = #decode_doc]
-        #[inline(always)]
-        fn #decode_name(message: &'static str, #signals_param: &[&'static str; #n], data: &[u8]) -> Result<[f64; #n], CanError> {
-            if data.len() != #length {
-                return Err(CanError::WrongLength { message, expected: #length, got: data.len() });
-            }
-            #(#decode)*
-            Ok([#(#decoded),*])
-        }
-
-        #[doc = #encode_doc]
-        #[inline(always)]
-        fn #encode_name(message: &'static str, #signals_param: &[&'static str; #n], #values_param: [f64; #n]) -> Result<[u8; #length], CanError> {
-            #data
-            #(#encode)*
-            Ok(data)
-        }
+        #[doc = #doc]
+        const #name: [codec::Signal; #n] = [#(#rows),*];
     }
 }
 
@@ -270,7 +121,7 @@ fn message(m: &CanMessage, name: Ident, fields: &[Ident], layout: usize) -> Mess
     let len = int(length);
     let n = int(m.signals.len());
     let signal_names = m.signals.iter().map(|s| &s.name);
-    let (decode_layout, encode_layout) = layout_names(layout);
+    let table = layout_name(layout);
     let (values, indices) = values_by_index(fields.len());
     let variant = name.clone();
     let items = quote! {
@@ -304,18 +155,18 @@ fn message(m: &CanMessage, name: Ident, fields: &[Ident], layout: usize) -> Mess
             /// The message from its data bytes: every signal scaled to SI and checked against
             /// its declared range.
             pub fn decode(data: &[u8]) -> Result<Self, CanError> {
-                let #values = #decode_layout(Self::NAME, &Self::SIGNALS, data)?;
+                let #values = codec::decode(&Self::INFO, &#table, data)?;
                 Ok(Self { #(#fields: values[#indices]),* })
             }
 
             /// The data bytes of the message; a signal outside its declared range (or not a
             /// number) is an error, never a wrapped or saturated value.
             pub fn encode(&self) -> Result<[u8; #len], CanError> {
-                #encode_layout(Self::NAME, &Self::SIGNALS, [#(self.#fields),*])
+                codec::encode(&Self::INFO, &#table, [#(self.#fields),*])
             }
         }
     };
-    MessageCode { items, variant, name }
+    MessageCode { items, variant, name, layout }
 }
 
 /// The `can` module, or why a name cannot be used.
@@ -365,7 +216,7 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
         codes.push((m, fields.clone(), message(m, name, &fields, layout)));
     }
     d.into_result(())?;
-    let layout_items = layouts.iter().enumerate().map(|(i, (_, m, users))| layout_functions(m, i, users));
+    let layout_items = layouts.iter().enumerate().map(|(i, (_, m, users))| layout_table(m, i, users));
     let items = codes.iter().map(|(_, _, c)| &c.items);
     let variants = codes.iter().map(|(_, _, c)| &c.variant);
     let names: Vec<&Ident> = codes.iter().map(|(_, _, c)| &c.name).collect();
@@ -375,34 +226,26 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
         quote!((#name::ID, #extended) => #name::decode(data).map(Message::#variant),)
     });
     let variants2 = variants.clone();
+    let count = int(codes.len());
     // The layout by message index, for `excavator::can::MessageSet`.
-    let decode_arms = codes.iter().enumerate().map(|(i, (m, fields, c))| {
-        let (name, extended, index) = (&c.name, m.extended, int(i));
-        quote!((#name::ID, #extended) => {
-            let m = #name::decode(data)?;
-            put_values(values, &[#(m.#fields),*]);
-            Ok(#index)
-        })
-    });
-    let encode_arms = codes.iter().enumerate().map(|(i, (_, fields, c))| {
-        let (name, index, n) = (&c.name, int(i), int(fields.len()));
-        let (local, indices) = values_by_index(fields.len());
-        quote!(#index => {
-            let #local: [f64; #n] = signal_values(#name::NAME, values)?;
-            Ok(put_bytes(data, &#name { #(#fields: values[#indices]),* }.encode()?))
-        })
+    let by_index = codes.iter().map(|(_, _, c)| {
+        let (name, layout) = (&c.name, layout_name(c.layout));
+        quote!(codec::Message { info: #name::INFO, signals: &#layout })
     });
     let infos = names.iter().map(|n| quote!(#n::INFO));
     Ok(quote! {
-        /// The machine's CAN layout: one type per message, `decode` and `encode` with the
-        /// scaling of every signal folded in.
+        /// The machine's CAN layout: one type per message, `decode` and `encode` through
+        /// the signal tables below (`excavator::__private::codec` walks them).
         pub mod can {
             pub use ::excavator::can::CanError;
-            use ::excavator::__private::{frame, put_bytes, put_values, round, signal_values};
+            use ::excavator::__private::codec;
 
             #(#items)*
 
             #(#layout_items)*
+
+            /// Every message with its signal table, by index in the spec's order.
+            const BY_INDEX: [codec::Message; #count] = [#(#by_index),*];
 
             /// Any message of the layout.
             #[derive(Clone, Copy, Debug, PartialEq)]
@@ -422,7 +265,7 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
                 /// The identifier and data bytes of the message.
                 pub fn encode(&self) -> Result<(u32, bool, [u8; 8], usize), CanError> {
                     Ok(match self {
-                        #(Message::#variants2(m) => frame(#names::ID, #names::EXTENDED, &m.encode()?),)*
+                        #(Message::#variants2(m) => codec::frame(&#names::INFO, &m.encode()?),)*
                     })
                 }
             }
@@ -436,41 +279,13 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
                 const MESSAGES: &'static [::excavator::can::MessageInfo] = &[#(#infos),*];
 
                 fn decode_values(id: u32, extended: bool, data: &[u8], values: &mut [f64]) -> Result<usize, CanError> {
-                    match (id, extended) {
-                        #(#decode_arms)*
-                        _ => Err(CanError::UnknownId { id, extended }),
-                    }
+                    codec::decode_values(&BY_INDEX, id, extended, data, values)
                 }
 
                 fn encode_values(index: usize, values: &[f64], data: &mut [u8; 8]) -> Result<usize, CanError> {
-                    match index {
-                        #(#encode_arms)*
-                        _ => Err(CanError::NoSuchMessage { index }),
-                    }
+                    codec::encode_values(&BY_INDEX, index, values, data)
                 }
             }
         }
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use excavator_spec::ir::ByteOrder;
-
-    #[test]
-    fn intel_bytes_are_whole_runs() {
-        let bits = signal_bits(16, 16, ByteOrder::LittleEndian, 8).unwrap_or_default();
-        assert_eq!(runs(&bits), [Run { byte: 2, bit: 0, len: 8, shift: 0 }, Run { byte: 3, bit: 0, len: 8, shift: 8 }]);
-    }
-
-    #[test]
-    fn motorola_runs_follow_the_sawtooth() {
-        // MSB at bit 3 of byte 0, 12 bits: the top 4 value bits in byte 0 (bits 0..=3), the
-        // low 8 in byte 1.
-        let bits = signal_bits(3, 12, ByteOrder::BigEndian, 2).unwrap_or_default();
-        assert_eq!(runs(&bits), [Run { byte: 1, bit: 0, len: 8, shift: 0 }, Run { byte: 0, bit: 0, len: 4, shift: 8 }]);
-        let odd = signal_bits(2, 1, ByteOrder::LittleEndian, 1).unwrap_or_default();
-        assert_eq!(runs(&odd), [Run { byte: 0, bit: 2, len: 1, shift: 0 }]);
-    }
 }

@@ -6,6 +6,10 @@ pub use excavator_control::math::{acos, atan2, distance_to_range, round, sin_cos
 
 use excavator_control::KinematicsError;
 
+/// The CAN codec the generated `can` modules run on.
+#[path = "codec.rs"]
+pub mod codec;
+
 /// sin and cos of the relative angles α₃, α₄ and α₃ + α₄ (what D and C depend on).
 #[derive(Clone, Copy, Debug)]
 pub struct Relative {
@@ -123,39 +127,6 @@ impl Rates {
     ) -> Rates {
         Rates { w2, w3, w4, wx12, wz12, wx23, wz23, wx34, wz34, wx24, wz24, wx14, wz14 }
     }
-}
-
-/// A CAN frame: the identifier, the data bytes in the first of eight, their number.
-#[inline(always)]
-pub fn frame(id: u32, extended: bool, data: &[u8]) -> (u32, bool, [u8; 8], usize) {
-    let mut frame = [0u8; 8];
-    frame[..data.len()].copy_from_slice(data);
-    (id, extended, frame, data.len())
-}
-
-/// A message's values, one per signal, as its fields; or why they are not.
-#[inline]
-pub fn signal_values<const N: usize>(message: &'static str, values: &[f64]) -> Result<[f64; N], crate::can::CanError> {
-    <[f64; N]>::try_from(values).map_err(|_| crate::can::CanError::WrongCount {
-        message,
-        expected: N,
-        got: values.len(),
-    })
-}
-
-/// `from` into the start of `values` (which must be at least as long).
-#[inline]
-pub fn put_values(values: &mut [f64], from: &[f64]) {
-    for (v, x) in values.iter_mut().zip(from) {
-        *v = *x;
-    }
-}
-
-/// A message's encoded bytes into a frame's data; their number.
-#[inline]
-pub fn put_bytes(data: &mut [u8; 8], bytes: &[u8]) -> usize {
-    data[..bytes.len()].copy_from_slice(bytes);
-    bytes.len()
 }
 
 /// acos c, the angle of a two-pin cylinder's triangle whose cosine `c` the law of cosines

@@ -1319,42 +1319,15 @@ pub mod can {
     ];
     /// Every message with its signal table, by index in the spec's order.
     const BY_INDEX: [codec::Message; 9] = [
-        codec::Message {
-            info: BoomStatus::INFO,
-            signals: &LAYOUT_0,
-        },
-        codec::Message {
-            info: ArmStatus::INFO,
-            signals: &LAYOUT_0,
-        },
-        codec::Message {
-            info: BucketStatus::INFO,
-            signals: &LAYOUT_0,
-        },
-        codec::Message {
-            info: RodPressures::INFO,
-            signals: &LAYOUT_1,
-        },
-        codec::Message {
-            info: AxisCommand::INFO,
-            signals: &LAYOUT_2,
-        },
-        codec::Message {
-            info: BoomSetpoint::INFO,
-            signals: &LAYOUT_3,
-        },
-        codec::Message {
-            info: ArmSetpoint::INFO,
-            signals: &LAYOUT_3,
-        },
-        codec::Message {
-            info: BucketSetpoint::INFO,
-            signals: &LAYOUT_3,
-        },
-        codec::Message {
-            info: EmergencyStop::INFO,
-            signals: &LAYOUT_2,
-        },
+        codec::message(BoomStatus::INFO, &LAYOUT_0),
+        codec::message(ArmStatus::INFO, &LAYOUT_0),
+        codec::message(BucketStatus::INFO, &LAYOUT_0),
+        codec::message(RodPressures::INFO, &LAYOUT_1),
+        codec::message(AxisCommand::INFO, &LAYOUT_2),
+        codec::message(BoomSetpoint::INFO, &LAYOUT_3),
+        codec::message(ArmSetpoint::INFO, &LAYOUT_3),
+        codec::message(BucketSetpoint::INFO, &LAYOUT_3),
+        codec::message(EmergencyStop::INFO, &LAYOUT_2),
     ];
     /// Any message of the layout.
     #[derive(Clone, Copy, Debug, PartialEq)]
@@ -1442,17 +1415,9 @@ pub mod can {
     #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
     pub struct Layout;
     impl ::excavator::can::MessageSet for Layout {
-        const MESSAGES: &'static [::excavator::can::MessageInfo] = &[
-            BoomStatus::INFO,
-            ArmStatus::INFO,
-            BucketStatus::INFO,
-            RodPressures::INFO,
-            AxisCommand::INFO,
-            BoomSetpoint::INFO,
-            ArmSetpoint::INFO,
-            BucketSetpoint::INFO,
-            EmergencyStop::INFO,
-        ];
+        const MESSAGES: &'static [::excavator::can::MessageInfo] = &codec::infos(
+            &BY_INDEX,
+        );
         fn decode_values(
             id: u32,
             extended: bool,

@@ -230,9 +230,8 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
     // The layout by message index, for `excavator::can::MessageSet`.
     let by_index = codes.iter().map(|(_, _, c)| {
         let (name, layout) = (&c.name, layout_name(c.layout));
-        quote!(codec::Message { info: #name::INFO, signals: &#layout })
+        quote!(codec::message(#name::INFO, &#layout))
     });
-    let infos = names.iter().map(|n| quote!(#n::INFO));
     Ok(quote! {
         /// The machine's CAN layout: one type per message, `decode` and `encode` through
         /// the signal tables below (`excavator::__private::codec` walks them).
@@ -276,7 +275,7 @@ pub fn module(loaded: &LoadedSpec) -> Result<TokenStream, Diagnostics> {
             pub struct Layout;
 
             impl ::excavator::can::MessageSet for Layout {
-                const MESSAGES: &'static [::excavator::can::MessageInfo] = &[#(#infos),*];
+                const MESSAGES: &'static [::excavator::can::MessageInfo] = &codec::infos(&BY_INDEX);
 
                 fn decode_values(id: u32, extended: bool, data: &[u8], values: &mut [f64]) -> Result<usize, CanError> {
                     codec::decode_values(&BY_INDEX, id, extended, data, values)

@@ -180,6 +180,24 @@ pub struct Message {
     pub signals: &'static [Signal],
 }
 
+/// A row of a layout's table of messages, which fits on one line.
+pub const fn message(info: MessageInfo, signals: &'static [Signal]) -> Message {
+    Message { info, signals }
+}
+
+/// The messages' `MessageInfo`, for `MessageSet::MESSAGES`: the table of messages is the
+/// one list of them.
+pub const fn infos<const N: usize>(messages: &[Message; N]) -> [MessageInfo; N] {
+    let none = MessageInfo { name: "", id: 0, extended: false, length: 0, signals: &[] };
+    let mut infos = [none; N];
+    let mut i = 0;
+    while i < N {
+        infos[i] = messages[i].info;
+        i += 1;
+    }
+    infos
+}
+
 /// `MessageSet::decode_values` of a layout: the frame decoded by the message with its
 /// identifier into `values` (at least as long as its signals); the message's index.
 pub fn decode_values(
@@ -274,7 +292,8 @@ mod tests {
     #[test]
     fn by_index_and_identifier() {
         const ONE: [Signal; 1] = [little_endian(0, 16, false, 1.0, 0.0, 0.0, 100.0)];
-        let messages = [Message { info: INFO, signals: &ONE }];
+        let messages = [message(INFO, &ONE)];
+        assert_eq!(infos(&messages), [INFO]);
         let mut data = [0u8; 8];
         assert_eq!(encode_values(&messages, 0, &[42.0], &mut data), Ok(2));
         assert_eq!(data[..2], [42, 0]);

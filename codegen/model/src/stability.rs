@@ -164,9 +164,23 @@ pub fn closed_loop(
         // exp(0) = 1 for the unused state: made inert.
         phi[(3, 3)] = 0.0;
     }
-    // The controller on the model (eqs. 36–41 as `cylinder_control` computes them):
-    // u = −drift/b₁ − k·S, S = F/M + c₂v + c₁y,
-    // drift = (a₁₂/ḡ)(v + ½T·F/M) + c₂F + M·c₁v.
+    let gains = state_feedback(c, h, design, at);
+    phi - gamma * gains.transpose()
+}
+
+/// The controller on the model, u = −K·(y, v, F, u_v), as `cylinder_control` computes it
+/// (eqs. 36–41) linearised about a held load: u = −drift/b₁ − k·S with S = F/M + c₂v + c₁y,
+/// drift = (a₁₂/ḡ)(v + ½T·F/M) + c₂F + M·c₁v, and k the switching terms' slope inside the
+/// layer. The spool's state is not measured (its gain is 0).
+pub fn state_feedback(
+    c: &CylinderParameters,
+    h: &HydraulicParameters,
+    design: &LoopDesign,
+    at: OperatingPoint,
+) -> Vector4<f64> {
+    let (t, m) = (design.sample_time, at.mass);
+    let a12 = force_model(c, h, at.stroke, h.tank_pressure, h.supply_pressure, 1.0).a12;
+    let b1 = largest_valve_gain(c, h, at.stroke);
     let g = design.valve_gain_bound;
     let k = match design.boundary_layer {
         Some(phi) => design.layer_gain / phi,
@@ -174,11 +188,7 @@ pub fn closed_loop(
     };
     let surface = [design.c1, design.c2, 1.0 / m];
     let drift = [0.0, a12 / g + m * design.c1, a12 / g * 0.5 * t / m + design.c2];
-    let mut gains = Vector4::<f64>::zeros();
-    for i in 0..3 {
-        gains[i] = drift[i] / b1 + k * surface[i];
-    }
-    phi - gamma * gains.transpose()
+    Vector4::from_fn(|i, _| if i < 3 { drift[i] / b1 + k * surface[i] } else { 0.0 })
 }
 
 /// e^A by scaling and squaring a Taylor series: A is scaled to a norm below ½, where 18
@@ -419,6 +429,56 @@ mod tests {
         }
     }
 
+    /// The linearised law is the controller's: `CylinderController::control` at a small
+    /// deviation from a held load gives −K·x, for the sampled and for a fixed layer and
+    /// either valve-gain bound. (What the brute-force test above integrates is this K.)
+    #[test]
+    fn the_state_feedback_is_the_cylinder_controllers_own_law() {
+        use excavator_control::cylinder_control::{CylinderController, CylinderReference, CylinderState};
+        let (c, h) = cylinder(0.0);
+        let at = OperatingPoint { stroke: 0.1, mass: 200.0 };
+        for (bound, layer) in [(1.0, None), (2.0, None), (2.0, Some(40.0))] {
+            let d = design(bound, layer);
+            let gains = HydraulicGains {
+                c1: d.c1,
+                c2: d.c2,
+                switching_gain: 3.0,
+                fuzzy_gain: 3.0,
+                boundary_layer: layer,
+                valve_gain_bound: bound,
+            };
+            let k = state_feedback(&c, &h, &d, at);
+            // Deviations that ask the valve to extend, so that b₁ is the extending land's:
+            // the head side at tank, the rod side at supply (the linearisation's b₁).
+            let push = |i: usize, size: f64| -k[i].signum() * size;
+            for x in [
+                [push(0, 1e-6), 0.0, 0.0],
+                [0.0, push(1, 1e-5), 0.0],
+                [0.0, 0.0, push(2, 1e-2)],
+                [push(0, 3e-7), push(1, 2e-6), push(2, 4e-3)],
+            ] {
+                let mut controller = CylinderController::new(c, h, &gains, d.sample_time);
+                controller.set_moving_mass(at.mass);
+                let reference = CylinderReference { position: at.stroke, ..CylinderReference::default() };
+                let state = CylinderState {
+                    position: at.stroke + x[0],
+                    velocity: x[1],
+                    force: x[2],
+                    head_pressure: h.tank_pressure,
+                    rod_pressure: h.supply_pressure,
+                    load_force: 0.0,
+                };
+                let u = controller.control(&reference, &state).voltage;
+                let linear = -(k[0] * x[0] + k[1] * x[1] + k[2] * x[2]);
+                // The controller takes a₁₂ and b₁ at the displaced stroke: a part in 10⁵.
+                assert!(
+                    (u - linear).abs() <= 1e-4 * linear.abs(),
+                    "ḡ {bound}, layer {layer:?}, x {x:?}: controller {u} V, linearisation {linear} V"
+                );
+            }
+        }
+    }
+
     /// The per-sample growth of the linear loop's response, by integration (RK4, 200 steps
     /// per sample) rather than by the matrix exponential.
     fn simulated_growth(
@@ -434,11 +494,7 @@ mod tests {
         let (mp, a12p, b1p) =
             (m * corner.moving_mass, a12 * corner.bulk_modulus, b1 * corner.bulk_modulus * corner.valve_gain);
         let lag = c.spool_time_constant;
-        let g = d.valve_gain_bound;
-        let k = match d.boundary_layer {
-            Some(phi) => d.layer_gain / phi,
-            None => m / (b1 * g * d.sample_time),
-        };
+        let gains = state_feedback(c, h, d, at);
         // x = (y, v, F, u_v)
         let deriv = |x: [f64; 4], u: f64| {
             let uv = if lag > 0.0 { x[3] } else { u };
@@ -451,9 +507,7 @@ mod tests {
         let (warmup, measured) = (2000, 2000);
         let mut log_growth = 0.0;
         for sample in 0..warmup + measured {
-            let s = x[2] / m + d.c2 * x[1] + d.c1 * x[0];
-            let drift = a12 / g * (x[1] + 0.5 * d.sample_time * x[2] / m) + d.c2 * x[2] + m * d.c1 * x[1];
-            let u = -drift / b1 - k * s;
+            let u = -(gains[0] * x[0] + gains[1] * x[1] + gains[2] * x[2]);
             let before = norm(&x);
             for _ in 0..steps {
                 let add = |a: [f64; 4], b: [f64; 4], f: f64| core::array::from_fn(|i| a[i] + f * b[i]);

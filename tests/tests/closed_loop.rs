@@ -5,10 +5,11 @@
 //! The bounds are regression bounds, about twice the worst of the machines at the time of
 //! writing (`cargo test -p excavator-tests --test closed_loop -- --nocapture` prints the
 //! numbers; docs/machines.md has them), in units of each machine's reach so that they hold
-//! for any size: free-space tip error 1.5 % of the reach RMS (bound 3 %), 4.3 % at most
-//! (bound 6 %); in the soil, the tip against the target impedance's pose 0.6–0.8 % RMS
-//! (bound 2 %), 1.5 % at most (bound 4 %); a full bucket; valves saturated 0.2 s of 12 s at
-//! most (bound 5 % of the run) and at most 25 % of their range RMS (bound 35 %: a chattering
+//! for any size: before the first contact the tip against its reference, 0.30 % of the reach
+//! RMS at most (bound 0.6 %), 0.48 % at most (bound 1 %); from the first contact on, in the
+//! soil and out of it, the tip against the target impedance's pose 0.8–1.3 % RMS (bound
+//! 2 %), 2.5 % at most (bound 4 %); a full bucket; valves saturated 0.2 s of 12 s at most
+//! (bound 5 % of the run) and at most 25 % of their range RMS (bound 35 %: a chattering
 //! valve sits near 70 %).
 
 mod dig;
@@ -41,16 +42,19 @@ fn digs_within_bounds(specs: Vec<std::path::PathBuf>) {
         if !d.finite {
             fail("a state, reference or command was not finite");
         }
-        if d.free_rms > 0.03 * d.reach || d.free_max > 0.06 * d.reach {
+        if d.free_rms > dig::FREE_RMS_BOUND * d.reach || d.free_max > dig::FREE_MAX_BOUND * d.reach {
             fail("does not track the reference in free space");
         }
-        if d.contact_at.is_none() || d.impedance_rms > 0.02 * d.reach || d.impedance_max > 0.04 * d.reach {
-            fail("does not follow the target impedance in the soil");
+        if d.contact_at.is_none()
+            || d.impedance_rms > dig::IMPEDANCE_RMS_BOUND * d.reach
+            || d.impedance_max > dig::IMPEDANCE_MAX_BOUND * d.reach
+        {
+            fail("does not follow the target impedance after contact");
         }
         if d.payload < 0.9 * d.full_bucket || d.peak_digging_force <= 0.0 {
             fail("did not fill the bucket");
         }
-        if d.saturated > 0.05 * d.duration || d.valve_rms.iter().any(|v| *v > 0.35) {
+        if d.saturated > 0.05 * d.duration || d.valve_rms.iter().any(|v| *v > dig::VALVE_RMS_BOUND) {
             fail("the valves saturate or chatter");
         }
     }

@@ -82,10 +82,10 @@ fn problems(root: &Path, members: &[String], path: &Path) -> Vec<String> {
         Ok(d) => {
             let closed = d.finite
                 && d.contact_at.is_some()
-                && d.free_rms <= 0.03 * d.reach
-                && d.free_max <= 0.06 * d.reach
-                && d.impedance_max <= 0.04 * d.reach
-                && d.valve_rms.iter().all(|v| *v <= 0.35);
+                && d.free_rms <= dig::FREE_RMS_BOUND * d.reach
+                && d.free_max <= dig::FREE_MAX_BOUND * d.reach
+                && d.impedance_max <= dig::IMPEDANCE_MAX_BOUND * d.reach
+                && d.valve_rms.iter().all(|v| *v <= dig::VALVE_RMS_BOUND);
             if !closed {
                 out.push(format!("the short dig does not close the loop: {d}"));
             }

@@ -7,10 +7,17 @@
 //! u = Ĥẍ_s + Ĉ_xẋ_s + Ĝ_x + F̂_e − Q sgn(s) − K(s)s, K_i = K_i,max(1 − e^(−|s_i|/δ_i)),
 //! and the joint torque ÃF = Jᵀu (eq. 10).
 //!
-//! The cylinders also need position references. They follow the *compliant* reference
-//! x_c = x_r − e_c, where e_c is the target impedance (eq. 12) driven by the measured
-//! e_F: the pose the impedance asks for, so that the force and position references of the
-//! cylinders agree (paper-notes).
+//! The cylinders also need motion references. Their position follows the *compliant*
+//! reference x_c = x_r − e_c, where e_c is the target impedance (eq. 12) driven by the
+//! measured e_F: the pose the impedance asks for. Their velocity is the sliding reference
+//! ẋ_s of eq. 15 itself, so that each cylinder's velocity error is s mapped to its piston:
+//! the cylinder loops' sliding modes (eqs. 36–41, at the axis rate) drive s to zero, which
+//! the tuning term K(s)s of eq. 21 alone, at the paper's gains, does not (paper-notes,
+//! "eq. 14: the cylinders close the loop on s").
+//!
+//! While the cylinders saturate, the integrals are held and the impulse M_t s they could not
+//! deliver is written off ∫e_F, so that s restarts from zero when they can follow again
+//! instead of winding up against an end stop or a valve's limit.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -39,7 +46,7 @@ pub struct ImpedanceLaw {
     /// s of the last sample.
     pub sliding: Vector3<f64>,
     last_joint_reference: Option<Vector3<f64>>,
-    /// The cylinders saturated last sample: hold the integrals (anti-windup).
+    /// The cylinders saturated last sample: hold the integrals and write s off (anti-windup).
     hold_integrals: bool,
 }
 
@@ -135,8 +142,15 @@ impl OuterLaw for ImpedanceLaw {
             self.force_integral += e_f * t;
         }
         // eq. 15 and its time derivative
-        let xd_s =
-            r.velocity + self.m_inv_b * e_p + self.m_inv_k * self.position_integral - self.m_inv * self.force_integral;
+        let sliding_velocity = |law: &Self| {
+            r.velocity + law.m_inv_b * e_p + law.m_inv_k * law.position_integral - law.m_inv * law.force_integral
+        };
+        let mut xd_s = sliding_velocity(self);
+        if self.hold_integrals {
+            // M_t s = −(M_tė_P + B_te_P + K_t∫e_P − ∫e_F): moving M_t s into ∫e_F zeroes s.
+            self.force_integral -= self.gains.mass * (xd - xd_s);
+            xd_s = sliding_velocity(self);
+        }
         let xdd_s = r.acceleration + self.m_inv_b * e_p_dot + self.m_inv_k * e_p - self.m_inv * e_f;
         // eq. 14
         let s = xd - xd_s;
@@ -153,10 +167,12 @@ impl OuterLaw for ImpedanceLaw {
         // eq. 10: u = J⁻ᵀÃF, so ÃF = Jᵀu.
         let torque = j.transpose() * u;
 
-        // The compliant reference for the cylinders' positions.
+        // The compliant reference for the cylinders' positions and accelerations, the
+        // sliding reference for their velocities. ẍ_c, not ẍ_s: ẍ_s carries ė_P, the
+        // observers' velocity noise, which as the cylinders' feed-forward (−Mc₂v̇_r of
+        // eq. 39) shook the large machine's slow valves (docs/results.md §6).
         let acc = self.step_target_impedance(&e_f);
         let x_c = r.pose - self.compliance;
-        let xd_c = r.velocity - self.compliance_rate;
         let xdd_c = r.acceleration - acc;
         let position = match m.inverse_kinematics(&x_c) {
             Ok(q_c) => q_c,
@@ -166,7 +182,7 @@ impl OuterLaw for ImpedanceLaw {
             }
         };
         self.last_joint_reference = Some(position);
-        let (velocity, acceleration, singular_c) = joint_rates(m, &position, &xd_c, &xdd_c);
+        let (velocity, acceleration, singular_c) = joint_rates(m, &position, &xd_s, &xdd_c);
         flags.singular_pose |= singular_c;
         JointCommand { torque, position, velocity, acceleration }
     }

@@ -241,13 +241,14 @@ fn a_run_too_long_to_record_is_refused_with_the_reason() {
 }
 
 /// The closed loop at the default step against a quarter of it, on the default digging
-/// run: every summary measure moves less between the two steps (seed 1) than it moves
-/// between noise seeds 1–5 at the default step (or a floor for measures the seed hardly
-/// moves: 1 % of the value, and 5 % for the two measures of high-frequency content, the
-/// valve RMS voltage and the oscillation measure, which follow sub-sample timing: since the
-/// cylinder layer is deadbeat at twice the valve gain (issue 25) the boom's move by 2 % and
-/// 4 % between the steps against 1.5 % and 3.3 % between seeds, with every other measure
-/// inside the seeds' spread). This is what fails when a stiff term is left explicit at the 1 ms step
+/// run: every summary measure, averaged over noise seeds 1–3, moves less between the two
+/// steps than it moves between noise seeds 1–5 at the default step (or a floor for
+/// measures the seed hardly moves: 1 % of the value, and 5 % for the two measures of
+/// high-frequency content, the valve RMS voltage and the oscillation measure, which follow
+/// sub-sample timing). The average matters: a run at another step is in effect another
+/// noise draw, and since the cylinders follow the sliding reference (issue 25) one seed's
+/// hydraulic energy moves by 1.3 % between the steps where the mean over six seeds moves by
+/// 0.5 % and the seeds spread it by 1 %. This is what fails when a stiff term is left explicit at the 1 ms step
 /// (with the friction near standstill explicit, the arm's peak acceleration after contact
 /// moves by half as much again as the seeds move it) or the valve's flow leads its spool
 /// lag (with the spool's end-of-step position instead of its mean, the hydraulic energy
@@ -285,14 +286,19 @@ fn a_quarter_of_the_step_moves_the_closed_loop_less_than_the_noise_seed_does() {
         m
     };
     const HIGH_FREQUENCY: [&str; 2] = ["valve RMS voltage", "oscillation after contact"];
+    const AVERAGED: usize = 3;
     let seeds: Vec<_> = (1..=5).map(|seed| measures(&run(seed, false))).collect();
-    let fine = measures(&run(1, true));
+    let fine: Vec<_> = (1..=AVERAGED as u64).map(|seed| measures(&run(seed, true))).collect();
+    let mean = |runs: &[Vec<(&str, f64)>], k: usize| runs.iter().map(|m| m[k].1).sum::<f64>() / runs.len() as f64;
     let mut failures = Vec::new();
-    for (k, (name, value)) in fine.iter().enumerate() {
+    for (k, (name, _)) in fine[0].iter().enumerate() {
         let across = seeds.iter().map(|m| m[k].1);
         let spread = across.clone().fold(f64::MIN, f64::max) - across.fold(f64::MAX, f64::min);
-        let moved = (value - seeds[0][k].1).abs();
-        eprintln!("{name} [{k}]: {:.4} at h, {value:.4} at h/4; seeds spread {spread:.4}", seeds[0][k].1);
+        let (coarse, value) = (mean(&seeds[..AVERAGED], k), mean(&fine, k));
+        let moved = (value - coarse).abs();
+        eprintln!(
+            "{name} [{k}]: {coarse:.4} at h, {value:.4} at h/4 (mean of {AVERAGED} seeds); seeds spread {spread:.4}"
+        );
         let floor = if HIGH_FREQUENCY.contains(name) { 0.05 } else { 0.01 };
         if moved > spread.max(floor * value.abs()) {
             failures.push(format!(

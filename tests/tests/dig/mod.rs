@@ -29,6 +29,15 @@ pub fn specs_in(dir: &str, at_least: usize) -> Vec<PathBuf> {
     specs
 }
 
+/// The closed-loop tests' regression bounds, fractions of the machine's reach (the numbers
+/// they were set against are in tests/tests/closed_loop.rs and docs/machines.md).
+pub const FREE_RMS_BOUND: f64 = 0.006;
+pub const FREE_MAX_BOUND: f64 = 0.01;
+pub const IMPEDANCE_RMS_BOUND: f64 = 0.02;
+pub const IMPEDANCE_MAX_BOUND: f64 = 0.04;
+/// RMS valve voltage, a fraction of the voltage limit (a chattering valve sits near 0.7).
+pub const VALVE_RMS_BOUND: f64 = 0.35;
+
 /// How a dig went.
 #[derive(Clone, Debug)]
 pub struct Dig {
@@ -38,12 +47,15 @@ pub struct Dig {
     pub duration: f64,
     /// Every recorded state, reference and command was finite.
     pub finite: bool,
-    /// Tip position error |(x, z)_r − (x, z)| out of the soil, after the first second, m.
+    /// Tip position error |(x, z)_r − (x, z)| after the first second and before the first
+    /// contact, m.
     pub free_rms: f64,
     pub free_max: f64,
-    /// In the soil: the tip against the pose the target impedance asks for,
-    /// x_c = x_r − e_c, with e_c from M_t ë_c + B_t ė_c + K_t e_c = F_e driven by the soil's
-    /// true reaction (docs/conventions.md; eq. 12 with F_r = 0), m.
+    /// From the first contact on, in the soil and out of it: the tip against the pose the
+    /// target impedance asks for, x_c = x_r − e_c, with e_c from
+    /// M_t ë_c + B_t ė_c + K_t e_c = F_e driven by the soil's true reaction
+    /// (docs/conventions.md; eq. 12 with F_r = 0), m. After the tip leaves the soil e_c
+    /// relaxes at the target impedance's slow pole, which x_r alone would count as error.
     pub impedance_rms: f64,
     pub impedance_max: f64,
     /// When the tip first went below the ground, s.
@@ -153,9 +165,10 @@ fn judge(
         let acc = step * (f_e - damping * ed - stiffness * (e + ed * dt));
         ed += acc * dt;
         e += ed * dt;
-        let in_soil = x.contact.depth > 0.0;
-        if in_soil {
+        if x.contact.depth > 0.0 {
             d.contact_at.get_or_insert(x.time);
+        }
+        if d.contact_at.is_some() {
             let c = x.reference.pose - e - x.tip;
             let err = c[0].hypot(c[1]);
             imp += err * err;

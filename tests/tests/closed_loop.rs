@@ -10,7 +10,10 @@
 //! soil and out of it, the tip against the target impedance's pose 0.8–1.3 % RMS (bound
 //! 2 %), 2.5 % at most (bound 4 %); a full bucket; valves saturated 0.2 s of 12 s at most
 //! (bound 5 % of the run) and at most 25 % of their range RMS (bound 35 %: a chattering
-//! valve sits near 70 %).
+//! valve sits near 70 %); and the outer law's sliding function s (eq. 14) converged when
+//! the task holds its last pose: its RMS over the last second 3.6–17 % of the task's peak
+//! tip speed (bound 30 %; before the cylinders followed the sliding reference, issue 25,
+//! it was 45–460 %, stuck where the dig had left it).
 
 mod dig;
 
@@ -53,6 +56,9 @@ fn digs_within_bounds(specs: Vec<std::path::PathBuf>) {
         }
         if d.payload < 0.9 * d.full_bucket || d.peak_digging_force <= 0.0 {
             fail("did not fill the bucket");
+        }
+        if d.sliding_end > dig::SLIDING_END_BOUND * d.peak_speed {
+            fail("the outer law's sliding function does not converge");
         }
         if d.saturated > 0.05 * d.duration || d.valve_rms.iter().any(|v| *v > dig::VALVE_RMS_BOUND) {
             fail("the valves saturate or chatter");

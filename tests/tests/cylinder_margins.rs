@@ -1,12 +1,18 @@
 //! The cylinder loops hold over the spec's uncertainty on the plant, not only in the
 //! linearisation of `excavator check`: the paper's dig with the friction removed (which
 //! hides a loop that has lost its damping) at the corners of the valve-gain and
-//! bulk-modulus ranges, against the same dig on the nominal plant. Every joint's
-//! oscillation measure (RMS of the 2 Hz high-passed joint velocity after contact) stays
-//! within 1.5x of its nominal-plant value, and no valve saturates more than it does there.
+//! bulk-modulus ranges and at the lower corner of the moving mass (the links' masses and
+//! inertias), against the same dig on the nominal plant. Every joint's oscillation measure
+//! (RMS of the 2 Hz high-passed joint velocity after contact) stays within 1.5x of its
+//! nominal-plant value, and no valve saturates more than it does there.
 //!
-//! The large machine is left out: its pilot-operated valves' 20 ms spool lag with a fixed
-//! layer does not meet twice the valve gain yet (issue 25's note and docs/results.md).
+//! Left out, and open in issue 25 (docs/results.md §6):
+//! - the upper corner of the moving mass: the heavier arm's weight is read by the momentum
+//!   observer as a tip force (eq. 7 through the nominal model), the target impedance yields
+//!   to it, and the tip sags onto the soil 0.4 s early while the boom still descends; the
+//!   boom's measure after contact is then its braking (2.8x), not a cylinder loop's ringing;
+//! - the large machine: its pilot-operated valves' 20 ms spool lag with a fixed layer does
+//!   not meet twice the valve gain (the arm's measure 3.7x).
 
 use excavator_model::ReferenceModel;
 use excavator_sim::report::metrics::summarize;
@@ -17,9 +23,9 @@ const OSCILLATION_RATIO: f64 = 1.5;
 /// Saturation within this of the nominal run's counts as the same, s (two axis samples).
 const SATURATION_SLACK: f64 = 2e-3;
 /// The sensor-noise seeds each measure is averaged over: at these few mrad/s one seed's
-/// oscillation measure scatters by about ±20 % (the PC05's arm at half the valve gain:
-/// 1.49x, 1.25x, 1.37x and 1.10x its nominal-plant value for seeds 1 to 4), which would
-/// judge the noise rather than the loop.
+/// oscillation measure scatters by about ±20 % (the PC05's bucket after contact on the
+/// nominal plant: 17.8, 18.3 and 21.8 mrad/s for seeds 1 to 3), which would judge the noise
+/// rather than the loop.
 const SEEDS: [u64; 3] = [1, 2, 3];
 
 /// The oscillation measure per joint averaged over [`SEEDS`], and the longest saturation.
@@ -55,6 +61,10 @@ fn the_cylinder_loops_hold_over_the_declared_valve_gain_and_bulk_modulus() {
             ("valve gain", Perturbation { valve_gain: u.valve_gain.1 - 1.0, ..frictionless }),
             ("bulk modulus", Perturbation { bulk_modulus: 0.7 - 1.0, ..frictionless }),
             ("bulk modulus", Perturbation { bulk_modulus: 1.3 - 1.0, ..frictionless }),
+            (
+                "moving mass",
+                Perturbation { mass: u.moving_mass.0 - 1.0, inertia: u.moving_mass.0 - 1.0, ..frictionless },
+            ),
         ];
         for (what, p) in corners {
             let (osc, saturation) = match dig(spec, p) {

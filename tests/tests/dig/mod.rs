@@ -35,6 +35,8 @@ pub const FREE_RMS_BOUND: f64 = 0.006;
 pub const FREE_MAX_BOUND: f64 = 0.01;
 pub const IMPEDANCE_RMS_BOUND: f64 = 0.02;
 pub const IMPEDANCE_MAX_BOUND: f64 = 0.04;
+/// The sliding function's RMS over the last second, a fraction of the peak tip speed.
+pub const SLIDING_END_BOUND: f64 = 0.3;
 /// RMS valve voltage, a fraction of the voltage limit (a chattering valve sits near 0.7).
 pub const VALVE_RMS_BOUND: f64 = 0.35;
 
@@ -58,6 +60,14 @@ pub struct Dig {
     /// relaxes at the target impedance's slow pole, which x_r alone would count as error.
     pub impedance_rms: f64,
     pub impedance_max: f64,
+    /// The outer law's sliding function s of eq. 14 on x₄ and z₄, RMS of |(s_x, s_z)|:
+    /// after the first second and before the first contact, and from the contact on, m/s.
+    pub sliding_free: f64,
+    pub sliding_after: f64,
+    /// The same over the run's last second, when the task holds its last pose, m/s.
+    pub sliding_end: f64,
+    /// The largest tip speed the reference asks for, |(ẋ_r, ż_r)|, m/s: the scale of s.
+    pub peak_speed: f64,
     /// When the tip first went below the ground, s.
     pub contact_at: Option<f64>,
     /// The largest F_t, N.
@@ -78,7 +88,9 @@ impl std::fmt::Display for Dig {
             f,
             "{}: reach {:.2} m, {:.1} s: free rms {:.3} m ({:.2} %) max {:.3} m ({:.2} %); in soil from {} s, \
              impedance rms {:.3} m ({:.2} %) max {:.3} m ({:.2} %); peak F_t {:.0} N; payload {:.1} of {:.1} kg; \
-             saturated {:.2} s; valve rms {:.0}/{:.0}/{:.0} % of range",
+             saturated {:.2} s; valve rms {:.0}/{:.0}/{:.0} % of range; sliding function rms {:.3} m/s before \
+             contact, {:.3} m/s after, {:.3} m/s in the last second ({:.0} %, {:.0} %, {:.1} % of the peak tip speed \
+             {:.2} m/s)",
             self.name,
             self.reach,
             self.duration,
@@ -98,6 +110,13 @@ impl std::fmt::Display for Dig {
             100.0 * self.valve_rms[0],
             100.0 * self.valve_rms[1],
             100.0 * self.valve_rms[2],
+            self.sliding_free,
+            self.sliding_after,
+            self.sliding_end,
+            100.0 * self.sliding_free / self.peak_speed,
+            100.0 * self.sliding_after / self.peak_speed,
+            100.0 * self.sliding_end / self.peak_speed,
+            self.peak_speed,
         )
     }
 }
@@ -140,6 +159,8 @@ fn judge(
     let (mut e, mut ed) = (Vector3::zeros(), Vector3::zeros());
     let (mut free, mut free_n, mut free_max) = (0.0, 0usize, 0.0f64);
     let (mut imp, mut imp_n, mut imp_max) = (0.0, 0usize, 0.0f64);
+    let (mut s_free, mut s_after, mut s_end) = ((0.0, 0usize), (0.0, 0usize), (0.0, 0usize));
+    let last_second = s.last().map_or(0.0, |x| x.time) - 1.0;
     let mut finite = true;
     let mut d = Dig {
         name,
@@ -150,6 +171,10 @@ fn judge(
         free_max: 0.0,
         impedance_rms: 0.0,
         impedance_max: 0.0,
+        sliding_free: 0.0,
+        sliding_after: 0.0,
+        sliding_end: 0.0,
+        peak_speed: 0.0,
         contact_at: None,
         peak_digging_force: 0.0,
         payload: s.last().map_or(0.0, |x| x.payload),
@@ -174,7 +199,9 @@ fn judge(
             imp += err * err;
             imp_n += 1;
             imp_max = imp_max.max(err);
+            s_after = (s_after.0 + x.sliding[0].powi(2) + x.sliding[1].powi(2), s_after.1 + 1);
         } else if x.time >= 1.0 {
+            s_free = (s_free.0 + x.sliding[0].powi(2) + x.sliding[1].powi(2), s_free.1 + 1);
             let c = x.reference.pose - x.tip;
             let err = c[0].hypot(c[1]);
             free += err * err;
@@ -182,6 +209,10 @@ fn judge(
             free_max = free_max.max(err);
         }
         d.peak_digging_force = d.peak_digging_force.max(x.contact.tangential.abs());
+        d.peak_speed = d.peak_speed.max(x.reference.velocity[0].hypot(x.reference.velocity[1]));
+        if x.time > last_second {
+            s_end = (s_end.0 + x.sliding[0].powi(2) + x.sliding[1].powi(2), s_end.1 + 1);
+        }
         if x.valve_saturated.iter().any(|v| *v) {
             d.saturated += dt;
         }
@@ -193,6 +224,8 @@ fn judge(
     d.finite = finite;
     (d.free_rms, d.free_max) = (rms(free, free_n), free_max);
     (d.impedance_rms, d.impedance_max) = (rms(imp, imp_n), imp_max);
+    (d.sliding_free, d.sliding_after) = (rms(s_free.0, s_free.1), rms(s_after.0, s_after.1));
+    d.sliding_end = rms(s_end.0, s_end.1);
     d.valve_rms = d.valve_rms.map(|v| rms(v, s.len()));
     d
 }

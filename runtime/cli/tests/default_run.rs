@@ -23,7 +23,8 @@ fn the_default_digging_run_stays_inside_its_bands() {
     // impedance's K_t = 10 kN/m yielding to about 2 kN of soil). With the 0.5 ms plant step
     // and the ziggurat noise (2026-12-14): 50.9, 140.6; 161.7, 226.4 mm; with the 1 ms step
     // and the rigid-body terms held 2 ms from their midpoint (2026-12-17): 50.7, 140.8;
-    // 162.0, 226.4 mm.
+    // 162.0, 226.4 mm; with the cylinders following the sliding reference (2026-12-18):
+    // 54.9, 162.9; 162.8, 225.8 mm.
     within("free-motion RMS tip error [m]", s.free.rms, 0.02, 0.08);
     within("free-motion max tip error [m]", s.free.max, 0.05, 0.25);
     within("in-soil RMS tip error [m]", s.contact.rms, 0.10, 0.22);

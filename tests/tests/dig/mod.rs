@@ -86,22 +86,23 @@ impl std::fmt::Display for Dig {
         let pct = |x: f64| 100.0 * x / self.reach;
         write!(
             f,
-            "{}: reach {:.2} m, {:.1} s: free rms {:.3} m ({:.2} %) max {:.3} m ({:.2} %); in soil from {} s, \
-             impedance rms {:.3} m ({:.2} %) max {:.3} m ({:.2} %); peak F_t {:.0} N; payload {:.1} of {:.1} kg; \
+            "{}: reach {:.2} m, {:.1} s: before contact rms {:.1} mm ({:.2} %) max {:.1} mm ({:.2} %); in soil from {} \
+             s, after it against the impedance rms {:.1} mm ({:.2} %) max {:.1} mm ({:.2} %); peak F_t {:.0} N; \
+             payload {:.1} of {:.1} kg; \
              saturated {:.2} s; valve rms {:.0}/{:.0}/{:.0} % of range; sliding function rms {:.3} m/s before \
              contact, {:.3} m/s after, {:.3} m/s in the last second ({:.0} %, {:.0} %, {:.1} % of the peak tip speed \
              {:.2} m/s)",
             self.name,
             self.reach,
             self.duration,
-            self.free_rms,
+            1e3 * self.free_rms,
             pct(self.free_rms),
-            self.free_max,
+            1e3 * self.free_max,
             pct(self.free_max),
             self.contact_at.map_or("never".into(), |t| format!("{t:.2}")),
-            self.impedance_rms,
+            1e3 * self.impedance_rms,
             pct(self.impedance_rms),
-            self.impedance_max,
+            1e3 * self.impedance_max,
             pct(self.impedance_max),
             self.peak_digging_force,
             self.payload,

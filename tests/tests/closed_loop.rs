@@ -17,6 +17,9 @@
 
 mod dig;
 
+/// The sliding function's RMS over the last second, a fraction of the peak tip speed.
+const SLIDING_END_BOUND: f64 = 0.3;
+
 #[test]
 fn every_machine_digs_under_impedance_control() {
     digs_within_bounds(dig::specs());
@@ -57,7 +60,7 @@ fn digs_within_bounds(specs: Vec<std::path::PathBuf>) {
         if d.payload < 0.9 * d.full_bucket || d.peak_digging_force <= 0.0 {
             fail("did not fill the bucket");
         }
-        if d.sliding_end > dig::SLIDING_END_BOUND * d.peak_speed {
+        if d.sliding_end > SLIDING_END_BOUND * d.peak_speed {
             fail("the outer law's sliding function does not converge");
         }
         if d.saturated > 0.05 * d.duration || d.valve_rms.iter().any(|v| *v > dig::VALVE_RMS_BOUND) {

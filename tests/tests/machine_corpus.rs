@@ -84,6 +84,7 @@ fn problems(root: &Path, members: &[String], path: &Path) -> Vec<String> {
                 && d.contact_at.is_some()
                 && d.free_rms <= dig::FREE_RMS_BOUND * d.reach
                 && d.free_max <= dig::FREE_MAX_BOUND * d.reach
+                && d.impedance_rms <= dig::IMPEDANCE_RMS_BOUND * d.reach
                 && d.impedance_max <= dig::IMPEDANCE_MAX_BOUND * d.reach
                 && d.valve_rms.iter().all(|v| *v <= dig::VALVE_RMS_BOUND);
             if !closed {

@@ -364,7 +364,7 @@ fn gravity(loaded: &LoadedSpec, model: &ReferenceModel, d: &mut Diagnostics) -> 
 fn loop_margins(loaded: &LoadedSpec, model: &ReferenceModel, d: &mut Diagnostics) -> Stability {
     let c = &loaded.spec.controller;
     let gains = crate::controller_gains(&loaded.spec);
-    let design = LoopDesign::new(&gains.hydraulic, c.axis_sample_time);
+    let design = LoopDesign::new(&gains.hydraulic, &gains.observer, c.axis_sample_time);
     let margins = stability::margins(model, &design, &c.uncertainty);
     let hp = "controller.hydraulic.boundary_layer";
     for j in Joint::ALL {

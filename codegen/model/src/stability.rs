@@ -6,17 +6,19 @@
 //!
 //! The linearisation (paper-notes, "the cylinder loops' margins"): regulation about a
 //! held load (the references constant and consistent, so that only the errors move), the
-//! observer's velocity taken as the true one, the switching and fuzzy terms at their slope
-//! inside the layer, and no friction or leakage, which only add damping. The plant's valve
+//! observer of eqs. 29–31 in the loop with its injection at its slope (its substeps and
+//! its interpolation of the measurements as it runs), the switching and fuzzy terms at
+//! their slope inside the layer, and no friction or leakage, which only add damping. The plant's valve
 //! gain is b₁ times the valve-gain and bulk-modulus ratios of the corner, its oil column
 //! a₁₂ times the bulk-modulus ratio and its mass the reflected mass times the mass ratio;
 //! the controller keeps the model's values, as it does on the machine.
 
 use excavator_control::axis::MASS_RANGE;
 use excavator_control::hydraulics::force_model;
-use excavator_control::{CylinderParameters, HydraulicGains, HydraulicParameters, Machine};
+use excavator_control::observer::Observer;
+use excavator_control::{CylinderParameters, HydraulicGains, HydraulicParameters, Machine, ObserverGains};
 use excavator_spec::ir::{Joint, Uncertainty};
-use nalgebra::{Matrix4, Matrix5, Vector3, Vector4};
+use nalgebra::{Matrix4, Matrix5, SMatrix, SVector, Vector3, Vector4};
 
 use crate::ReferenceModel;
 
@@ -43,10 +45,13 @@ pub struct LoopDesign {
     pub valve_gain_bound: f64,
     /// T, the axis sample time, s.
     pub sample_time: f64,
+    /// The observer whose v̂ and F̂_L the controller uses; `None` takes the true velocity
+    /// and the held load instead (the loop of the formula in paper-notes).
+    pub observer: Option<ObserverGains>,
 }
 
 impl LoopDesign {
-    pub fn new(h: &HydraulicGains, axis_sample_time: f64) -> Self {
+    pub fn new(h: &HydraulicGains, observer: &ObserverGains, axis_sample_time: f64) -> Self {
         LoopDesign {
             c1: h.c1,
             c2: h.c2,
@@ -54,9 +59,15 @@ impl LoopDesign {
             boundary_layer: h.boundary_layer,
             valve_gain_bound: h.valve_gain_bound,
             sample_time: axis_sample_time,
+            observer: Some(*observer),
         }
     }
 }
+
+/// The closed loop with the observer in it: x = (y, v, F, u_v, ŷ, v̂, F̂_L, y₋, F₋), the
+/// plant's four states, the observer's three and the previous sample's measurements (the
+/// observer interpolates between them and the present ones).
+pub type ObservedLoop = SMatrix<f64, 9, 9>;
 
 /// Where on the stroke and at what reflected mass a loop is evaluated.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -116,7 +127,51 @@ pub fn pole_radius(
     at: OperatingPoint,
     corner: Corner,
 ) -> f64 {
-    closed_loop(c, h, design, at, corner).complex_eigenvalues().iter().map(|z| z.re.hypot(z.im)).fold(0.0, f64::max)
+    // From the balanced matrix: the states' units span ten orders of magnitude (m against
+    // N), and unbalanced the Schur decomposition misplaced the observed loop's poles by
+    // several per cent.
+    let largest = |z: &[nalgebra::Complex<f64>]| z.iter().map(|z| z.re.hypot(z.im)).fold(0.0, f64::max);
+    match &design.observer {
+        Some(o) => largest(balanced(observed_loop(c, h, design, o, at, corner)).complex_eigenvalues().as_slice()),
+        None => largest(balanced(closed_loop(c, h, design, at, corner)).complex_eigenvalues().as_slice()),
+    }
+}
+
+/// D⁻¹AD for a diagonal D of powers of two that makes each state's row and column of
+/// comparable size (Parlett and Reinsch's balancing, as LAPACK's gebal): the same
+/// eigenvalues, exactly, and a matrix the eigenvalue iteration can resolve.
+pub fn balanced<const N: usize>(mut a: SMatrix<f64, N, N>) -> SMatrix<f64, N, N> {
+    const RADIX: f64 = 2.0;
+    for _ in 0..100 {
+        let mut converged = true;
+        for i in 0..N {
+            let column: f64 = (0..N).filter(|&j| j != i).map(|j| a[(j, i)].abs()).sum();
+            let row: f64 = (0..N).filter(|&j| j != i).map(|j| a[(i, j)].abs()).sum();
+            if column == 0.0 || row == 0.0 || !(column.is_finite() && row.is_finite()) {
+                continue;
+            }
+            let (mut c, mut f) = (column, 1.0);
+            while c < row / RADIX {
+                c *= RADIX * RADIX;
+                f *= RADIX;
+            }
+            while c > row * RADIX {
+                c /= RADIX * RADIX;
+                f /= RADIX;
+            }
+            if (c + row / f) < 0.95 * (column + row) {
+                converged = false;
+                for j in 0..N {
+                    a[(i, j)] /= f;
+                    a[(j, i)] *= f;
+                }
+            }
+        }
+        if converged {
+            break;
+        }
+    }
+    a
 }
 
 /// The largest b₁ over the chamber pressures at stroke `y` (head side at tank, rod side at
@@ -128,7 +183,8 @@ pub fn largest_valve_gain(c: &CylinderParameters, h: &HydraulicParameters, y: f6
 }
 
 /// x_{k+1} = A_cl x_k for x = (y, v, F, u_v), u_v the spool's position in volts; without a
-/// spool lag u_v is the command itself and the fourth state is inert (a pole at 0).
+/// spool lag u_v is the command itself and the fourth state is inert (a pole at 0). The
+/// controller sees the true velocity and the held load.
 pub fn closed_loop(
     c: &CylinderParameters,
     h: &HydraulicParameters,
@@ -136,6 +192,87 @@ pub fn closed_loop(
     at: OperatingPoint,
     corner: Corner,
 ) -> Matrix4<f64> {
+    let (phi, gamma) = sampled_plant(c, h, design, at, corner);
+    let gains = state_feedback(c, h, design, at);
+    phi - gamma * gains.transpose()
+}
+
+/// [`closed_loop`] with the observer between the measurements and the controller: each
+/// sample the observer integrates its interval from the previous measurements to the
+/// present ones (`Observer::update`, linearised: σ = (μ/γ_e)(ŷ − y)), the controller acts
+/// on (y, v̂, F, F̂_L), and the plant moves under the held command.
+pub fn observed_loop(
+    c: &CylinderParameters,
+    h: &HydraulicParameters,
+    design: &LoopDesign,
+    observer: &ObserverGains,
+    at: OperatingPoint,
+    corner: Corner,
+) -> ObservedLoop {
+    const Y_HAT: usize = 4;
+    const V_HAT: usize = 5;
+    const LOAD_HAT: usize = 6;
+    const Y_PREVIOUS: usize = 7;
+    const F_PREVIOUS: usize = 8;
+    let t = design.sample_time;
+    let m = at.mass;
+    // The observer's interval, substep by substep, as `Observer::substep` runs it.
+    let substeps = Observer::new(*observer, m, t).substeps();
+    let dt = t / f64::from(substeps);
+    let slope = observer.mu / observer.gamma_e;
+    let mut interval = ObservedLoop::identity();
+    for k in 1..=substeps {
+        let f = f64::from(k) / f64::from(substeps);
+        // The measurements at the substep's end, and σ, as rows over x.
+        let mut y = SVector::<f64, 9>::zeros();
+        y[Y_PREVIOUS] = 1.0 - f;
+        y[0] = f;
+        let mut w = SVector::<f64, 9>::zeros();
+        w[F_PREVIOUS] = 1.0 - f;
+        w[2] = f;
+        let mut sigma = -y * slope;
+        sigma[Y_HAT] += slope;
+        let mut step = ObservedLoop::identity();
+        let mut row = |i: usize, rate: SVector<f64, 9>| {
+            for j in 0..9 {
+                step[(i, j)] += dt * rate[j];
+            }
+        };
+        let unit = |i: usize| SVector::<f64, 9>::from_fn(|j, _| if i == j { 1.0 } else { 0.0 });
+        row(Y_HAT, unit(V_HAT) - sigma);
+        row(V_HAT, (w - unit(LOAD_HAT)) / m + sigma * observer.l1);
+        row(LOAD_HAT, sigma * (observer.l2 * m));
+        interval = step * interval;
+    }
+    // The controller on (y, v̂, F, F̂_L).
+    let k = state_feedback(c, h, design, at);
+    let mut gains = SVector::<f64, 9>::zeros();
+    gains[0] = k[0];
+    gains[V_HAT] = k[1];
+    gains[2] = k[2];
+    gains[LOAD_HAT] = load_feedback(c, h, design, at);
+    // The plant's step and the measurements remembered for the next interval.
+    let (phi, gamma) = sampled_plant(c, h, design, at, corner);
+    let mut advance = ObservedLoop::zeros();
+    advance.fixed_view_mut::<4, 4>(0, 0).copy_from(&phi);
+    for i in Y_HAT..=LOAD_HAT {
+        advance[(i, i)] = 1.0;
+    }
+    advance[(Y_PREVIOUS, 0)] = 1.0;
+    advance[(F_PREVIOUS, 2)] = 1.0;
+    let mut input = SVector::<f64, 9>::zeros();
+    input.fixed_rows_mut::<4>(0).copy_from(&gamma);
+    (advance - input * gains.transpose()) * interval
+}
+
+/// The plant (y, v, F, u_v) sampled with a zero-order hold on the command: x ← Φx + Γu.
+fn sampled_plant(
+    c: &CylinderParameters,
+    h: &HydraulicParameters,
+    design: &LoopDesign,
+    at: OperatingPoint,
+    corner: Corner,
+) -> (Matrix4<f64>, Vector4<f64>) {
     let t = design.sample_time;
     let m = at.mass;
     let model = force_model(c, h, at.stroke, h.tank_pressure, h.supply_pressure, 1.0);
@@ -164,8 +301,7 @@ pub fn closed_loop(
         // exp(0) = 1 for the unused state: made inert.
         phi[(3, 3)] = 0.0;
     }
-    let gains = state_feedback(c, h, design, at);
-    phi - gamma * gains.transpose()
+    (phi, gamma)
 }
 
 /// The controller on the model, u = −K·(y, v, F, u_v), as `cylinder_control` computes it
@@ -187,8 +323,19 @@ pub fn state_feedback(
         None => m / (b1 * g * t),
     };
     let surface = [design.c1, design.c2, 1.0 / m];
-    let drift = [0.0, a12 / g + m * design.c1, a12 / g * 0.5 * t / m + design.c2];
+    let drift = [0.0, a12 / g + m * design.c1, force_drift(c, h, design, at)];
     Vector4::from_fn(|i, _| if i < 3 { drift[i] / b1 + k * surface[i] } else { 0.0 })
+}
+
+/// The controller's gain on F̂_L, u = −k·F̂_L: the drift has F − F̂_L where it has F.
+pub fn load_feedback(c: &CylinderParameters, h: &HydraulicParameters, design: &LoopDesign, at: OperatingPoint) -> f64 {
+    -force_drift(c, h, design, at) / largest_valve_gain(c, h, at.stroke)
+}
+
+/// ∂drift/∂(F − F̂_L) = (a₁₂/ḡ)·½T/M + c₂.
+fn force_drift(c: &CylinderParameters, h: &HydraulicParameters, design: &LoopDesign, at: OperatingPoint) -> f64 {
+    let a12 = force_model(c, h, at.stroke, h.tank_pressure, h.supply_pressure, 1.0).a12;
+    a12 / design.valve_gain_bound * 0.5 * design.sample_time / at.mass + design.c2
 }
 
 /// e^A by scaling and squaring a Taylor series: A is scaled to a norm below ½, where 18
@@ -367,6 +514,7 @@ mod tests {
             boundary_layer: layer,
             valve_gain_bound: bound,
             sample_time: 1e-3,
+            observer: None,
         }
     }
 
@@ -430,8 +578,8 @@ mod tests {
     }
 
     /// The linearised law is the controller's: `CylinderController::control` at a small
-    /// deviation from a held load gives −K·x, for the sampled and for a fixed layer and
-    /// either valve-gain bound. (What the brute-force test above integrates is this K.)
+    /// deviation from a held load, and of the load estimate, gives −K·x, for the sampled and
+    /// for a fixed layer and either valve-gain bound. (What the brute-force test above integrates is this K.)
     #[test]
     fn the_state_feedback_is_the_cylinder_controllers_own_law() {
         use excavator_control::cylinder_control::{CylinderController, CylinderReference, CylinderState};
@@ -447,15 +595,17 @@ mod tests {
                 boundary_layer: layer,
                 valve_gain_bound: bound,
             };
-            let k = state_feedback(&c, &h, &d, at);
+            let f = state_feedback(&c, &h, &d, at);
+            let k = [f[0], f[1], f[2], load_feedback(&c, &h, &d, at)];
             // Deviations that ask the valve to extend, so that b₁ is the extending land's:
             // the head side at tank, the rod side at supply (the linearisation's b₁).
             let push = |i: usize, size: f64| -k[i].signum() * size;
             for x in [
-                [push(0, 1e-6), 0.0, 0.0],
-                [0.0, push(1, 1e-5), 0.0],
-                [0.0, 0.0, push(2, 1e-2)],
-                [push(0, 3e-7), push(1, 2e-6), push(2, 4e-3)],
+                [push(0, 1e-6), 0.0, 0.0, 0.0],
+                [0.0, push(1, 1e-5), 0.0, 0.0],
+                [0.0, 0.0, push(2, 1e-2), 0.0],
+                [0.0, 0.0, 0.0, push(3, 1e-2)],
+                [push(0, 3e-7), push(1, 2e-6), push(2, 4e-3), 0.0],
             ] {
                 let mut controller = CylinderController::new(c, h, &gains, d.sample_time);
                 controller.set_moving_mass(at.mass);
@@ -466,10 +616,10 @@ mod tests {
                     force: x[2],
                     head_pressure: h.tank_pressure,
                     rod_pressure: h.supply_pressure,
-                    load_force: 0.0,
+                    load_force: x[3],
                 };
                 let u = controller.control(&reference, &state).voltage;
-                let linear = -(k[0] * x[0] + k[1] * x[1] + k[2] * x[2]);
+                let linear = -(k[0] * x[0] + k[1] * x[1] + k[2] * x[2] + k[3] * x[3]);
                 // The controller takes a₁₂ and b₁ at the displaced stroke: a part in 10⁵.
                 assert!(
                     (u - linear).abs() <= 1e-4 * linear.abs(),
@@ -477,6 +627,91 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The paper's observer gains (§5.2).
+    const PAPER_OBSERVER: ObserverGains = ObserverGains { l1: -70.0, l2: 2500.0, mu: 5.0, gamma_e: 0.01 };
+
+    /// With the observer in the loop, the pole radius against a brute-force run of the same
+    /// loop with the observer itself (`Observer::update`, its tanh at small deviations)
+    /// between an RK4-integrated plant and the linear controller.
+    #[test]
+    fn the_observed_loop_agrees_with_a_brute_force_run_of_the_observer() {
+        for (spool, bound, layer, g, mass) in [
+            (0.0, 2.0, None, 1.0, 200.0),
+            (0.0, 2.0, None, 2.0, 200.0),
+            (0.004, 2.0, None, 2.0, 3000.0),
+            (0.004, 1.0, Some(12.0), 1.0, 600.0),
+        ] {
+            let (c, h) = cylinder(spool);
+            let d = LoopDesign { observer: Some(PAPER_OBSERVER), ..design(bound, layer) };
+            let at = OperatingPoint { stroke: 0.05, mass };
+            let corner = Corner { valve_gain: g, ..Corner::NOMINAL };
+            let radius = pole_radius(&c, &h, &d, at, corner);
+            let simulated = simulated_growth_observed(&c, &h, &d, at, corner);
+            assert!(
+                (simulated - radius).abs() < 2e-3,
+                "spool {spool}, ḡ {bound}, layer {layer:?}, g {g}, M {mass}: radius {radius}, simulated {simulated}"
+            );
+        }
+    }
+
+    /// [`simulated_growth`] with the observer between the plant and the controller.
+    fn simulated_growth_observed(
+        c: &CylinderParameters,
+        h: &HydraulicParameters,
+        d: &LoopDesign,
+        at: OperatingPoint,
+        corner: Corner,
+    ) -> f64 {
+        let model = force_model(c, h, at.stroke, h.tank_pressure, h.supply_pressure, 1.0);
+        let (a12, b1) = (model.a12, largest_valve_gain(c, h, at.stroke));
+        let m = at.mass;
+        let (mp, a12p, b1p) =
+            (m * corner.moving_mass, a12 * corner.bulk_modulus, b1 * corner.bulk_modulus * corner.valve_gain);
+        let lag = c.spool_time_constant;
+        let (k, k_load) = (state_feedback(c, h, d, at), load_feedback(c, h, d, at));
+        let deriv = |x: [f64; 4], u: f64| {
+            let uv = if lag > 0.0 { x[3] } else { u };
+            [x[1], x[2] / mp, a12p * x[1] + b1p * uv, if lag > 0.0 { (u - x[3]) / lag } else { 0.0 }]
+        };
+        let gains = d.observer.unwrap_or(PAPER_OBSERVER);
+        let mut observer = Observer::new(gains, m, d.sample_time);
+        // Deviations small against γ_e (tanh at its slope), large against rounding.
+        let scale = 1e-6;
+        let mut x = [scale, 10.0 * scale, 5e4 * scale, 0.0];
+        observer.reset(0.0, 0.0);
+        let steps = 200;
+        let dt = d.sample_time / steps as f64;
+        let norm = |x: &[f64; 4], o: &Observer| {
+            [x[0] * 1e3, x[1] * 1e2, x[2] * 1e-2, x[3], o.position * 1e3, o.velocity * 1e2, o.load_force * 1e-2]
+                .iter()
+                .fold(0.0f64, |a, v| a.hypot(*v))
+        };
+        let (warmup, measured) = (3000, 3000);
+        let start = norm(&x, &observer);
+        let mut at_warmup = start;
+        for sample in 0..warmup + measured {
+            // The state (plant and observer) at the same point of each sample.
+            if sample == warmup {
+                at_warmup = norm(&x, &observer);
+            }
+            observer.update(x[0], x[2]);
+            let u = -(k[0] * x[0] + k[1] * observer.velocity + k[2] * x[2] + k_load * observer.load_force);
+            for _ in 0..steps {
+                let add = |a: [f64; 4], b: [f64; 4], f: f64| core::array::from_fn(|i| a[i] + f * b[i]);
+                let k1 = deriv(x, u);
+                let k2 = deriv(add(x, k1, 0.5 * dt), u);
+                let k3 = deriv(add(x, k2, 0.5 * dt), u);
+                let k4 = deriv(add(x, k3, dt), u);
+                x = core::array::from_fn(|i| x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+            }
+            // Not renormalised (the observer keeps its last measurement for the next
+            // interval): the loops here stay within a factor of a thousand of the start,
+            // where tanh is still its slope.
+            assert!(norm(&x, &observer) < 1e3 * start, "the deviation left the linear range");
+        }
+        (norm(&x, &observer) / at_warmup).powf(1.0 / measured as f64)
     }
 
     /// The per-sample growth of the linear loop's response, by integration (RK4, 200 steps

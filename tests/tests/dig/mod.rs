@@ -35,8 +35,6 @@ pub const FREE_RMS_BOUND: f64 = 0.006;
 pub const FREE_MAX_BOUND: f64 = 0.01;
 pub const IMPEDANCE_RMS_BOUND: f64 = 0.02;
 pub const IMPEDANCE_MAX_BOUND: f64 = 0.04;
-/// The sliding function's RMS over the last second, a fraction of the peak tip speed.
-pub const SLIDING_END_BOUND: f64 = 0.3;
 /// RMS valve voltage, a fraction of the voltage limit (a chattering valve sits near 0.7).
 pub const VALVE_RMS_BOUND: f64 = 0.35;
 

@@ -656,6 +656,47 @@ mod tests {
         }
     }
 
+    /// The linear plant (y, v, F, u_v) of a corner, integrated by RK4 in 200 steps per
+    /// sample under a held command: the brute force the matrix exponential is checked by.
+    struct LinearPlant {
+        mass: f64,
+        a12: f64,
+        b1: f64,
+        lag: f64,
+    }
+
+    impl LinearPlant {
+        fn new(c: &CylinderParameters, h: &HydraulicParameters, at: OperatingPoint, corner: Corner) -> Self {
+            let a12 = force_model(c, h, at.stroke, h.tank_pressure, h.supply_pressure, 1.0).a12;
+            LinearPlant {
+                mass: at.mass * corner.moving_mass,
+                a12: a12 * corner.bulk_modulus,
+                b1: largest_valve_gain(c, h, at.stroke) * corner.bulk_modulus * corner.valve_gain,
+                lag: c.spool_time_constant,
+            }
+        }
+
+        fn derivative(&self, x: [f64; 4], u: f64) -> [f64; 4] {
+            let lagged = self.lag > 0.0;
+            let uv = if lagged { x[3] } else { u };
+            [x[1], x[2] / self.mass, self.a12 * x[1] + self.b1 * uv, if lagged { (u - x[3]) / self.lag } else { 0.0 }]
+        }
+
+        fn sample(&self, mut x: [f64; 4], u: f64, sample_time: f64) -> [f64; 4] {
+            let steps = 200;
+            let dt = sample_time / steps as f64;
+            let add = |a: [f64; 4], b: [f64; 4], f: f64| core::array::from_fn(|i| a[i] + f * b[i]);
+            for _ in 0..steps {
+                let k1 = self.derivative(x, u);
+                let k2 = self.derivative(add(x, k1, 0.5 * dt), u);
+                let k3 = self.derivative(add(x, k2, 0.5 * dt), u);
+                let k4 = self.derivative(add(x, k3, dt), u);
+                x = core::array::from_fn(|i| x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+            }
+            x
+        }
+    }
+
     /// [`simulated_growth`] with the observer between the plant and the controller.
     fn simulated_growth_observed(
         c: &CylinderParameters,
@@ -664,25 +705,14 @@ mod tests {
         at: OperatingPoint,
         corner: Corner,
     ) -> f64 {
-        let model = force_model(c, h, at.stroke, h.tank_pressure, h.supply_pressure, 1.0);
-        let (a12, b1) = (model.a12, largest_valve_gain(c, h, at.stroke));
-        let m = at.mass;
-        let (mp, a12p, b1p) =
-            (m * corner.moving_mass, a12 * corner.bulk_modulus, b1 * corner.bulk_modulus * corner.valve_gain);
-        let lag = c.spool_time_constant;
+        let plant = LinearPlant::new(c, h, at, corner);
         let (k, k_load) = (state_feedback(c, h, d, at), load_feedback(c, h, d, at));
-        let deriv = |x: [f64; 4], u: f64| {
-            let uv = if lag > 0.0 { x[3] } else { u };
-            [x[1], x[2] / mp, a12p * x[1] + b1p * uv, if lag > 0.0 { (u - x[3]) / lag } else { 0.0 }]
-        };
         let gains = d.observer.unwrap_or(PAPER_OBSERVER);
-        let mut observer = Observer::new(gains, m, d.sample_time);
+        let mut observer = Observer::new(gains, at.mass, d.sample_time);
         // Deviations small against γ_e (tanh at its slope), large against rounding.
         let scale = 1e-6;
         let mut x = [scale, 10.0 * scale, 5e4 * scale, 0.0];
         observer.reset(0.0, 0.0);
-        let steps = 200;
-        let dt = d.sample_time / steps as f64;
         let norm = |x: &[f64; 4], o: &Observer| {
             [x[0] * 1e3, x[1] * 1e2, x[2] * 1e-2, x[3], o.position * 1e3, o.velocity * 1e2, o.load_force * 1e-2]
                 .iter()
@@ -698,14 +728,7 @@ mod tests {
             }
             observer.update(x[0], x[2]);
             let u = -(k[0] * x[0] + k[1] * observer.velocity + k[2] * x[2] + k_load * observer.load_force);
-            for _ in 0..steps {
-                let add = |a: [f64; 4], b: [f64; 4], f: f64| core::array::from_fn(|i| a[i] + f * b[i]);
-                let k1 = deriv(x, u);
-                let k2 = deriv(add(x, k1, 0.5 * dt), u);
-                let k3 = deriv(add(x, k2, 0.5 * dt), u);
-                let k4 = deriv(add(x, k3, dt), u);
-                x = core::array::from_fn(|i| x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
-            }
+            x = plant.sample(x, u, d.sample_time);
             // Not renormalised (the observer keeps its last measurement for the next
             // interval): the loops here stay within a factor of a thousand of the start,
             // where tanh is still its slope.
@@ -723,35 +746,17 @@ mod tests {
         at: OperatingPoint,
         corner: Corner,
     ) -> f64 {
-        let model = force_model(c, h, at.stroke, h.tank_pressure, h.supply_pressure, 1.0);
-        let (a12, b1) = (model.a12, largest_valve_gain(c, h, at.stroke));
-        let m = at.mass;
-        let (mp, a12p, b1p) =
-            (m * corner.moving_mass, a12 * corner.bulk_modulus, b1 * corner.bulk_modulus * corner.valve_gain);
-        let lag = c.spool_time_constant;
+        let plant = LinearPlant::new(c, h, at, corner);
         let gains = state_feedback(c, h, d, at);
         // x = (y, v, F, u_v)
-        let deriv = |x: [f64; 4], u: f64| {
-            let uv = if lag > 0.0 { x[3] } else { u };
-            [x[1], x[2] / mp, a12p * x[1] + b1p * uv, if lag > 0.0 { (u - x[3]) / lag } else { 0.0 }]
-        };
         let mut x = [1e-3, 0.01, 50.0, 0.0];
-        let steps = 200;
-        let dt = d.sample_time / steps as f64;
         let norm = |x: &[f64; 4]| (x[0] * 1e3).hypot(x[1] * 1e2).hypot(x[2] * 1e-2).hypot(x[3]);
         let (warmup, measured) = (2000, 2000);
         let mut log_growth = 0.0;
         for sample in 0..warmup + measured {
             let u = -(gains[0] * x[0] + gains[1] * x[1] + gains[2] * x[2]);
             let before = norm(&x);
-            for _ in 0..steps {
-                let add = |a: [f64; 4], b: [f64; 4], f: f64| core::array::from_fn(|i| a[i] + f * b[i]);
-                let k1 = deriv(x, u);
-                let k2 = deriv(add(x, k1, 0.5 * dt), u);
-                let k3 = deriv(add(x, k2, 0.5 * dt), u);
-                let k4 = deriv(add(x, k3, dt), u);
-                x = core::array::from_fn(|i| x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
-            }
+            x = plant.sample(x, u, d.sample_time);
             // Renormalise so that neither growth nor decay leaves the float range.
             let after = norm(&x);
             if sample >= warmup {

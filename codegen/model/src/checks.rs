@@ -469,7 +469,7 @@ fn write_summary(s: &mut String, m: &Margins) -> std::fmt::Result {
     }
     writeln!(
         s,
-        "cylinder loop margins (linearised at the axis sample, over the stroke, the reflected mass and controller.uncertainty)"
+        "cylinder loop margins (linearised with the observer at the axis sample, over the stroke, the reflected mass and controller.uncertainty)"
     )?;
     for j in Joint::ALL {
         let c = &m.stability.cylinders[j.index()];

@@ -170,7 +170,7 @@ impl OuterLaw for ImpedanceLaw {
         // The compliant reference for the cylinders' positions and accelerations, the
         // sliding reference for their velocities. ẍ_c, not ẍ_s: ẍ_s carries ė_P, the
         // observers' velocity noise, which as the cylinders' feed-forward (−Mc₂v̇_r of
-        // eq. 39) shook the large machine's slow valves (docs/results.md §6).
+        // eq. 39) shook the large machine's slow valves (paper-notes, eq. 14).
         let acc = self.step_target_impedance(&e_f);
         let x_c = r.pose - self.compliance;
         let xdd_c = r.acceleration - acc;

@@ -1,6 +1,7 @@
 //! The impedance controller (Section 3) on the nominal plant, the PC05 arm as rigid bodies
 //! with ideal torque actuators: free-space tracking drives e_P to zero, and a constant
-//! contact force leaves the displacement the target impedance predicts, K_t⁻¹e_F.
+//! contact force leaves the displacement the target impedance predicts, K_t⁻¹e_F; and the
+//! anti-windup writes the sliding function off after a saturated sample.
 
 mod plants;
 
@@ -100,4 +101,39 @@ fn a_constant_contact_force_settles_at_the_target_impedance_displacement() {
         );
     }
     assert!(settled[2].abs() < 1e-4, "the orientation moved by {} rad", settled[2]);
+}
+
+/// Anti-windup: after a sample in which the cylinders saturated, the law holds its
+/// integrals and writes the impulse M_t s off ∫e_F, so that s starts again from zero; a
+/// sample without saturation leaves s where the errors put it.
+#[test]
+fn a_saturated_sample_writes_the_sliding_function_off() {
+    let (model, _, gains) = pc05();
+    let q = Vector3::new(0.3, -1.4, -1.0);
+    let terms = PoseTerms::new(&model, &q, &Vector3::new(0.05, -0.02, 0.1));
+    let state = ArmState {
+        joint_angles: q,
+        joint_velocities: Vector3::new(0.05, -0.02, 0.1),
+        tip_force: Vector3::zeros(),
+        terms,
+    };
+    // A reference 2 cm off the pose: e_P, and so s, is not zero.
+    let r = TipReference::hold(model.tip_pose(&q) + Vector3::new(0.02, -0.02, 0.0));
+    let run = |saturated: bool| {
+        let mut law = ImpedanceLaw::new(gains.impedance, gains.sample_time).unwrap_or_else(|| panic!("M_t"));
+        let mut flags = Flags::default();
+        law.command(&model, &state, &r, &mut flags);
+        let first = law.sliding;
+        law.saturation_feedback(saturated);
+        law.command(&model, &state, &r, &mut flags);
+        (first, law.sliding, law.position_integral)
+    };
+    let (first, free, integral_free) = run(false);
+    let (_, held, integral_held) = run(true);
+    assert!(first.norm() > 0.1, "s {first} should not start at zero here");
+    assert!(free.norm() > 0.1, "without saturation s stays: {free}");
+    assert!(held.norm() < 1e-9 * first.norm(), "after saturation s is written off: {held}");
+    // Held, ∫e_P does not grow; free, it does.
+    assert!((integral_held - integral_free).norm() > 0.0);
+    assert!(integral_held.norm() < integral_free.norm());
 }

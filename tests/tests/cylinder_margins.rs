@@ -2,17 +2,20 @@
 //! linearisation of `excavator check`: the paper's dig with the friction removed (which
 //! hides a loop that has lost its damping) at the corners of the valve-gain and
 //! bulk-modulus ranges and at the lower corner of the moving mass (the links' masses and
-//! inertias), against the same dig on the nominal plant. Every joint's oscillation measure
-//! (RMS of the 2 Hz high-passed joint velocity after contact) stays within 1.5x of its
-//! nominal-plant value, and no valve saturates more than it does there.
+//! inertias), against the same dig on the nominal plant, on every built-in machine. Every
+//! joint's oscillation measure (RMS of the 2 Hz high-passed joint velocity after contact)
+//! stays within 1.5x of its nominal-plant value, and no valve saturates more than it does
+//! there.
 //!
 //! Left out, and open in issue 25 (docs/results.md §6):
 //! - the upper corner of the moving mass: the heavier arm's weight is read by the momentum
 //!   observer as a tip force (eq. 7 through the nominal model), the target impedance yields
 //!   to it, and the tip sags onto the soil 0.4 s early while the boom still descends; the
 //!   boom's measure after contact is then its braking (2.8x), not a cylinder loop's ringing;
-//! - the large machine: its pilot-operated valves' 20 ms spool lag with a fixed layer does
-//!   not meet twice the valve gain (the arm's measure 3.7x).
+//! - the large machine's valve-gain and moving-mass corners (it runs the bulk modulus's):
+//!   with its pilot-operated valves' 20 ms spool lag and a fixed layer its arm rings at
+//!   14 Hz at twice the valve gain (3.7x), half the valve gain saturates its valves for
+//!   0.17 s and the lighter arm for 0.02 s (0.01 s nominal).
 
 use excavator_model::ReferenceModel;
 use excavator_sim::report::metrics::summarize;
@@ -46,9 +49,11 @@ fn dig(spec: &excavator_spec::MachineSpec, perturbation: Perturbation) -> Result
 }
 
 #[test]
-fn the_cylinder_loops_hold_over_the_declared_valve_gain_and_bulk_modulus() {
+fn the_cylinder_loops_hold_over_the_declared_uncertainty() {
     let mut failures = Vec::new();
-    for name in ["pc05", "mini"] {
+    // The large machine at the corners it holds (module docs).
+    const EVERY: &[&str] = &["valve gain", "bulk modulus", "moving mass"];
+    for (name, kinds) in [("pc05", EVERY), ("mini", EVERY), ("large", &["bulk modulus"][..])] {
         let path = excavator_tests::workspace_root().join(format!("machine-specs/{name}.yaml"));
         let (loaded, _) = excavator_model::checks::load_and_check(&path, name).unwrap_or_else(|d| panic!("{d}"));
         let spec = &loaded.spec;
@@ -66,7 +71,7 @@ fn the_cylinder_loops_hold_over_the_declared_valve_gain_and_bulk_modulus() {
                 Perturbation { mass: u.moving_mass.0 - 1.0, inertia: u.moving_mass.0 - 1.0, ..frictionless },
             ),
         ];
-        for (what, p) in corners {
+        for (what, p) in corners.into_iter().filter(|(what, _)| kinds.contains(what)) {
             let (osc, saturation) = match dig(spec, p) {
                 Ok(r) => r,
                 Err(e) => {

@@ -143,6 +143,26 @@ pub fn dig(path: &Path, duration: Option<f64>) -> Result<Dig, String> {
     ))
 }
 
+/// RMS and maximum of a series of errors.
+#[derive(Default)]
+struct Errors {
+    sum_of_squares: f64,
+    count: usize,
+    max: f64,
+}
+
+impl Errors {
+    fn add(&mut self, err: f64) {
+        self.sum_of_squares += err * err;
+        self.count += 1;
+        self.max = self.max.max(err);
+    }
+
+    fn rms(&self) -> f64 {
+        if self.count > 0 { (self.sum_of_squares / self.count as f64).sqrt() } else { 0.0 }
+    }
+}
+
 fn judge(
     name: String,
     reach: f64,
@@ -156,9 +176,9 @@ fn judge(
     // The target impedance, integrated as the controller does (backward Euler).
     let step = (mass + damping * dt + stiffness * (dt * dt)).try_inverse().unwrap_or_else(Matrix3::zeros);
     let (mut e, mut ed) = (Vector3::zeros(), Vector3::zeros());
-    let (mut free, mut free_n, mut free_max) = (0.0, 0usize, 0.0f64);
-    let (mut imp, mut imp_n, mut imp_max) = (0.0, 0usize, 0.0f64);
-    let (mut s_free, mut s_after, mut s_end) = ((0.0, 0usize), (0.0, 0usize), (0.0, 0usize));
+    let (mut free, mut impedance) = (Errors::default(), Errors::default());
+    let (mut sliding_free, mut sliding_after, mut sliding_end) =
+        (Errors::default(), Errors::default(), Errors::default());
     let last_second = s.last().map_or(0.0, |x| x.time) - 1.0;
     let mut finite = true;
     let mut d = Dig {
@@ -192,26 +212,21 @@ fn judge(
         if x.contact.depth > 0.0 {
             d.contact_at.get_or_insert(x.time);
         }
+        let sliding = x.sliding[0].hypot(x.sliding[1]);
         if d.contact_at.is_some() {
             let c = x.reference.pose - e - x.tip;
-            let err = c[0].hypot(c[1]);
-            imp += err * err;
-            imp_n += 1;
-            imp_max = imp_max.max(err);
-            s_after = (s_after.0 + x.sliding[0].powi(2) + x.sliding[1].powi(2), s_after.1 + 1);
+            impedance.add(c[0].hypot(c[1]));
+            sliding_after.add(sliding);
         } else if x.time >= 1.0 {
-            s_free = (s_free.0 + x.sliding[0].powi(2) + x.sliding[1].powi(2), s_free.1 + 1);
             let c = x.reference.pose - x.tip;
-            let err = c[0].hypot(c[1]);
-            free += err * err;
-            free_n += 1;
-            free_max = free_max.max(err);
+            free.add(c[0].hypot(c[1]));
+            sliding_free.add(sliding);
+        }
+        if x.time > last_second {
+            sliding_end.add(sliding);
         }
         d.peak_digging_force = d.peak_digging_force.max(x.contact.tangential.abs());
         d.peak_speed = d.peak_speed.max(x.reference.velocity[0].hypot(x.reference.velocity[1]));
-        if x.time > last_second {
-            s_end = (s_end.0 + x.sliding[0].powi(2) + x.sliding[1].powi(2), s_end.1 + 1);
-        }
         if x.valve_saturated.iter().any(|v| *v) {
             d.saturated += dt;
         }
@@ -219,12 +234,10 @@ fn judge(
             d.valve_rms[i] += (x.valve_voltages[i] / limits[i]).powi(2);
         }
     }
-    let rms = |sum: f64, n: usize| if n > 0 { (sum / n as f64).sqrt() } else { 0.0 };
     d.finite = finite;
-    (d.free_rms, d.free_max) = (rms(free, free_n), free_max);
-    (d.impedance_rms, d.impedance_max) = (rms(imp, imp_n), imp_max);
-    (d.sliding_free, d.sliding_after) = (rms(s_free.0, s_free.1), rms(s_after.0, s_after.1));
-    d.sliding_end = rms(s_end.0, s_end.1);
-    d.valve_rms = d.valve_rms.map(|v| rms(v, s.len()));
+    (d.free_rms, d.free_max) = (free.rms(), free.max);
+    (d.impedance_rms, d.impedance_max) = (impedance.rms(), impedance.max);
+    (d.sliding_free, d.sliding_after, d.sliding_end) = (sliding_free.rms(), sliding_after.rms(), sliding_end.rms());
+    d.valve_rms = d.valve_rms.map(|v| (v / s.len().max(1) as f64).sqrt());
     d
 }

@@ -248,11 +248,11 @@ fn a_run_too_long_to_record_is_refused_with_the_reason() {
 /// sub-sample timing). The average matters: a run at another step is in effect another
 /// noise draw, and since the cylinders follow the sliding reference (issue 25) one seed's
 /// hydraulic energy moves by 1.3 % between the steps where the mean over six seeds moves by
-/// 0.5 % and the seeds spread it by 1 %. This is what fails when a stiff term is left explicit at the 1 ms step
-/// (with the friction near standstill explicit, the arm's peak acceleration after contact
-/// moves by half as much again as the seeds move it) or the valve's flow leads its spool
-/// lag (with the spool's end-of-step position instead of its mean, the hydraulic energy
-/// moves by three times the seeds' spread).
+/// 0.5 % and the seeds spread it by 1 %. This is what fails when a stiff term is left
+/// explicit at the 1 ms step (with the friction near standstill explicit, the arm's peak
+/// acceleration after contact moved by half as much again as the seeds move it) or the
+/// valve's flow leads its spool lag (with the spool's end-of-step position instead of its
+/// mean, the boom valve's RMS voltage moves by 0.030 V against the seeds' 0.018).
 #[test]
 fn a_quarter_of_the_step_moves_the_closed_loop_less_than_the_noise_seed_does() {
     use excavator_sim::report::metrics::{Summary, summarize};

@@ -239,6 +239,7 @@ controller:
     valve_gain: [0.5, 2]                # EST: the parameter notes' ranges, as pc05.yaml
     bulk_modulus: [0.7, 1.4]            # EST: the parameter notes' ranges, as pc05.yaml
     moving_mass: [0.7, 1.3]             # EST: the parameter notes' ranges, as pc05.yaml
+  weight_tare: 1 s                      # EST: as pc05.yaml, the dig's opening hold
 
 can:
   bitrate: 250 kbit/s                   # EST: the paper's 250 kbit/s (PUB §5.3); also the usual J1939 rate of large mobile machines

@@ -1512,6 +1512,10 @@ pub mod controller {
             force_integral_gain: 2.7,
             force_damping: 141500.0,
         },
+        weight_tare: Some(::excavator::WeightTareGains {
+            duration: 1.0,
+            bounds: (0.7, 1.3),
+        }),
     };
     /// M_t⁻¹ of the target impedance (eq. 12), computed when the spec was compiled.
     pub const M_T_INVERSE: ::excavator::Matrix3<f64> = ::excavator::Matrix3::new(

@@ -244,6 +244,9 @@ const CASES: &[Case] = &[
     yaml("cylinder_loop_unstable_in_uncertainty", &[("spool_time_constant: 4 ms", "spool_time_constant: 20 ms")]),
     yaml("uncertainty_excludes_the_model", &[("valve_gain: [0.5, 2]", "valve_gain: [1.5, 2]")]),
     yaml("uncertainty_not_a_pair", &[("bulk_modulus: [0.7, 1.4]", "bulk_modulus: 1.4")]),
+    // Half of it is fitted: shorter than ten controller samples it fits too little.
+    yaml("weight_tare_too_short", &[("weight_tare: 1 s", "weight_tare: 50 ms")]),
+    yaml("weight_tare_not_a_time", &[("weight_tare: 1 s", "weight_tare: 1 kg")]),
     yaml("hybrid_release_above_contact", &[("release_threshold: 200 N", "release_threshold: 600 N")]),
     yaml(
         "dead_point",

@@ -1,21 +1,18 @@
 //! The cylinder loops hold over the spec's uncertainty on the plant, not only in the
 //! linearisation of `excavator check`: the paper's dig with the friction removed (which
-//! hides a loop that has lost its damping) at the corners of the valve-gain and
-//! bulk-modulus ranges and at the lower corner of the moving mass (the links' masses and
-//! inertias), against the same dig on the nominal plant, on every built-in machine. Every
-//! joint's oscillation measure (RMS of the 2 Hz high-passed joint velocity after contact)
-//! stays within 1.5x of its nominal-plant value, and no valve saturates more than it does
-//! there.
+//! hides a loop that has lost its damping) at the corners of the valve-gain, bulk-modulus
+//! and moving-mass ranges (the links' masses and inertias), against the same dig on the
+//! nominal plant, on every built-in machine. Every joint's oscillation measure (RMS of the
+//! 2 Hz high-passed joint velocity after contact) stays within 1.5x of its nominal-plant
+//! value, and no valve saturates more than it does there. The upper mass corner holds
+//! through the specs' weight tare: without it the heavier arm's weight reads as a tip force
+//! and the tip sags onto the soil early (docs/results.md §6).
 //!
-//! Left out, and open in issue 25 (docs/results.md §6):
-//! - the upper corner of the moving mass: the heavier arm's weight is read by the momentum
-//!   observer as a tip force (eq. 7 through the nominal model), the target impedance yields
-//!   to it, and the tip sags onto the soil 0.4 s early while the boom still descends; the
-//!   boom's measure after contact is then its braking (2.8x), not a cylinder loop's ringing;
-//! - the large machine's valve-gain and moving-mass corners (it runs the bulk modulus's):
-//!   with its pilot-operated valves' 20 ms spool lag and a fixed layer its arm rings at
-//!   14 Hz at twice the valve gain (3.7x), half the valve gain saturates its valves for
-//!   0.17 s and the lighter arm for 0.02 s (0.01 s nominal).
+//! Left out, and open in issue 25 (docs/results.md §6): the large machine's valve-gain and
+//! moving-mass corners (it runs the bulk modulus's): with its pilot-operated valves' 20 ms
+//! spool lag and a fixed layer its arm rings at 14 Hz at twice the valve gain (3.4x), half
+//! the valve gain saturates its valves for 0.16 s and either mass corner for 0.02 s
+//! (0.01 s nominal).
 
 use excavator_model::ReferenceModel;
 use excavator_sim::report::metrics::summarize;
@@ -69,6 +66,10 @@ fn the_cylinder_loops_hold_over_the_declared_uncertainty() {
             (
                 "moving mass",
                 Perturbation { mass: u.moving_mass.0 - 1.0, inertia: u.moving_mass.0 - 1.0, ..frictionless },
+            ),
+            (
+                "moving mass",
+                Perturbation { mass: u.moving_mass.1 - 1.0, inertia: u.moving_mass.1 - 1.0, ..frictionless },
             ),
         ];
         for (what, p) in corners.into_iter().filter(|(what, _)| kinds.contains(what)) {

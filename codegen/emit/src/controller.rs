@@ -44,6 +44,13 @@ fn gains(g: &ControllerGains) -> TokenStream {
     let axes = y.force_axes;
     let [contact, release, ki, kv] =
         [y.contact_threshold, y.release_threshold, y.force_integral_gain, y.force_damping].map(lit);
+    let tare = match g.weight_tare {
+        Some(w) => {
+            let [d, lo, hi] = [w.duration, w.bounds.0, w.bounds.1].map(lit);
+            quote!(Some(::excavator::WeightTareGains { duration: #d, bounds: (#lo, #hi) }))
+        }
+        None => quote!(None),
+    };
     quote! {
         ::excavator::ControllerGains {
             sample_time: #t,
@@ -73,6 +80,7 @@ fn gains(g: &ControllerGains) -> TokenStream {
                 force_integral_gain: #ki,
                 force_damping: #kv,
             },
+            weight_tare: #tare,
         }
     }
 }

@@ -296,6 +296,10 @@ pub struct Controller {
     pub position: PositionGains,
     pub hybrid: HybridGains,
     pub uncertainty: Uncertainty,
+    /// How long after a reset the bucket hangs free so that the arm's weight can be
+    /// calibrated against the spec's within `uncertainty.moving_mass`, s; `None`: no tare
+    /// (paper-notes, "eq. 7: the weight tare").
+    pub weight_tare: Option<f64>,
 }
 
 /// `controller.uncertainty`: how far the machine may differ from its spec, each bound a

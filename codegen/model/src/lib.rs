@@ -19,7 +19,7 @@ pub mod urdf_export;
 
 use excavator_control::{
     ControllerGains, CylinderParameters, HybridGains, HydraulicGains, HydraulicParameters, ImpedanceGains,
-    KinematicsError, Machine, ObserverGains, Parameters, PositionGains,
+    KinematicsError, Machine, ObserverGains, Parameters, PositionGains, WeightTareGains,
 };
 use excavator_spec::MachineSpec;
 use excavator_spec::ir::BoundaryLayer;
@@ -117,6 +117,7 @@ pub fn controller_gains(spec: &MachineSpec) -> ControllerGains {
             force_integral_gain: c.hybrid.force_integral_gain,
             force_damping: c.hybrid.force_damping,
         },
+        weight_tare: c.weight_tare.map(|duration| WeightTareGains { duration, bounds: c.uncertainty.moving_mass }),
     }
 }
 

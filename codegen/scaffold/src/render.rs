@@ -270,6 +270,7 @@ controller:\u{1}{ph}: the PC05's gains, scaled (header)
     release_threshold: {} N\u{1}× μ
     force_integral_gain: {} 1/s\u{1}× f
     force_damping: {} N s/m\u{1}B_t on z4
+  weight_tare: 1 s\u{1}EST: every task starts with the bucket in the air: the weight read in its first second rescales the placeholder masses within ±30 % (paper-notes, \"eq. 7: the weight tare\")
 ",
         n4(c.sample_time * 1e3),
         n4(c.axis_sample_time * 1e3),

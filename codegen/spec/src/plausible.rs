@@ -342,6 +342,15 @@ pub const AXIS_SAMPLE_TIME: Range = range(
     1e-3,
     "EST 1 ms (pc05.yaml): the valves' 200 Hz (paper §4.1, notes §1.1); at most the paper's 10 ms controller sample",
 );
+pub const WEIGHT_TARE: Range = range(
+    "a weight tare",
+    D::TIME,
+    0.05,
+    30.0,
+    "s",
+    1.0,
+    "EST 1 s (pc05.yaml): the contact observer's 10 rad/s settles in 0.3 s, the fit takes the second half; past 30 s it is no longer a start-up step",
+);
 pub const TARGET_MASS: Range =
     range("a target mass M_t", D::MASS, 0.01, 1e6, "kg", 1.0, "M_t = 100 (paper §5.2, notes §1.1) × 1e-4 and × 1e4");
 pub const TARGET_ROTATIONAL_MASS: Range = range(
@@ -599,6 +608,7 @@ pub const ALL: &[Range] = &[
     LEAKAGE,
     SAMPLE_TIME,
     AXIS_SAMPLE_TIME,
+    WEIGHT_TARE,
     TARGET_MASS,
     TARGET_ROTATIONAL_MASS,
     TARGET_DAMPING,

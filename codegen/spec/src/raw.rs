@@ -209,7 +209,7 @@ pub struct RawValve {
 #[derive(Debug, Default, Deserialize)]
 #[serde(
     deny_unknown_fields,
-    expecting = "the controller section: a mapping with sample_time, impedance, hydraulic, observer, position and hybrid (and optionally uncertainty)"
+    expecting = "the controller section: a mapping with sample_time, impedance, hydraulic, observer, position and hybrid (and optionally uncertainty and weight_tare)"
 )]
 pub struct RawController {
     pub sample_time: Option<Leaf>,
@@ -220,6 +220,7 @@ pub struct RawController {
     pub position: Option<RawPositionControl>,
     pub hybrid: Option<RawHybridControl>,
     pub uncertainty: Option<RawUncertainty>,
+    pub weight_tare: Option<Leaf>,
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -10,6 +10,7 @@ use crate::axis::Setpoint;
 use crate::contact_observer::ContactObserver;
 use crate::gains::ControllerGains;
 use crate::machine::Machine;
+use crate::weight_tare::WeightTare;
 
 /// Moment arms smaller than this (m/rad) are not divided by.
 pub const MIN_MOMENT_ARM: f64 = 1e-4;
@@ -55,6 +56,8 @@ pub struct ArmDecision {
 pub struct ArmController<L> {
     pub law: L,
     pub contact: ContactObserver,
+    /// Which part of the observed load is the arm's own weight.
+    pub weight: WeightTare,
 }
 
 /// An arm-level control law: from the tip reference and the arm's state, the joint torque
@@ -80,12 +83,14 @@ impl<L: OuterLaw> ArmController<L> {
             // (√c₁, the magnitude of the poles of eq. 37): faster, it reads the observers'
             // velocity lag as load and feeds the ram forces back on themselves.
             contact: ContactObserver::new(crate::math::sqrt(gains.hydraulic.c1.abs()), gains.sample_time),
+            weight: WeightTare::new(gains.weight_tare, gains.sample_time),
         }
     }
 
     pub fn reset(&mut self) {
         self.law.reset();
         self.contact.reset();
+        self.weight.reset();
     }
 
     /// θ̇ = v̂/(dy/dθ), with small moment arms flagged and bounded.
@@ -123,8 +128,10 @@ impl<L: OuterLaw> ArmController<L> {
         let (arm, qd) = Self::joint_velocities(moment_arms, &measured.piston_velocities, &mut flags);
         // T̂_L from the momentum observer on the ram forces' torques ÃF; F̂_e = J⁻ᵀT̂_L.
         let joint_torque = Vector3::from_fn(|i, _| arm[i] * measured.ram_forces[i]);
-        let terms = PoseTerms::new(m, &q, &qd);
-        let load_torque = self.contact.update(&terms, &qd, &joint_torque);
+        let mut terms = PoseTerms::new(m, &q, &qd);
+        let observed = self.contact.update(&terms, &qd, &joint_torque);
+        let (load_torque, weight) = self.weight.split(observed, terms.gravity);
+        terms.gravity = weight;
         flags.singular_pose |= terms.singular;
         let tip_force = terms.jacobian_inverse.transpose() * load_torque;
         let state = ArmState { joint_angles: q, joint_velocities: qd, tip_force, terms };

@@ -82,6 +82,17 @@ pub struct HybridGains {
     pub force_damping: f64,
 }
 
+/// The weight tare ([`crate::weight_tare`]): the arm's weight calibrated against the spec's
+/// at rest after each reset.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WeightTareGains {
+    /// How long after a reset the bucket hangs free, s.
+    pub duration: f64,
+    /// The least and greatest ratio of the machine's weight to the spec's that the tare
+    /// accepts (`controller.uncertainty.moving_mass`).
+    pub bounds: (f64, f64),
+}
+
 /// Everything a controller needs besides the machine.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ControllerGains {
@@ -95,4 +106,6 @@ pub struct ControllerGains {
     pub observer: ObserverGains,
     pub position: PositionGains,
     pub hybrid: HybridGains,
+    /// `None`: the spec's weights are taken as they are.
+    pub weight_tare: Option<WeightTareGains>,
 }

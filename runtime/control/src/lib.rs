@@ -29,12 +29,15 @@ pub mod math;
 pub mod observer;
 pub mod parameters;
 pub mod position;
+pub mod weight_tare;
 
 pub use arm::{ArmState, Flags, JointCommand, TipReference};
 pub use cascade::{
     Cascade, ControllerKind, HybridCascade, ImpedanceCascade, OuterLaw, Output, PositionCascade, Sensors,
 };
-pub use gains::{ControllerGains, HybridGains, HydraulicGains, ImpedanceGains, ObserverGains, PositionGains};
+pub use gains::{
+    ControllerGains, HybridGains, HydraulicGains, ImpedanceGains, ObserverGains, PositionGains, WeightTareGains,
+};
 pub use machine::{CartesianDynamics, KinematicsError, Machine, Terms};
 pub use nalgebra::{Matrix3, Vector3};
 pub use parameters::{CylinderParameters, HydraulicParameters, Parameters};

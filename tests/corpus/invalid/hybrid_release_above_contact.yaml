@@ -157,6 +157,12 @@ controller:
     valve_gain: [0.5, 2]                # EST: the valve flow constant's range, 0.9e-8 to 3.6e-8 about 1.8e-8 (parameter notes §1.2)
     bulk_modulus: [0.7, 1.4]            # EST: β_e 0.7 to 1.4 GPa about 1.0 GPa (parameter notes §1.2)
     moving_mass: [0.7, 1.3]             # EST: the arm axis's 1.2e3 to 1.9e3 kg about 1.5e3 (parameter notes §1.2), rounded out to ±30 %
+  # The arm's weight calibrated at rest: for this long after a start the bucket hangs free
+  # and whatever load the observer reads is weight, its ratio to this spec's fitted within
+  # moving_mass above, so that a heavier or lighter machine does not read its own weight as
+  # a contact force (paper-notes, "eq. 7: the weight tare"). Every task starts with the
+  # bucket in the air.
+  weight_tare: 1 s                      # EST: the dig's opening hold; the contact observer settles in 0.3 s
 
 can:
   bitrate: 250 kbit/s                   # PUB: paper §5.3

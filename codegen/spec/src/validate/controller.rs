@@ -63,6 +63,7 @@ pub fn controller(cx: &mut Context, raw: &RawController, path: &str, valves: &[&
         Some(u) => self::uncertainty(cx, u, &join(path, "uncertainty")),
         None => Some(Uncertainty::DEFAULT),
     };
+    let weight_tare = weight_tare(cx, raw.weight_tare.as_ref(), &join(path, "weight_tare"), sample_time);
     Some(Controller {
         axis_sample_time: axis.filter(|a| divides(*a, sample_time.unwrap_or(*a)))?,
         sample_time: sample_time?,
@@ -72,8 +73,34 @@ pub fn controller(cx: &mut Context, raw: &RawController, path: &str, valves: &[&
         position: position?,
         hybrid: hybrid?,
         uncertainty: uncertainty?,
+        weight_tare: weight_tare?,
     })
 }
+
+/// The weight tare's duration, at least [`MIN_TARE_SAMPLES`] controller samples: the fit
+/// takes the second half. `Some(None)` when absent, `None` when invalid.
+fn weight_tare(cx: &mut Context, leaf: Option<&Value>, path: &str, sample_time: Option<f64>) -> Option<Option<f64>> {
+    let Some(leaf) = leaf else { return Some(None) };
+    let d = cx.positive_in(path, Some(leaf), &plausible::WEIGHT_TARE)?;
+    if let Some(t) = sample_time
+        && d < MIN_TARE_SAMPLES * t
+    {
+        cx.error(
+            path,
+            format!(
+                "the weight tare must last at least {} controller samples ({} ms), so that half of it can be fitted (got {})",
+                num(MIN_TARE_SAMPLES),
+                num(MIN_TARE_SAMPLES * t * 1e3),
+                written(leaf)
+            ),
+        );
+        return None;
+    }
+    Some(Some(d))
+}
+
+/// The fewest controller samples a weight tare may last.
+pub const MIN_TARE_SAMPLES: f64 = 10.0;
 
 /// A box wider than this (upper over lower bound) is not a model of the machine any more:
 /// no fixed-gain law is designed for it.

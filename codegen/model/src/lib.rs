@@ -16,6 +16,7 @@ pub mod ik;
 pub mod planar;
 pub mod stability;
 pub mod urdf_export;
+pub mod working_range;
 
 use excavator_control::{
     ControllerGains, CylinderParameters, HybridGains, HydraulicGains, HydraulicParameters, ImpedanceGains,

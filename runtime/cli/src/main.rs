@@ -33,8 +33,10 @@ enum Command {
     Check {
         /// The spec (YAML); without it, the built-in PC05 spec.
         spec: Option<PathBuf>,
-        /// `text` (the summary and margins) or `json` (the cylinder loops' margins:
-        /// {"stability": {"cylinders": {NAME: {"valve_gain_limit", "worst_pole_radius", …}}}}).
+        /// `text` (the summary, the margins and the datasheet figures) or `json` (the
+        /// cylinder loops' margins, {"stability": {"cylinders": {NAME: {"valve_gain_limit",
+        /// "worst_pole_radius", …}}}}, and the datasheet figures in SI, {"working_range":
+        /// {"max_digging_reach", …}, "digging_forces": {"bucket_digging_force", …}}).
         #[arg(long, value_enum, default_value = "text")]
         format: spec_arg::CheckFormat,
     },

@@ -4,6 +4,7 @@ use std::io::Write;
 use std::path::Path;
 
 use excavator_model::checks::{self, Margins};
+use excavator_model::working_range::{self, DiggingForces, Figure, WorkingRange};
 use excavator_spec::LoadedSpec;
 
 use crate::Failure;
@@ -61,21 +62,24 @@ pub enum CheckFormat {
 
 pub fn check(spec: Option<&Path>, format: CheckFormat) -> Result<(), Failure> {
     let (loaded, margins) = load(spec)?;
+    let model = excavator_model::ReferenceModel::new(&loaded.spec);
+    let figures = (working_range::working_range(&model), working_range::digging_forces(&model));
     let mut out = std::io::stdout().lock();
     if format == CheckFormat::Json {
-        let text = serde_json::to_string_pretty(&margins_json(&loaded, &margins))
+        let text = serde_json::to_string_pretty(&margins_json(&loaded, &margins, &figures))
             .map_err(|e| Failure::Internal(format!("the margins do not serialise: {e}")))?;
         return writeln!(out, "{text}").map_err(Failure::Output);
     }
     write!(out, "{}", excavator_spec::summary::summary(&loaded.spec)).map_err(Failure::Output)?;
     write!(out, "{}", checks::summary(&margins)).map_err(Failure::Output)?;
+    write!(out, "{}", figures_text(&figures)).map_err(Failure::Output)?;
     writeln!(out, "ok: {} is a valid machine spec", loaded.source.display).map_err(Failure::Output)?;
     Ok(())
 }
 
 /// `{"spec": …, "stability": {"cylinders": {NAME: {"valve_gain_limit": …, …}}}}`: a valve-gain
 /// limit beyond the search (`VALVE_GAIN_SEARCH_MAX`) is `null`.
-fn margins_json(loaded: &LoadedSpec, margins: &Margins) -> serde_json::Value {
+fn margins_json(loaded: &LoadedSpec, margins: &Margins, figures: &Figures) -> serde_json::Value {
     use excavator_spec::ir::Joint;
     let mut cylinders = serde_json::Map::new();
     for j in Joint::ALL {
@@ -96,10 +100,58 @@ fn margins_json(loaded: &LoadedSpec, margins: &Margins) -> serde_json::Value {
             }),
         );
     }
+    let (range, forces) = figures;
+    // A figure the linkage cannot reach (no vertical arm inside the limits) is `null`.
+    let value = |f: Option<Figure>| f.map(|f| f.value).filter(|v| v.is_finite());
     serde_json::json!({
         "spec": loaded.source.display,
         "stability": { "cylinders": cylinders },
+        "working_range": {
+            "max_digging_reach": value(Some(range.max_digging_reach)),
+            "max_reach_at_ground": value(Some(range.max_reach_at_ground)),
+            "max_digging_depth": value(Some(range.max_digging_depth)),
+            "max_vertical_wall_depth": value(range.max_vertical_wall_depth),
+            "max_cutting_height": value(Some(range.max_cutting_height)),
+            "max_dumping_height": value(Some(range.max_dumping_height)),
+        },
+        "digging_forces": {
+            "bucket_digging_force": value(Some(forces.bucket_digging_force)),
+            "arm_digging_force": value(Some(forces.arm_digging_force)),
+        },
     })
+}
+
+type Figures = (WorkingRange, DiggingForces);
+
+/// The datasheet figures, as `check` prints them.
+fn figures_text((range, forces): &Figures) -> String {
+    let deg = |q: &[f64; 3]| {
+        let [a, b, c] = q.map(|x| format!("{:.1}", x.to_degrees() + 0.0));
+        format!("(boom {a}, arm {b}, bucket {c} deg)")
+    };
+    let metres = |name: &str, f: Option<Figure>| match f {
+        Some(f) if f.value.is_finite() => format!("  {name:<24} {:>8.3} m at {}\n", f.value, deg(&f.pose)),
+        _ => format!("  {name:<24}      n/a (not reachable inside the joint limits)\n"),
+    };
+    // A force depends on its own joint and those outboard of it only.
+    let newtons = |name: &str, f: Figure, from: usize| {
+        let joints = ["boom", "arm", "bucket"];
+        let at: Vec<String> = (from..3).map(|j| format!("{} {:.1}", joints[j], f.pose[j].to_degrees() + 0.0)).collect();
+        format!("  {name:<24} {:>8.2} kN at ({} deg)\n", f.value / 1e3, at.join(", "))
+    };
+    let mut s = String::from(
+        "working range (ISO 7135's terms, the bucket tip; docs/conventions.md, \"working range and digging forces\")\n",
+    );
+    s += &metres("max digging reach", Some(range.max_digging_reach));
+    s += &metres("max reach at ground", Some(range.max_reach_at_ground));
+    s += &metres("max digging depth", Some(range.max_digging_depth));
+    s += &metres("max vertical wall depth", range.max_vertical_wall_depth);
+    s += &metres("max cutting height", Some(range.max_cutting_height));
+    s += &metres("max dumping height", Some(range.max_dumping_height));
+    s += "digging forces (ISO 6015's terms, at the relief pressure, at the tip)\n";
+    s += &newtons("bucket digging force", forces.bucket_digging_force, 2);
+    s += &newtons("arm digging force", forces.arm_digging_force, 1);
+    s
 }
 
 pub fn urdf(spec: &Path) -> Result<(), Failure> {

@@ -415,3 +415,42 @@ fn check_reports_the_cylinder_loops_margins_as_json() {
         assert!(radius > 0.0 && radius < 1.0, "{name}: worst pole radius {radius}\n{v}");
     }
 }
+
+/// `check` prints the datasheet figures (ISO 7135's working range, ISO 6015's digging
+/// forces) in its text summary and, in SI, under `working_range` and `digging_forces` in
+/// its JSON: the two say the same, to the text's rounding.
+#[test]
+fn check_prints_the_working_range_and_digging_forces_as_text_and_json() {
+    let text = excavator(&["check", "machine-specs/pc05.yaml"]);
+    assert_eq!(text.status.code(), Some(0), "{}", stderr(&text));
+    let json = excavator(&["check", "--format", "json", "machine-specs/pc05.yaml"]);
+    assert_eq!(json.status.code(), Some(0), "{}", stderr(&json));
+    let v: serde_json::Value =
+        serde_json::from_str(&stdout(&json)).unwrap_or_else(|e| panic!("{e}: {}", stdout(&json)));
+    let printed = |label: &str| -> f64 {
+        let out = stdout(&text);
+        let line =
+            out.lines().find(|l| l.trim_start().starts_with(label)).unwrap_or_else(|| panic!("no {label}: {out}"));
+        let number = line[line.find(label).map_or(0, |i| i + label.len())..].split_whitespace().next().unwrap_or("");
+        number.parse().unwrap_or_else(|e| panic!("{label}: {number:?}: {e}"))
+    };
+    for (key, label) in [
+        ("max_digging_reach", "max digging reach"),
+        ("max_reach_at_ground", "max reach at ground"),
+        ("max_digging_depth", "max digging depth"),
+        ("max_vertical_wall_depth", "max vertical wall depth"),
+        ("max_cutting_height", "max cutting height"),
+        ("max_dumping_height", "max dumping height"),
+    ] {
+        let metres = v["working_range"][key].as_f64().unwrap_or_else(|| panic!("{key}: {v}"));
+        assert!((metres - printed(label)).abs() <= 5e-4, "{key}: {metres} m against the text's {}", printed(label));
+    }
+    for (key, label) in [("bucket_digging_force", "bucket digging force"), ("arm_digging_force", "arm digging force")] {
+        let newtons = v["digging_forces"][key].as_f64().unwrap_or_else(|| panic!("{key}: {v}"));
+        assert!(
+            (newtons / 1e3 - printed(label)).abs() <= 5e-3,
+            "{key}: {newtons} N against the text's {} kN",
+            printed(label)
+        );
+    }
+}

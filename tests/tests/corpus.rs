@@ -247,6 +247,35 @@ const CASES: &[Case] = &[
     // Half of it is fitted: shorter than ten controller samples it fits too little.
     yaml("weight_tare_too_short", &[("weight_tare: 1 s", "weight_tare: 50 ms")]),
     yaml("weight_tare_not_a_time", &[("weight_tare: 1 s", "weight_tare: 1 kg")]),
+    // The figures are what the PC05's linkage gives (not a datasheet's), and the boom foot
+    // with its cylinder's base pin is 5 cm further forward: the reach moves past 1 %, the
+    // depth and the bucket's force (about the bucket pin) do not.
+    yaml(
+        "datasheet_boom_pin_moved",
+        &[
+            ("      origin: [0.25 m, 0.8616 m]  ", "      origin: [0.30 m, 0.8616 m]  "),
+            (
+                "base_pin: { link: base, at: [0.3715 m, 0.6240 m] }",
+                "base_pin: { link: base, at: [0.4215 m, 0.6240 m] }",
+            ),
+            (
+                "\ncan:\n",
+                "\ndatasheet:\n  source: \"test: the figures of the unmoved linkage\"\n  tolerance: 1 %\n  max_digging_reach: 3.459 m\n  max_digging_depth: 1.400 m\n  bucket_digging_force: 12.95 kN\n\ncan:\n",
+            ),
+        ],
+    ),
+    yaml(
+        "datasheet_bad_values",
+        &[(
+            "\ncan:\n",
+            "\ndatasheet:\n  tolerance: 3 m\n  max_digging_depth: 2 kN\n  bucket_digging_force: -10 kN\n\ncan:\n",
+        )],
+    ),
+    yaml("datasheet_unknown_key", &[("\ncan:\n", "\ndatasheet:\n  tolerance: 3 %\n  max_reach: 3 m\n\ncan:\n")]),
+    yaml(
+        "datasheet_without_figures",
+        &[("\ncan:\n", "\ndatasheet:\n  source: \"a sheet\"\n  tolerance: 60 %\n\ncan:\n")],
+    ),
     yaml("hybrid_release_above_contact", &[("release_threshold: 200 N", "release_threshold: 600 N")]),
     yaml(
         "dead_point",

@@ -84,6 +84,65 @@ pub struct MachineSpec {
     pub hydraulics: Hydraulics,
     pub controller: Controller,
     pub can: CanLayout,
+    /// The manufacturer's figures the linkage must reproduce, if the spec gives them.
+    pub datasheet: Option<Datasheet>,
+}
+
+/// `datasheet:`: a machine's published working range and digging forces, which `check`
+/// computes from the linkage and compares (issue 19).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Datasheet {
+    /// Where the figures come from (free text).
+    pub source: Option<String>,
+    /// The largest relative difference accepted, a ratio (0.03 for "3 %").
+    pub tolerance: f64,
+    /// Each given figure, in SI (m or N).
+    pub figures: Vec<(DatasheetFigure, f64)>,
+}
+
+/// The figures a `datasheet:` can give, by their keys.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DatasheetFigure {
+    MaxDiggingReach,
+    MaxReachAtGround,
+    MaxDiggingDepth,
+    MaxVerticalWallDepth,
+    MaxCuttingHeight,
+    MaxDumpingHeight,
+    BucketDiggingForce,
+    ArmDiggingForce,
+}
+
+impl DatasheetFigure {
+    pub const ALL: [DatasheetFigure; 8] = [
+        DatasheetFigure::MaxDiggingReach,
+        DatasheetFigure::MaxReachAtGround,
+        DatasheetFigure::MaxDiggingDepth,
+        DatasheetFigure::MaxVerticalWallDepth,
+        DatasheetFigure::MaxCuttingHeight,
+        DatasheetFigure::MaxDumpingHeight,
+        DatasheetFigure::BucketDiggingForce,
+        DatasheetFigure::ArmDiggingForce,
+    ];
+
+    /// The key in `datasheet:` (and in `check --format json`).
+    pub fn key(self) -> &'static str {
+        match self {
+            DatasheetFigure::MaxDiggingReach => "max_digging_reach",
+            DatasheetFigure::MaxReachAtGround => "max_reach_at_ground",
+            DatasheetFigure::MaxDiggingDepth => "max_digging_depth",
+            DatasheetFigure::MaxVerticalWallDepth => "max_vertical_wall_depth",
+            DatasheetFigure::MaxCuttingHeight => "max_cutting_height",
+            DatasheetFigure::MaxDumpingHeight => "max_dumping_height",
+            DatasheetFigure::BucketDiggingForce => "bucket_digging_force",
+            DatasheetFigure::ArmDiggingForce => "arm_digging_force",
+        }
+    }
+
+    /// Whether the figure is a force (N); otherwise a length (m).
+    pub fn is_force(self) -> bool {
+        matches!(self, DatasheetFigure::BucketDiggingForce | DatasheetFigure::ArmDiggingForce)
+    }
 }
 
 /// Where the linkage came from.

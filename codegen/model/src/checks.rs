@@ -123,6 +123,9 @@ pub fn check(loaded: &LoadedSpec) -> (Margins, Diagnostics) {
     let jacobian_condition = jacobian(loaded, &model, &mut d);
     let gravity = gravity(loaded, &model, &mut d);
     let stability = loop_margins(loaded, &model, &mut d);
+    if let Some(sheet) = &loaded.spec.datasheet {
+        datasheet(loaded, &model, sheet, &mut d);
+    }
     (Margins { reach, moment_arm: arms, transmission_angle: transmission, jacobian_condition, gravity, stability }, d)
 }
 
@@ -499,4 +502,52 @@ fn faithful_radius(r: f64) -> String {
 /// A point, for tests and messages.
 pub fn fmt_point(p: &Point) -> String {
     format!("({}, {})", n(p.x), n(p.y))
+}
+
+/// Each figure of the spec's `datasheet:` against the linkage's: more than the tolerance off
+/// is an error at the figure's key with both numbers.
+fn datasheet(loaded: &LoadedSpec, model: &ReferenceModel, sheet: &excavator_spec::ir::Datasheet, d: &mut Diagnostics) {
+    use excavator_spec::ir::DatasheetFigure as F;
+    let range = crate::working_range::working_range(model);
+    let forces = crate::working_range::digging_forces(model);
+    for &(figure, published) in &sheet.figures {
+        let computed = match figure {
+            F::MaxDiggingReach => Some(range.max_digging_reach),
+            F::MaxReachAtGround => Some(range.max_reach_at_ground),
+            F::MaxDiggingDepth => Some(range.max_digging_depth),
+            F::MaxVerticalWallDepth => range.max_vertical_wall_depth,
+            F::MaxCuttingHeight => Some(range.max_cutting_height),
+            F::MaxDumpingHeight => Some(range.max_dumping_height),
+            F::BucketDiggingForce => Some(forces.bucket_digging_force),
+            F::ArmDiggingForce => Some(forces.arm_digging_force),
+        };
+        let (unit, scale) = if figure.is_force() { ("kN", 1e-3) } else { ("m", 1.0) };
+        let path = format!("datasheet.{}", figure.key());
+        let Some(c) = computed.filter(|c| c.value.is_finite()) else {
+            d.push(loaded.diagnostic(
+                &path,
+                format!(
+                    "the datasheet gives {} {unit}, but the linkage cannot reach the pose this figure needs inside its joint limits",
+                    n(published * scale)
+                ),
+            ));
+            continue;
+        };
+        let off = (c.value - published) / published;
+        if off.abs() > sheet.tolerance {
+            d.push(loaded.diagnostic(
+                &path,
+                format!(
+                    "the linkage gives {} {unit} (at boom {:.1}, arm {:.1}, bucket {:.1} deg), the datasheet {} {unit}: {} % off, beyond the tolerance of {} %",
+                    n(c.value * scale),
+                    c.pose[0].to_degrees() + 0.0,
+                    c.pose[1].to_degrees() + 0.0,
+                    c.pose[2].to_degrees() + 0.0,
+                    n(published * scale),
+                    n(off * 100.0),
+                    n(sheet.tolerance * 100.0)
+                ),
+            ));
+        }
+    }
 }

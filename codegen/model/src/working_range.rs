@@ -50,8 +50,8 @@ pub struct WorkingRange {
     pub max_vertical_wall_depth: Option<Figure>,
     /// The highest the tip goes.
     pub max_cutting_height: Figure,
-    /// The highest the tip goes with the bucket fully dumped (at the bucket limit that
-    /// points the tip lowest), the clearance under it when dumping.
+    /// The highest the bucket can be held with its tip as low as the bucket's range lets
+    /// it point (straight down, where it can): the clearance under a dumping bucket.
     pub max_dumping_height: Figure,
 }
 
@@ -220,16 +220,14 @@ pub fn working_range(model: &ReferenceModel) -> WorkingRange {
             .max_by(|x, y| x.0.total_cmp(&y.0))
     };
     let max_vertical_wall_depth = maximise(&b.holding(1, b.lower[1]), &vertical);
-    // Fully dumped: the bucket limit that points the tip lowest below its pin, at the pose
-    // of the greatest height.
-    let hq = max_cutting_height.pose;
-    let drop = |bucket: f64| {
-        let q = [hq[0], hq[1], bucket];
-        model.frames(&Vector3::from(q)).joint[2][1] - tip(model, q)[1]
+    // Dumped: the tip as low below the bucket pin as the bucket's range lets it point, at
+    // the boom and arm that hold it highest (max over boom and arm of the least tip height
+    // over the bucket angle).
+    let lowest_tip = |q: [f64; 3]| {
+        maximise(&b.holding(0, q[0]).holding(1, q[1]), &|q| Some((-tip(model, q)[1], q))).map(|f| (-f.value, f.pose))
     };
-    let dumped = if drop(b.lower[2]) >= drop(b.upper[2]) { b.lower[2] } else { b.upper[2] };
-    let max_dumping_height = maximise(&b.holding(2, dumped), &|q| Some((tip(model, q)[1], q)))
-        .unwrap_or(Figure { value: f64::NAN, pose: q_mid(&b) });
+    let max_dumping_height =
+        maximise(&b.holding(2, b.lower[2]), &lowest_tip).unwrap_or(Figure { value: f64::NAN, pose: q_mid(&b) });
     WorkingRange {
         max_digging_reach,
         max_reach_at_ground,

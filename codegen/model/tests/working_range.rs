@@ -131,10 +131,17 @@ fn the_optimiser_finds_every_figure_at_least_as_well_as_a_fine_grid() {
             failures
                 .push(format!("{name}: the vertical wall's arm is {} m off vertical", f.joint[2][0] - f.joint[1][0]));
         }
-        let dumped = range.max_dumping_height.pose[2];
-        let dumping = best(&grid(&m, [None, None, Some(dumped)]), |q| Some(tip(&m, q)[1]));
-        compare(&mut failures, name, "dumping height", range.max_dumping_height, dumping, reach);
-        assert!(dumped == m.limits().lower[2] || dumped == m.limits().upper[2], "{name}: dumped off a limit");
+        let mut dumping = f64::NEG_INFINITY;
+        for boom_arm in grid(&m, [None, None, Some(0.0)]) {
+            let lowest = grid(&m, [Some(boom_arm[0]), Some(boom_arm[1]), None])
+                .into_iter()
+                .map(|q| tip(&m, q)[1])
+                .fold(f64::INFINITY, f64::min);
+            dumping = dumping.max(lowest);
+        }
+        // The brute force's least over 61 bucket angles lies above the true least by up to
+        // the tip's sag over half a step, inside the 1 %.
+        compare(&mut failures, name, "dumping height", range.max_dumping_height, dumping - 0.005 * reach, reach);
         // The forces along their joints: the optimiser against 4 001 samples of the angle.
         let forces = digging_forces(&m);
         for (what, figure, joint) in
@@ -166,4 +173,41 @@ fn the_pc05s_arm_force_is_its_specs_estimate() {
     // parameter notes §1.2): the figure is that, from the pins and the relief pressure.
     let f = digging_forces(&model("pc05")).arm_digging_force.value;
     assert!((7e3..8e3).contains(&f), "arm digging force {f} N");
+}
+
+/// A `datasheet:` that the linkage meets passes `check`; one figure 2 % off fails it at that
+/// figure's key, and only there.
+#[test]
+fn a_datasheet_is_met_within_its_tolerance_and_a_figure_off_fails_at_its_key() {
+    let base = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../machine-specs/pc05.yaml");
+    let text = std::fs::read_to_string(&base).unwrap_or_else(|e| panic!("{e}"));
+    let m = model("pc05");
+    let (range, forces) = (working_range(&m), digging_forces(&m));
+    let spec_with = |depth_factor: f64| {
+        let sheet = format!(
+            "\ndatasheet:\n  source: \"test: the linkage's own figures\"\n  tolerance: 1 %\n  max_digging_reach: {} m\n  max_digging_depth: {} m\n  max_dumping_height: {} m\n  arm_digging_force: {} N\n\ncan:\n",
+            range.max_digging_reach.value,
+            range.max_digging_depth.value * depth_factor,
+            range.max_dumping_height.value,
+            forces.arm_digging_force.value
+        );
+        let dir = std::env::temp_dir().join(format!("excavator-datasheet-{}-{depth_factor}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+        let path = dir.join("pc05.yaml");
+        std::fs::write(&path, text.replacen("\ncan:\n", &sheet, 1)).unwrap_or_else(|e| panic!("{e}"));
+        path
+    };
+    let met = spec_with(1.0);
+    if let Err(d) = excavator_model::checks::load_and_check(&met, "met.yaml") {
+        panic!("the linkage's own figures fail: {d}");
+    }
+    let off = spec_with(1.02);
+    match excavator_model::checks::load_and_check(&off, "off.yaml") {
+        Ok(_) => panic!("a depth 2 % off passes a 1 % tolerance"),
+        Err(d) => {
+            let text = d.to_string();
+            assert!(text.contains("datasheet.max_digging_depth:"), "{text}");
+            assert_eq!(text.matches("datasheet.").count(), 1, "{text}");
+        }
+    }
 }

@@ -23,6 +23,42 @@ pub struct RawSpec {
     pub hydraulics: Option<RawHydraulics>,
     pub controller: Option<RawController>,
     pub can: Option<RawCan>,
+    pub datasheet: Option<RawDatasheet>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "the datasheet section: a mapping with source, tolerance and any of max_digging_reach, max_reach_at_ground, max_digging_depth, max_vertical_wall_depth, max_cutting_height, max_dumping_height, bucket_digging_force and arm_digging_force"
+)]
+pub struct RawDatasheet {
+    pub source: Option<Leaf>,
+    pub tolerance: Option<Leaf>,
+    pub max_digging_reach: Option<Leaf>,
+    pub max_reach_at_ground: Option<Leaf>,
+    pub max_digging_depth: Option<Leaf>,
+    pub max_vertical_wall_depth: Option<Leaf>,
+    pub max_cutting_height: Option<Leaf>,
+    pub max_dumping_height: Option<Leaf>,
+    pub bucket_digging_force: Option<Leaf>,
+    pub arm_digging_force: Option<Leaf>,
+}
+
+impl RawDatasheet {
+    /// The leaf of each figure's key.
+    pub fn figure(&self, f: crate::ir::DatasheetFigure) -> Option<&Leaf> {
+        use crate::ir::DatasheetFigure as D;
+        match f {
+            D::MaxDiggingReach => self.max_digging_reach.as_ref(),
+            D::MaxReachAtGround => self.max_reach_at_ground.as_ref(),
+            D::MaxDiggingDepth => self.max_digging_depth.as_ref(),
+            D::MaxVerticalWallDepth => self.max_vertical_wall_depth.as_ref(),
+            D::MaxCuttingHeight => self.max_cutting_height.as_ref(),
+            D::MaxDumpingHeight => self.max_dumping_height.as_ref(),
+            D::BucketDiggingForce => self.bucket_digging_force.as_ref(),
+            D::ArmDiggingForce => self.arm_digging_force.as_ref(),
+        }
+    }
 }
 
 #[derive(Debug, Default, Deserialize)]

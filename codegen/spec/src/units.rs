@@ -275,6 +275,8 @@ const UNITS: &[(&str, f64, Dimension)] = &[
     ("kN", 1e3, Dimension::FORCE),
     ("MN", 1e6, Dimension::FORCE),
     ("lbf", 4.448_221_615_260_5, Dimension::FORCE),
+    // Datasheets print digging forces in kilogram-force (a Komatsu sheet: 23 100 kgf).
+    ("kgf", 9.806_65, Dimension::FORCE),
     ("Pa", 1.0, Dimension::PRESSURE),
     ("kPa", 1e3, Dimension::PRESSURE),
     ("MPa", 1e6, Dimension::PRESSURE),
@@ -293,6 +295,7 @@ const UNITS: &[(&str, f64, Dimension)] = &[
     ("kJ", 1e3, Dimension::TORQUE),
     ("W", 1.0, dim(2, 1, -3, 0)),
     ("kW", 1e3, dim(2, 1, -3, 0)),
+    ("%", 0.01, Dimension::NONE),
     ("rad", 1.0, Dimension::ANGLE),
     ("mrad", 1e-3, Dimension::ANGLE),
     ("deg", std::f64::consts::PI / 180.0, Dimension::ANGLE),
@@ -330,7 +333,7 @@ struct UnitParser<'a> {
 }
 
 fn is_symbol_char(c: char) -> bool {
-    c.is_alphabetic() || c == '°' || c == 'µ' || c == 'μ'
+    c.is_alphabetic() || c == '°' || c == 'µ' || c == 'μ' || c == '%'
 }
 
 impl UnitParser<'_> {
@@ -490,6 +493,8 @@ mod tests {
     #[test]
     fn datasheet_quantities() {
         assert!(close(si("70 mm", Dimension::LENGTH), 0.07));
+        assert!(close(si("3 %", Dimension::NONE), 0.03));
+        assert!(close(si("23100 kgf", Dimension::FORCE), 23100.0 * 9.80665));
         assert!(close(si("210 bar", Dimension::PRESSURE), 2.1e7));
         assert!(close(si("20 L/min", Dimension::FLOW_RATE), 20e-3 / 60.0));
         assert!(close(si("1.5 t", Dimension::MASS), 1500.0));

@@ -4,6 +4,7 @@ pub mod can;
 pub mod context;
 pub mod controller;
 pub mod cylinders;
+pub mod datasheet;
 pub mod hydraulics;
 pub mod linkage;
 pub mod matrix;
@@ -81,6 +82,9 @@ pub fn validate(cx: &mut Context, raw: &RawSpec, files: &mut Vec<PathBuf>) -> Op
         .required("can", raw.can.as_ref(), "the CAN section (bitrate, messages)")
         .and_then(|c| can::can_layout(cx, c, "can", cylinders.as_ref()));
 
+    // Some(None): given and invalid (reported); None: not given.
+    let datasheet = raw.datasheet.as_ref().map(|d| datasheet::datasheet(cx, d, "datasheet"));
+
     let (name, description, gravity) = machine?;
     Some(MachineSpec {
         name,
@@ -91,6 +95,7 @@ pub fn validate(cx: &mut Context, raw: &RawSpec, files: &mut Vec<PathBuf>) -> Op
         hydraulics: hydraulics?,
         controller: controller?,
         can: can?,
+        datasheet: datasheet.map_or(Some(None), |d| d.map(Some))?,
     })
 }
 

@@ -505,25 +505,16 @@ pub fn fmt_point(p: &Point) -> String {
 }
 
 /// Each figure of the spec's `datasheet:` against the linkage's: more than the tolerance off
-/// is an error at the figure's key with both numbers.
+/// is an error at the figure's key with both numbers and the pin coordinates the figure is
+/// most sensitive to, the likely culprits.
 fn datasheet(loaded: &LoadedSpec, model: &ReferenceModel, sheet: &excavator_spec::ir::Datasheet, d: &mut Diagnostics) {
-    use excavator_spec::ir::DatasheetFigure as F;
-    let range = crate::working_range::working_range(model);
-    let forces = crate::working_range::digging_forces(model);
-    for &(figure, published) in &sheet.figures {
-        let computed = match figure {
-            F::MaxDiggingReach => Some(range.max_digging_reach),
-            F::MaxReachAtGround => Some(range.max_reach_at_ground),
-            F::MaxDiggingDepth => Some(range.max_digging_depth),
-            F::MaxVerticalWallDepth => range.max_vertical_wall_depth,
-            F::MaxCuttingHeight => Some(range.max_cutting_height),
-            F::MaxDumpingHeight => Some(range.max_dumping_height),
-            F::BucketDiggingForce => Some(forces.bucket_digging_force),
-            F::ArmDiggingForce => Some(forces.arm_digging_force),
-        };
+    let wanted: Vec<_> = sheet.figures.iter().map(|(f, _)| *f).collect();
+    // Only when a figure misses: moving each pin recomputes the sheet's figures.
+    let mut sensitivities = None;
+    for (k, &(figure, published)) in sheet.figures.iter().enumerate() {
         let (unit, scale) = if figure.is_force() { ("kN", 1e-3) } else { ("m", 1.0) };
         let path = format!("datasheet.{}", figure.key());
-        let Some(c) = computed.filter(|c| c.value.is_finite()) else {
+        let Some(c) = crate::working_range::figure(model, figure) else {
             d.push(loaded.diagnostic(
                 &path,
                 format!(
@@ -534,20 +525,34 @@ fn datasheet(loaded: &LoadedSpec, model: &ReferenceModel, sheet: &excavator_spec
             continue;
         };
         let off = (c.value - published) / published;
-        if off.abs() > sheet.tolerance {
-            d.push(loaded.diagnostic(
-                &path,
-                format!(
-                    "the linkage gives {} {unit} (at boom {:.1}, arm {:.1}, bucket {:.1} deg), the datasheet {} {unit}: {} % off, beyond the tolerance of {} %",
-                    n(c.value * scale),
-                    c.pose[0].to_degrees() + 0.0,
-                    c.pose[1].to_degrees() + 0.0,
-                    c.pose[2].to_degrees() + 0.0,
-                    n(published * scale),
-                    n(off * 100.0),
-                    n(sheet.tolerance * 100.0)
-                ),
-            ));
+        if off.abs() <= sheet.tolerance {
+            continue;
         }
+        let slopes =
+            sensitivities.get_or_insert_with(|| crate::working_range::pin_sensitivities(&loaded.spec, &wanted));
+        let mut ranked: Vec<(&str, f64)> =
+            slopes.iter().filter_map(|(pin, s)| s[k].map(|slope| (pin.path.as_str(), slope))).collect();
+        ranked.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+        // Slopes per metre of pin, shown per millimetre: N/m as kN/mm, m/m as mm/mm.
+        let (per, shown) = if figure.is_force() { ("kN/mm", 1e-6) } else { ("mm/mm", 1.0) };
+        let culprits: Vec<String> =
+            ranked.iter().take(CULPRITS).map(|(path, slope)| format!("{path} ({:+.2} {per})", slope * shown)).collect();
+        d.push(loaded.diagnostic(
+            &path,
+            format!(
+                "the linkage gives {} {unit} (at boom {:.1}, arm {:.1}, bucket {:.1} deg), the datasheet {} {unit}: {} % off, beyond the tolerance of {} %; most sensitive to {}",
+                n(c.value * scale),
+                c.pose[0].to_degrees() + 0.0,
+                c.pose[1].to_degrees() + 0.0,
+                c.pose[2].to_degrees() + 0.0,
+                n(published * scale),
+                n(off * 100.0),
+                n(sheet.tolerance * 100.0),
+                culprits.join(", ")
+            ),
+        ));
     }
 }
+
+/// How many pin coordinates a missed datasheet figure names.
+const CULPRITS: usize = 3;

@@ -14,6 +14,8 @@
 //! a maximum on a joint limit is found exactly.
 
 use excavator_control::Machine;
+use excavator_spec::MachineSpec;
+use excavator_spec::ir::{CylinderLinkage, DatasheetFigure, Joint};
 use nalgebra::Vector3;
 
 use crate::ReferenceModel;
@@ -187,55 +189,92 @@ fn tip(model: &ReferenceModel, q: [f64; 3]) -> Vector3<f64> {
 /// The working range of a model (`None` for the vertical wall if the arm cannot hang
 /// vertical inside the limits).
 pub fn working_range(model: &ReferenceModel) -> WorkingRange {
-    let b = JointBox::of(model);
-    let plain = |f: &dyn Fn(Vector3<f64>) -> f64| {
-        maximise(&b, &|q| Some((f(tip(model, q)), q))).unwrap_or(Figure { value: f64::NAN, pose: q_mid(&b) })
-    };
-    let max_digging_reach = plain(&|t| t[0]);
-    let max_digging_depth = plain(&|t| -t[1]);
-    let max_cutting_height = plain(&|t| t[1]);
-    // The tip on the ground: the boom solved for z = 0.
-    let at_ground = |q: [f64; 3]| {
-        let z = |boom: f64| tip(model, [boom, q[1], q[2]])[1];
-        roots(b.lower[0], b.upper[0], &z)
-            .into_iter()
-            .map(|boom| (tip(model, [boom, q[1], q[2]])[0], [boom, q[1], q[2]]))
-            .max_by(|x, y| x.0.total_cmp(&y.0))
-    };
-    let max_reach_at_ground =
-        maximise(&b.holding(0, b.lower[0]), &at_ground).unwrap_or(Figure { value: f64::NAN, pose: q_mid(&b) });
-    // The arm vertical: the arm solved for the bucket pin below the arm pin.
-    let vertical = |q: [f64; 3]| {
-        let offset = |arm: f64| {
-            let f = model.frames(&Vector3::new(q[0], arm, q[2]));
-            f.joint[2][0] - f.joint[1][0]
-        };
-        roots(b.lower[1], b.upper[1], &offset)
-            .into_iter()
-            .filter(|&arm| {
-                let f = model.frames(&Vector3::new(q[0], arm, q[2]));
-                f.joint[2][1] < f.joint[1][1]
-            })
-            .map(|arm| (-tip(model, [q[0], arm, q[2]])[1], [q[0], arm, q[2]]))
-            .max_by(|x, y| x.0.total_cmp(&y.0))
-    };
-    let max_vertical_wall_depth = maximise(&b.holding(1, b.lower[1]), &vertical);
-    // Dumped: the tip as low below the bucket pin as the bucket's range lets it point, at
-    // the boom and arm that hold it highest (max over boom and arm of the least tip height
-    // over the bucket angle).
-    let lowest_tip = |q: [f64; 3]| {
-        maximise(&b.holding(0, q[0]).holding(1, q[1]), &|q| Some((-tip(model, q)[1], q))).map(|f| (-f.value, f.pose))
-    };
-    let max_dumping_height =
-        maximise(&b.holding(2, b.lower[2]), &lowest_tip).unwrap_or(Figure { value: f64::NAN, pose: q_mid(&b) });
+    use DatasheetFigure as F;
+    let get = |key| figure(model, key).unwrap_or(Figure { value: f64::NAN, pose: q_mid(&JointBox::of(model)) });
     WorkingRange {
-        max_digging_reach,
-        max_reach_at_ground,
-        max_digging_depth,
-        max_vertical_wall_depth,
-        max_cutting_height,
-        max_dumping_height,
+        max_digging_reach: get(F::MaxDiggingReach),
+        max_reach_at_ground: get(F::MaxReachAtGround),
+        max_digging_depth: get(F::MaxDiggingDepth),
+        max_vertical_wall_depth: figure(model, F::MaxVerticalWallDepth),
+        max_cutting_height: get(F::MaxCuttingHeight),
+        max_dumping_height: get(F::MaxDumpingHeight),
     }
+}
+
+/// One figure of a model (`None` where the linkage cannot take the pose it needs).
+pub fn figure(model: &ReferenceModel, key: DatasheetFigure) -> Option<Figure> {
+    use DatasheetFigure as F;
+    let b = JointBox::of(model);
+    let plain = |f: &dyn Fn(Vector3<f64>) -> f64| maximise(&b, &|q| Some((f(tip(model, q)), q)));
+    let found = match key {
+        F::MaxDiggingReach => plain(&|t| t[0]),
+        F::MaxDiggingDepth => plain(&|t| -t[1]),
+        F::MaxCuttingHeight => plain(&|t| t[1]),
+        // The tip on the ground: the boom solved for z = 0.
+        F::MaxReachAtGround => {
+            let at_ground = |q: [f64; 3]| {
+                let z = |boom: f64| tip(model, [boom, q[1], q[2]])[1];
+                roots(b.lower[0], b.upper[0], &z)
+                    .into_iter()
+                    .map(|boom| (tip(model, [boom, q[1], q[2]])[0], [boom, q[1], q[2]]))
+                    .max_by(|x, y| x.0.total_cmp(&y.0))
+            };
+            maximise(&b.holding(0, b.lower[0]), &at_ground)
+        }
+        // The arm vertical: the arm solved for the bucket pin below the arm pin.
+        F::MaxVerticalWallDepth => {
+            let vertical = |q: [f64; 3]| {
+                let offset = |arm: f64| {
+                    let f = model.frames(&Vector3::new(q[0], arm, q[2]));
+                    f.joint[2][0] - f.joint[1][0]
+                };
+                roots(b.lower[1], b.upper[1], &offset)
+                    .into_iter()
+                    .filter(|&arm| {
+                        let f = model.frames(&Vector3::new(q[0], arm, q[2]));
+                        f.joint[2][1] < f.joint[1][1]
+                    })
+                    .map(|arm| (-tip(model, [q[0], arm, q[2]])[1], [q[0], arm, q[2]]))
+                    .max_by(|x, y| x.0.total_cmp(&y.0))
+            };
+            maximise(&b.holding(1, b.lower[1]), &vertical)
+        }
+        // Dumped: the tip as low below the bucket pin as the bucket's range lets it point,
+        // at the boom and arm that hold it highest (max over boom and arm of the least tip
+        // height over the bucket angle).
+        F::MaxDumpingHeight => {
+            let lowest_tip = |q: [f64; 3]| {
+                maximise(&b.holding(0, q[0]).holding(1, q[1]), &|q| Some((-tip(model, q)[1], q)))
+                    .map(|f| (-f.value, f.pose))
+            };
+            maximise(&b.holding(2, b.lower[2]), &lowest_tip)
+        }
+        F::BucketDiggingForce => {
+            let wrist = b.holding(0, b.lower[0]).holding(1, b.lower[1]);
+            maximise(&wrist, &|q| force(model, 2, q))
+        }
+        // The arm's force depends on the arm's angle and, through the tip's distance from
+        // the arm pin, the bucket's: taken with the bucket at its longest radius (in line
+        // with the arm, as datasheets rate it), since a bucket curled until its tip nears
+        // the arm pin would rate the arm at twice that.
+        F::ArmDiggingForce => {
+            let wrist = b.holding(0, b.lower[0]).holding(1, b.lower[1]);
+            let radius = |q: [f64; 3]| {
+                let t = tip(model, q);
+                let arm_pin = model.frames(&Vector3::from(q)).joint[1];
+                Some(((crate::planar::point([t[0], t[1]]) - arm_pin).norm(), q))
+            };
+            let in_line = maximise(&wrist, &radius).map_or(b.lower[2], |f| f.pose[2]);
+            maximise(&b.holding(0, b.lower[0]).holding(2, in_line), &|q| force(model, 1, q))
+        }
+    };
+    found.filter(|f| f.value.is_finite())
+}
+
+/// [`digging_force_at`] for [`maximise`]: `None` where it is not finite.
+fn force(model: &ReferenceModel, j: usize, q: [f64; 3]) -> Option<(f64, [f64; 3])> {
+    let f = digging_force_at(model, j, q);
+    f.is_finite().then_some((f, q))
 }
 
 fn q_mid(b: &JointBox) -> [f64; 3] {
@@ -284,27 +323,107 @@ const SIGN_STEP: f64 = 1e-6;
 /// relief pressure; the force at the tip is that ram force times the moment arm dy/dθ over
 /// the tip's distance from the joint.
 pub fn digging_forces(model: &ReferenceModel) -> DiggingForces {
-    let b = JointBox::of(model);
-    let force = |j: usize, q: [f64; 3]| {
-        let f = digging_force_at(model, j, q);
-        f.is_finite().then_some((f, q))
-    };
-    let nan = Figure { value: f64::NAN, pose: q_mid(&b) };
-    // The bucket's force depends on the bucket's angle only. The arm's depends on the arm's
-    // and, through the tip's distance from the arm pin, the bucket's: taken with the bucket
-    // at its longest radius (in line with the arm, as datasheets rate it), since a bucket
-    // curled until its tip nears the arm pin would rate the arm at twice that.
-    let wrist = b.holding(0, b.lower[0]).holding(1, b.lower[1]);
-    let bucket_digging_force = maximise(&wrist, &|q| force(2, q));
-    let radius = |q: [f64; 3]| {
-        let t = tip(model, q);
-        let arm_pin = model.frames(&Vector3::from(q)).joint[1];
-        Some(((crate::planar::point([t[0], t[1]]) - arm_pin).norm(), q))
-    };
-    let in_line = maximise(&wrist, &radius).map_or(b.lower[2], |f| f.pose[2]);
-    let arm_digging_force = maximise(&b.holding(0, b.lower[0]).holding(2, in_line), &|q| force(1, q));
+    let nan = Figure { value: f64::NAN, pose: q_mid(&JointBox::of(model)) };
     DiggingForces {
-        bucket_digging_force: bucket_digging_force.unwrap_or(nan),
-        arm_digging_force: arm_digging_force.unwrap_or(nan),
+        bucket_digging_force: figure(model, DatasheetFigure::BucketDiggingForce).unwrap_or(nan),
+        arm_digging_force: figure(model, DatasheetFigure::ArmDiggingForce).unwrap_or(nan),
     }
+}
+
+/// Every figure a `datasheet:` can give, computed from the model (`None` where the linkage
+/// cannot take the pose, e.g. the arm vertical).
+pub fn figures(model: &ReferenceModel) -> Vec<(DatasheetFigure, Option<Figure>)> {
+    DatasheetFigure::ALL.into_iter().map(|key| (key, figure(model, key))).collect()
+}
+
+/// Where a four-bar keeps one of its pins.
+type PinOf = fn(&mut excavator_spec::ir::FourBar) -> &mut [f64; 2];
+
+/// How far a pin is moved to find what a figure is sensitive to, m.
+pub const PIN_STEP: f64 = 1e-3;
+
+/// One geometric number of a spec, by its YAML path and coordinate (`[0]` x, `[1]` z).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PinCoordinate {
+    pub path: String,
+}
+
+/// Each pin coordinate of the spec (joint origins, the tip, the cylinders' pins and the
+/// four-bar's links) and what a [`PIN_STEP`] move of it does to each of `wanted`: per
+/// coordinate, the figures' changes per metre, in the order of `wanted`.
+pub fn pin_sensitivities(spec: &MachineSpec, wanted: &[DatasheetFigure]) -> Vec<(PinCoordinate, Vec<Option<f64>>)> {
+    let of = |s: &MachineSpec| {
+        let model = ReferenceModel::new(s);
+        wanted.iter().map(|&key| figure(&model, key)).collect::<Vec<_>>()
+    };
+    let base = of(spec);
+    let mut out = Vec::new();
+    let mut try_move = |path: String, edit: &dyn Fn(&mut MachineSpec)| {
+        let mut moved = spec.clone();
+        edit(&mut moved);
+        let after = of(&moved);
+        let slopes = base
+            .iter()
+            .zip(&after)
+            .map(|(a, b)| match (a, b) {
+                (Some(a), Some(b)) => Some((b.value - a.value) / PIN_STEP),
+                _ => None,
+            })
+            .collect();
+        out.push((PinCoordinate { path }, slopes));
+    };
+    for j in Joint::ALL {
+        let i = j.index();
+        for c in 0..2 {
+            try_move(format!("linkage.{}.joint.origin[{c}]", j.key()), &|s| s.linkage.joints[i].origin[c] += PIN_STEP);
+        }
+    }
+    for c in 0..2 {
+        try_move(format!("linkage.tip[{c}]"), &|s| s.linkage.tip[c] += PIN_STEP);
+    }
+    for j in Joint::ALL {
+        let i = j.index();
+        for c in 0..2 {
+            let key = j.key();
+            match &spec.cylinders[i].linkage {
+                CylinderLinkage::TwoPin { .. } => {
+                    try_move(format!("cylinders.{key}.base_pin[{c}]"), &|s| {
+                        if let CylinderLinkage::TwoPin { base, .. } = &mut s.cylinders[i].linkage {
+                            base.at[c] += PIN_STEP;
+                        }
+                    });
+                    try_move(format!("cylinders.{key}.rod_pin[{c}]"), &|s| {
+                        if let CylinderLinkage::TwoPin { rod, .. } = &mut s.cylinders[i].linkage {
+                            rod.at[c] += PIN_STEP;
+                        }
+                    });
+                }
+                CylinderLinkage::FourBar(_) => {
+                    let pins: [(&str, PinOf); 3] = [
+                        ("base_pin", |f| &mut f.base.at),
+                        ("four_bar.h_link_pivot", |f| &mut f.h_link_pivot.at),
+                        ("four_bar.bucket_link_pin", |f| &mut f.bucket_link_pin.at),
+                    ];
+                    for (name, pin) in pins {
+                        try_move(format!("cylinders.{key}.{name}[{c}]"), &|s| {
+                            if let CylinderLinkage::FourBar(f) = &mut s.cylinders[i].linkage {
+                                pin(f)[c] += PIN_STEP;
+                            }
+                        });
+                    }
+                }
+            }
+        }
+        if let CylinderLinkage::FourBar(_) = &spec.cylinders[i].linkage {
+            for name in ["h_link_length", "bucket_link_length"] {
+                try_move(format!("cylinders.{}.four_bar.{name}", j.key()), &|s| {
+                    if let CylinderLinkage::FourBar(f) = &mut s.cylinders[i].linkage {
+                        *if name == "h_link_length" { &mut f.h_link_length } else { &mut f.bucket_link_length } +=
+                            PIN_STEP;
+                    }
+                });
+            }
+        }
+    }
+    out
 }

@@ -39,6 +39,11 @@ enum Command {
         /// {"max_digging_reach", …}, "digging_forces": {"bucket_digging_force", …}}).
         #[arg(long, value_enum, default_value = "text")]
         format: spec_arg::CheckFormat,
+        /// Also draw the working-range diagram, as datasheets draw it: the side view with
+        /// the ground, the envelope of the bucket tip, the machine at three poses and the
+        /// ISO 7135 figures; SVG, or PNG when FILE ends in .png.
+        #[arg(long, value_name = "FILE")]
+        diagram: Option<PathBuf>,
     },
     /// Evaluate the model on JSON lines from stdin: each line {"q": [θ2, θ3, θ4], "qd":
     /// [...], "qdd": [...], "id": ...} (qdd optional, zero if absent; id optional, any JSON
@@ -109,7 +114,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         // The main job: PC05 digging sandy loam under impedance control, into out/.
         None => simulate::default_job(),
-        Some(Command::Check { spec, format }) => spec_arg::check(spec.as_deref(), format),
+        Some(Command::Check { spec, format, diagram }) => spec_arg::check(spec.as_deref(), format, diagram.as_deref()),
         Some(Command::Eval { spec: Some(spec), .. }) => eval::eval_spec(&spec),
         Some(Command::Eval { machine, .. }) => eval::eval_machine(machine.as_deref().unwrap_or_default()),
         Some(Command::Expand { spec }) => expand::expand(&spec),

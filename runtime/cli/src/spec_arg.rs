@@ -60,10 +60,13 @@ pub enum CheckFormat {
     Json,
 }
 
-pub fn check(spec: Option<&Path>, format: CheckFormat) -> Result<(), Failure> {
+pub fn check(spec: Option<&Path>, format: CheckFormat, diagram: Option<&Path>) -> Result<(), Failure> {
     let (loaded, margins) = load(spec)?;
     let model = excavator_model::ReferenceModel::new(&loaded.spec);
     let figures = (working_range::working_range(&model), working_range::digging_forces(&model));
+    if let Some(path) = diagram {
+        write_diagram(path, &model, &loaded.spec.name, &figures.0)?;
+    }
     let mut out = std::io::stdout().lock();
     if format == CheckFormat::Json {
         let text = serde_json::to_string_pretty(&margins_json(&loaded, &margins, &figures))
@@ -122,6 +125,28 @@ fn margins_json(loaded: &LoadedSpec, margins: &Margins, figures: &Figures) -> se
 }
 
 type Figures = (WorkingRange, DiggingForces);
+
+/// The working-range diagram's size, pixels.
+const DIAGRAM_SIZE: (u32, u32) = (1100, 900);
+
+/// Draws the diagram into `path`: PNG for a name ending in `.png`, SVG otherwise.
+fn write_diagram(
+    path: &Path,
+    model: &excavator_model::ReferenceModel,
+    name: &str,
+    range: &WorkingRange,
+) -> Result<(), Failure> {
+    use excavator_sim::report::{diagram, plots};
+    let figure = diagram::diagram(model, name, range);
+    let drawn = plots::render_sized(&figure, DIAGRAM_SIZE).map_err(Failure::Run)?;
+    let png = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let wanted = if png { ".png" } else { ".svg" };
+    let Some((_, bytes)) = drawn.into_iter().find(|(file, _)| file.ends_with(wanted)) else {
+        return Err(Failure::Internal(format!("the diagram was not drawn as {wanted}")));
+    };
+    std::fs::write(path, bytes)
+        .map_err(|e| Failure::Usage(format!("{}: cannot write the diagram: {e}", path.display())))
+}
 
 /// The datasheet figures, as `check` prints them.
 fn figures_text((range, forces): &Figures) -> String {

@@ -454,3 +454,31 @@ fn check_prints_the_working_range_and_digging_forces_as_text_and_json() {
         );
     }
 }
+
+/// `check --diagram` draws the working-range diagram as SVG, or PNG for a `.png` name, and
+/// a place it cannot write is a usage error naming the path, not a panic.
+#[test]
+fn check_draws_the_working_range_diagram_or_says_why_not() {
+    let dir = std::env::temp_dir().join(format!("excavator-diagram-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let svg = dir.join("range.svg");
+    let o = excavator(&["check", "machine-specs/pc05.yaml", "--diagram", &svg.to_string_lossy()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).unwrap_or_else(|e| panic!("{e}"));
+    assert!(text.starts_with("<svg") && text.contains("max dumping height"), "{}", &text[..200.min(text.len())]);
+    let png = dir.join("range.png");
+    let o = excavator(&["check", "machine-specs/pc05.yaml", "--diagram", &png.to_string_lossy()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let bytes = std::fs::read(&png).unwrap_or_else(|e| panic!("{e}"));
+    assert!(bytes.starts_with(b"\x89PNG"));
+    let nowhere = dir.join("no-such-dir/range.svg");
+    let o = excavator(&["check", "machine-specs/pc05.yaml", "--diagram", &nowhere.to_string_lossy()]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("no-such-dir/range.svg") && stderr(&o).contains("cannot write the diagram"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

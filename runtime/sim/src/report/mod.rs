@@ -2,6 +2,7 @@
 //! numbers it is judged by.
 
 pub mod csv;
+pub mod diagram;
 pub mod metrics;
 pub mod plots;
 pub mod tables;

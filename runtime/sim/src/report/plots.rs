@@ -155,6 +155,9 @@ pub fn figures(rec: &Recording) -> Vec<Figure> {
 const COLOURS: [RGBColor; 4] =
     [RGBColor(0, 90, 181), RGBColor(220, 50, 32), RGBColor(0, 140, 70), RGBColor(120, 60, 160)];
 
+/// The links and cylinders of a machine drawn in a figure.
+const MACHINE_GREY: RGBColor = RGBColor(120, 120, 120);
+
 fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for (x, y) in panel.series.iter().flat_map(|s| s.points.iter()).filter(|(x, y)| x.is_finite() && y.is_finite()) {
@@ -203,7 +206,8 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
         .draw()
         .map_err(err)?;
     for (k, s) in panel.series.iter().enumerate() {
-        let colour = COLOURS[k % COLOURS.len()];
+        // A series without a label is a part of a drawn machine: grey, out of the legend.
+        let colour = if s.label.is_empty() { MACHINE_GREY } else { COLOURS[k % COLOURS.len()] };
         let style = colour.stroke_width(2);
         let points = s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite());
         let drawn = if s.reference {
@@ -211,7 +215,9 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
         } else {
             chart.draw_series(LineSeries::new(points, style)).map_err(err)?
         };
-        drawn.label(s.label.as_str()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+        if !s.label.is_empty() {
+            drawn.label(s.label.as_str()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+        }
     }
     chart
         .configure_series_labels()
@@ -244,28 +250,28 @@ fn register_font() -> Result<(), String> {
 /// caller decides where and how they are written (the command line stages them with the
 /// rest of a run's files and puts them in place together).
 pub fn render(figures: &[Figure]) -> Result<Vec<(String, Vec<u8>)>, String> {
-    register_font()?;
     let mut rendered = Vec::new();
     for f in figures {
-        let (w, h) = (960, 300 * f.panels.len() as u32 + 40);
-        let mut rgb = vec![0u8; w as usize * h as usize * 3];
-        draw(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(), f)
-            .map_err(|e| format!("{}.png: {e}", f.name))?;
-        let mut png = Vec::new();
-        image::ImageEncoder::write_image(
-            image::codecs::png::PngEncoder::new(&mut png),
-            &rgb,
-            w,
-            h,
-            image::ColorType::Rgb8,
-        )
-        .map_err(|e| format!("{}.png: {e}", f.name))?;
-        let mut svg = String::new();
-        draw(SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area(), f)
-            .map_err(|e| format!("{}.svg: {e}", f.name))?;
-        rendered.push((format!("{}.png", f.name), png));
-        rendered.push((format!("{}.svg", f.name), svg.into_bytes()));
+        rendered.extend(render_sized(f, (960, 300 * f.panels.len() as u32 + 40))?);
     }
+    Ok(rendered)
+}
+
+/// One figure at `(w, h)` pixels, as [`render`] draws each.
+pub fn render_sized(f: &Figure, (w, h): (u32, u32)) -> Result<Vec<(String, Vec<u8>)>, String> {
+    register_font()?;
+    let mut rendered = Vec::new();
+    let mut rgb = vec![0u8; w as usize * h as usize * 3];
+    draw(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(), f)
+        .map_err(|e| format!("{}.png: {e}", f.name))?;
+    let mut png = Vec::new();
+    image::ImageEncoder::write_image(image::codecs::png::PngEncoder::new(&mut png), &rgb, w, h, image::ColorType::Rgb8)
+        .map_err(|e| format!("{}.png: {e}", f.name))?;
+    let mut svg = String::new();
+    draw(SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area(), f)
+        .map_err(|e| format!("{}.svg: {e}", f.name))?;
+    rendered.push((format!("{}.png", f.name), png));
+    rendered.push((format!("{}.svg", f.name), svg.into_bytes()));
     Ok(rendered)
 }
 

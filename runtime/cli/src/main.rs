@@ -36,7 +36,8 @@ enum Command {
         /// `text` (the summary, the margins and the datasheet figures) or `json` (the
         /// cylinder loops' margins, {"stability": {"cylinders": {NAME: {"valve_gain_limit",
         /// "worst_pole_radius", …}}}}, and the datasheet figures in SI, {"working_range":
-        /// {"max_digging_reach", …}, "digging_forces": {"bucket_digging_force", …}}).
+        /// {"max_digging_reach", …}, "digging_forces": {"bucket_digging_force", …}}; for an
+        /// invalid spec, {"errors": [{"file", "line", "column", "path", "message"}]} and exit 1).
         #[arg(long, value_enum, default_value = "text")]
         format: spec_arg::CheckFormat,
         /// Also draw the working-range diagram, as datasheets draw it: the side view with

@@ -61,7 +61,17 @@ pub enum CheckFormat {
 }
 
 pub fn check(spec: Option<&Path>, format: CheckFormat, diagram: Option<&Path>) -> Result<(), Failure> {
-    let (loaded, margins) = load(spec)?;
+    let (loaded, margins) = match load(spec) {
+        // Scripts read the errors as JSON on stdout; people, as text on stderr (exit 1).
+        Err(Failure::Invalid(d)) if format == CheckFormat::Json => {
+            let errors: Vec<serde_json::Value> = d.iter().map(error_json).collect();
+            let text = serde_json::to_string_pretty(&serde_json::json!({ "errors": errors }))
+                .map_err(|e| Failure::Internal(format!("the errors do not serialise: {e}")))?;
+            writeln!(std::io::stdout().lock(), "{text}").map_err(Failure::Output)?;
+            return Err(Failure::Invalid(d));
+        }
+        other => other?,
+    };
     let model = excavator_model::ReferenceModel::new(&loaded.spec);
     let figures = (working_range::working_range(&model), working_range::digging_forces(&model));
     if let Some(path) = diagram {
@@ -108,6 +118,7 @@ fn margins_json(loaded: &LoadedSpec, margins: &Margins, figures: &Figures) -> se
     let value = |f: Option<Figure>| f.map(|f| f.value).filter(|v| v.is_finite());
     serde_json::json!({
         "spec": loaded.source.display,
+        "errors": [],
         "stability": { "cylinders": cylinders },
         "working_range": {
             "max_digging_reach": value(Some(range.max_digging_reach)),
@@ -125,6 +136,17 @@ fn margins_json(loaded: &LoadedSpec, margins: &Margins, figures: &Figures) -> se
 }
 
 type Figures = (WorkingRange, DiggingForces);
+
+/// One diagnostic as `check --format json` reports it.
+fn error_json(d: &excavator_spec::Diagnostic) -> serde_json::Value {
+    serde_json::json!({
+        "file": d.file,
+        "line": d.location.line,
+        "column": d.location.column,
+        "path": d.path,
+        "message": d.message,
+    })
+}
 
 /// The working-range diagram's size, pixels.
 const DIAGRAM_SIZE: (u32, u32) = (1100, 900);

@@ -482,3 +482,30 @@ fn check_draws_the_working_range_diagram_or_says_why_not() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `check --format json` on an invalid spec prints every error as an object (file, line,
+/// column, path, message) on stdout, the same errors as the text on stderr, and exits 1.
+#[test]
+fn check_reports_an_invalid_specs_errors_as_json() {
+    let o = excavator(&["check", "--format", "json", "tests/corpus/invalid/many_errors.yaml"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap_or_else(|e| panic!("{e}: {}", stdout(&o)));
+    let errors = v["errors"].as_array().unwrap_or_else(|| panic!("no errors: {v}"));
+    let text: Vec<String> = stderr(&o).lines().filter(|l| !l.starts_with("error:")).map(String::from).collect();
+    assert_eq!(errors.len(), text.len(), "{v}\n{}", stderr(&o));
+    for (e, line) in errors.iter().zip(&text) {
+        let as_text = format!(
+            "{}:{}:{}: {}: {}",
+            e["file"].as_str().unwrap_or(""),
+            e["line"],
+            e["column"],
+            e["path"].as_str().unwrap_or(""),
+            e["message"].as_str().unwrap_or("")
+        );
+        assert_eq!(&as_text, line);
+    }
+    let valid = excavator(&["check", "--format", "json", "machine-specs/pc05.yaml"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&valid)).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(v["errors"], serde_json::json!([]));
+}

@@ -126,7 +126,8 @@ impl<L: OuterLaw> ArmController<L> {
         let mut flags = Flags::default();
         let q = Vector3::from(measured.joint_angles);
         let (arm, qd) = Self::joint_velocities(moment_arms, &measured.piston_velocities, &mut flags);
-        // T̂_L from the momentum observer on the ram forces' torques ÃF; F̂_e = J⁻ᵀT̂_L.
+        // T̂_L from the momentum observer on the ram forces' torques ÃF, split by the weight
+        // tare into the arm's weight (the law's G) and the contact load; F̂_e = J⁻ᵀ of the latter.
         let joint_torque = Vector3::from_fn(|i, _| arm[i] * measured.ram_forces[i]);
         let mut terms = PoseTerms::new(m, &q, &qd);
         let observed = self.contact.update(&terms, &qd, &joint_torque);

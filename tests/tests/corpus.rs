@@ -330,6 +330,13 @@ const CASES: &[Case] = &[
         yaml: &[("  tip_frame: bucket_tip\n", "  tip_frame: bucket_tip\n  limits: { arm: from_cylinder }\n")],
         urdf: Some(&[("lower=\"-2.553417\" upper=\"-0.542797\"", "lower=\"-1e6\" upper=\"1e6\"")]),
     },
+    // On a URDF linkage the likely culprits are named by the URDF's joints.
+    Case {
+        name: "datasheet_urdf_depth_missed",
+        base: Base::Pc05Urdf,
+        yaml: &[("\ncan:\n", "\ndatasheet:\n  tolerance: 3 %\n  max_digging_depth: 2.16 m\n\ncan:\n")],
+        urdf: Some(&[]),
+    },
     Case {
         name: "urdf_sidecar_overrides_invalid",
         base: Base::Pc05Urdf,

@@ -540,11 +540,11 @@ fn datasheet(loaded: &LoadedSpec, model: &ReferenceModel, sheet: &excavator_spec
         d.push(loaded.diagnostic(
             &path,
             format!(
-                "the linkage gives {} {unit} (at boom {:.1}, arm {:.1}, bucket {:.1} deg), the datasheet {} {unit}: {} % off, beyond the tolerance of {} %; most sensitive to {}",
+                "the linkage gives {} {unit} (at boom {}, arm {}, bucket {} deg), the datasheet {} {unit}: {} % off, beyond the tolerance of {} %; most sensitive to {}",
                 n(c.value * scale),
-                c.pose[0].to_degrees() + 0.0,
-                c.pose[1].to_degrees() + 0.0,
-                c.pose[2].to_degrees() + 0.0,
+                crate::working_range::degrees(c.pose[0]),
+                crate::working_range::degrees(c.pose[1]),
+                crate::working_range::degrees(c.pose[2]),
                 n(published * scale),
                 n(off * 100.0),
                 n(sheet.tolerance * 100.0),

@@ -69,6 +69,12 @@ pub struct DiggingForces {
     pub arm_digging_force: Figure,
 }
 
+/// An angle in degrees to a tenth, a rounded-away −0.0 printed as 0.0.
+pub fn degrees(x: f64) -> String {
+    let text = format!("{:.1}", x.to_degrees());
+    if text == "-0.0" { "0.0".into() } else { text }
+}
+
 /// A box of joint angles.
 #[derive(Clone, Copy, Debug)]
 struct JointBox {
@@ -342,7 +348,8 @@ type PinOf = fn(&mut excavator_spec::ir::FourBar) -> &mut [f64; 2];
 /// How far a pin is moved to find what a figure is sensitive to, m.
 pub const PIN_STEP: f64 = 1e-3;
 
-/// One geometric number of a spec, by its YAML path and coordinate (`[0]` x, `[1]` z).
+/// One geometric number of a spec, by its YAML path and coordinate (`[0]` x, `[1]` z), or
+/// for a URDF linkage's joints and tip, by the URDF's joint name and the planar axis.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PinCoordinate {
     pub path: String,
@@ -372,14 +379,28 @@ pub fn pin_sensitivities(spec: &MachineSpec, wanted: &[DatasheetFigure]) -> Vec<
             .collect();
         out.push((PinCoordinate { path }, slopes));
     };
+    // A URDF linkage's joints and tip are the URDF's, named by its joints and planar axes.
+    let urdf = match &spec.linkage.source {
+        excavator_spec::ir::LinkageSource::Urdf { written, .. } => Some(written.as_str()),
+        excavator_spec::ir::LinkageSource::Yaml => None,
+    };
+    let axis = ["x", "z"];
     for j in Joint::ALL {
         let i = j.index();
         for c in 0..2 {
-            try_move(format!("linkage.{}.joint.origin[{c}]", j.key()), &|s| s.linkage.joints[i].origin[c] += PIN_STEP);
+            let path = match urdf {
+                Some(file) => format!("{file}: joint {}'s origin ({})", spec.linkage.joint_names[i], axis[c]),
+                None => format!("linkage.{}.joint.origin[{c}]", j.key()),
+            };
+            try_move(path, &|s| s.linkage.joints[i].origin[c] += PIN_STEP);
         }
     }
     for c in 0..2 {
-        try_move(format!("linkage.tip[{c}]"), &|s| s.linkage.tip[c] += PIN_STEP);
+        let path = match urdf {
+            Some(file) => format!("{file}: the tip ({})", axis[c]),
+            None => format!("linkage.tip[{c}]"),
+        };
+        try_move(path, &|s| s.linkage.tip[c] += PIN_STEP);
     }
     for j in Joint::ALL {
         let i = j.index();

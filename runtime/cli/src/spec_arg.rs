@@ -173,7 +173,7 @@ fn write_diagram(
 /// The datasheet figures, as `check` prints them.
 fn figures_text((range, forces): &Figures) -> String {
     let deg = |q: &[f64; 3]| {
-        let [a, b, c] = q.map(|x| format!("{:.1}", x.to_degrees() + 0.0));
+        let [a, b, c] = q.map(working_range::degrees);
         format!("(boom {a}, arm {b}, bucket {c} deg)")
     };
     let metres = |name: &str, f: Option<Figure>| match f {
@@ -183,7 +183,8 @@ fn figures_text((range, forces): &Figures) -> String {
     // A force depends on its own joint and those outboard of it only.
     let newtons = |name: &str, f: Figure, from: usize| {
         let joints = ["boom", "arm", "bucket"];
-        let at: Vec<String> = (from..3).map(|j| format!("{} {:.1}", joints[j], f.pose[j].to_degrees() + 0.0)).collect();
+        let at: Vec<String> =
+            (from..3).map(|j| format!("{} {}", joints[j], working_range::degrees(f.pose[j]))).collect();
         format!("  {name:<24} {:>8.2} kN at ({} deg)\n", f.value / 1e3, at.join(", "))
     };
     let mut s = String::from(

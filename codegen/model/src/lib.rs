@@ -14,6 +14,7 @@ pub mod cylinders;
 pub mod dynamics;
 pub mod ik;
 pub mod planar;
+pub mod regressor;
 pub mod stability;
 pub mod urdf_export;
 pub mod working_range;
@@ -166,6 +167,16 @@ impl ReferenceModel {
     /// T(θ, θ̇), J.
     pub fn kinetic_energy(&self, q: &Vector3<f64>, qd: &Vector3<f64>) -> f64 {
         dynamics::kinetic_energy(&self.inertia_matrix(q), qd)
+    }
+
+    /// π, the links' inertial parameters ([`regressor`]).
+    pub fn inertial_parameters(&self) -> regressor::InertialParameters {
+        regressor::parameters(&self.chain)
+    }
+
+    /// Y(θ, θ̇, θ̈) with τ = Y·π = D(θ)θ̈ + C(θ, θ̇)θ̇ + G(θ) ([`regressor`]).
+    pub fn regressor(&self, q: &Vector3<f64>, qd: &Vector3<f64>, qdd: &Vector3<f64>) -> regressor::Regressor {
+        regressor::regressor(&self.chain, &self.frames(q), &self.gravity, qd, qdd)
     }
 
     /// Every pin, in the base frame.

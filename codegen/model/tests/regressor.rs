@@ -71,3 +71,38 @@ fn each_parameter_moves_the_torques_it_should() {
         }
     }
 }
+
+/// The base parameters: nine for a planar three-link chain under gravity, Y_B·π_B = Y·π at
+/// states they were not found on, and what G leaves out (its null space) moves no torque.
+#[test]
+fn the_base_parameters_explain_every_torque_and_leave_out_only_what_moves_none() {
+    use excavator_model::regressor::{base_parameters, sample_states};
+    for path in ["machine-specs/pc05.yaml", "machine-specs/large.yaml", "tests/zoo/specs/seed_09.yaml"] {
+        let m = model(path);
+        let base = base_parameters(&m);
+        assert_eq!(base.columns.len(), 9, "{path}: {:?}", base.columns);
+        let pi = m.inertial_parameters();
+        let pi_base = base.grouping * pi;
+        // The masses are the ones left out, grouped into the other links' parameters.
+        assert!(base.columns.iter().all(|c| c % 4 != 0), "{path}: a mass kept: {:?}", base.columns);
+        let svd = base.grouping.svd(false, true);
+        let v_t = svd.v_t.unwrap_or_else(|| panic!("no V"));
+        for (q, qd, qdd) in sample_states(&m, 50, 99) {
+            let y = m.regressor(&q, &qd, &qdd);
+            let full = y * pi;
+            let y_base = nalgebra::SMatrix::<f64, 3, 12>::from_fn(|r, c| {
+                if c < base.columns.len() { y[(r, base.columns[c])] } else { 0.0 }
+            });
+            let scale = full.norm().max(1.0);
+            assert!((y_base * pi_base - full).norm() < 1e-9 * scale, "{path}: {} against {full}", y_base * pi_base);
+            // Each direction G does not see.
+            for (k, sigma) in svd.singular_values.iter().enumerate() {
+                if *sigma < 1e-9 * svd.singular_values.max() {
+                    let direction = v_t.row(k).transpose();
+                    let moved = (y * direction).norm();
+                    assert!(moved < 1e-9 * y.norm(), "{path}: a direction G leaves out moves the torques by {moved}");
+                }
+            }
+        }
+    }
+}

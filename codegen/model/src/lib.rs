@@ -12,6 +12,7 @@ pub mod chain;
 pub mod checks;
 pub mod cylinders;
 pub mod dynamics;
+pub mod identify;
 pub mod ik;
 pub mod planar;
 pub mod regressor;

@@ -32,7 +32,7 @@ use crate::simulate::MachineArg;
 /// The scenario of a run on the bus (the machine side's world, the PC's task).
 #[derive(Args, Debug, Clone)]
 pub struct ScenarioArgs {
-    /// The task: dig, cut, load or free (as `excavator simulate`).
+    /// The task: dig, cut, load, free or excite (as `excavator simulate`).
     #[arg(long, default_value = "dig", value_parser = clap::builder::PossibleValuesParser::new(excavator_sim::tasks::TASKS))]
     pub task: String,
     /// The soil (for the virtual machine), or `none`.

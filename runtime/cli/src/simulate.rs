@@ -36,7 +36,8 @@ pub struct RunArgs {
     #[command(flatten)]
     pub machine: MachineArg,
     /// The task: dig (penetrate–drag–curl, Figs. 5–6), cut (the arm cylinder's square wave,
-    /// Fig. 7), load (one truck-loading pass, Figs. 11–12), free (a rectangle in the air).
+    /// Fig. 7), load (one truck-loading pass, Figs. 11–12), free (a rectangle in the air),
+    /// excite (moves across the joint box for identification; run it with --soil none).
     #[arg(long, default_value = "dig", value_parser = clap::builder::PossibleValuesParser::new(excavator_sim::tasks::TASKS))]
     pub task: String,
     /// The soil below the ground (z = 0), or `none`.

@@ -66,7 +66,27 @@ fn min_jerk(t: f64) -> (f64, f64, f64) {
 }
 
 /// The names `--task` accepts.
-pub const TASKS: &[&str] = &["dig", "cut", "load", "free"];
+pub const TASKS: &[&str] = &["dig", "cut", "load", "free", "excite"];
+
+/// How long the `excite` task moves, s (after its opening second's hold).
+pub const EXCITE_DURATION: f64 = 40.0;
+/// The `excite` task's mean joint speed on its largest move for a machine of the PC05's
+/// 3.3 m reach, rad/s (its peak is 1.875×); scaled by √(3.3 m / reach), as joint speeds
+/// scale between machines of one shape (Froude).
+const EXCITE_SPEED: f64 = 0.5;
+/// The reach [`EXCITE_SPEED`] is for, m.
+const EXCITE_REACH: f64 = 3.3;
+
+/// The `i`-th point of the van der Corput sequence in base `b`, in [0, 1).
+fn van_der_corput(mut i: u32, b: u32) -> f64 {
+    let (mut f, mut r) = (1.0, 0.0);
+    while i > 0 {
+        f /= f64::from(b);
+        r += f * f64::from(i % b);
+        i /= b;
+    }
+    r
+}
 
 impl Task {
     /// The reference at time `t`, and the phase.
@@ -294,6 +314,44 @@ pub fn plan<M: Machine>(name: &str, m: &M, shape: Shape, contact_force: Vector3<
             }
             waypoints.push(waypoint(12.0, corners[0], Phase::Free));
             Task { name: "free", waypoints, contact_force: Vector3::zeros(), depth: 0.0 }
+        }
+        // Excitation for identification (issue 22): minimum-jerk moves between poses of a
+        // Halton sequence over the middle 70 % of each joint's range (away from the end
+        // stops), each as long as its largest joint move at EXCITE_SPEED; a pose whose
+        // straight tip path from the last leaves the reachable set, or comes within a tenth
+        // of the reach of the ground, is skipped.
+        "excite" => {
+            let p = m.parameters();
+            let (lo, hi) = (p.joint_lower, p.joint_upper);
+            let joints_at = |i: u32| {
+                Vector3::from_fn(|j, _| lo[j] + (0.15 + 0.7 * van_der_corput(i, [2, 3, 5][j])) * (hi[j] - lo[j]))
+            };
+            let mut first = 1;
+            while m.tip_pose(&joints_at(first))[1] < air && first < 100 {
+                first += 1;
+            }
+            let mut q_last = joints_at(first);
+            let start = m.tip_pose(&q_last);
+            let mut waypoints = vec![waypoint(0.0, start, Phase::Free), waypoint(1.0, start, Phase::Free)];
+            let mut t = 1.0;
+            for i in first + 1..4000 {
+                if t >= 1.0 + EXCITE_DURATION {
+                    break;
+                }
+                let q = joints_at(i);
+                let (from, to) = (m.tip_pose(&q_last), m.tip_pose(&q));
+                let reachable = (0..=40).all(|k| {
+                    let pose = from + (to - from) * (f64::from(k) / 40.0);
+                    pose[1] >= air && m.inverse_kinematics(&pose).is_ok()
+                });
+                if !reachable {
+                    continue;
+                }
+                t += (q - q_last).amax() / (EXCITE_SPEED * (EXCITE_REACH / r).sqrt()) + 0.3;
+                waypoints.push(waypoint(t, to, Phase::Free));
+                q_last = q;
+            }
+            Task { name: "excite", waypoints, contact_force: Vector3::zeros(), depth: 0.0 }
         }
         other => {
             return Err(TaskError {

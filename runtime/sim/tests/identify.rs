@@ -1,9 +1,11 @@
 //! The `excite` task identifies a plant the controller does not know (every link 20 %
-//! heavier): the base parameters fitted to the simulated run's joint states and rod forces
-//! (the load pins' reading before noise) give the plant's D(θ) and G(θ) to within 3 %
-//! (relative Frobenius norm over 100 poses inside the limits), where the spec's own are
-//! 20 % off. The rod forces carry no cylinder friction, so the friction estimates are not
-//! judged here.
+//! heavier): the base parameters fitted to the simulated run's joint states and joint
+//! torques give the plant's D(θ) and G(θ) to within 3 % (relative Frobenius norm over 100
+//! poses inside the limits), where the spec's own are 17 % off; from the rod forces (the
+//! load pins' reading, which carries no friction) and from the chamber pressures (which
+//! carry the cylinders' friction, then identified to within 10 % of the plant's smoothed
+//! Coulomb and viscous friction). The states and pressures are the plant's, before sensor
+//! noise.
 
 use std::path::Path;
 
@@ -28,18 +30,26 @@ fn dynamics(
     ([0, 1, 2].map(|j| torque(Vector3::from_fn(|i, _| f64::from(u8::from(i == j)))) - g), g)
 }
 
-#[test]
-fn an_excitation_run_identifies_a_heavier_plant() {
+/// The PC05 plant 20 % heavier on the excite task, without soil.
+fn excitation_run() -> (excavator_spec::MachineSpec, ReferenceModel, excavator_sim::run::Recording, Perturbation) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../machine-specs/pc05.yaml");
     let spec = excavator_spec::load(&path, "pc05.yaml").unwrap_or_else(|d| panic!("{d}")).spec;
     let model = ReferenceModel::new(&spec);
     let heavier = Perturbation { mass: 0.2, inertia: 0.2, ..Perturbation::default() };
     let scenario = Scenario { task: "excite".into(), soil: None, perturbation: heavier, ..Scenario::default() };
     let rec = simulate(&model, &spec, &scenario, |_| {}).unwrap_or_else(|e| panic!("{e}"));
-    let s = &rec.samples;
-    let dt = rec.sample_time;
-    // Every tenth sample after the opening hold; θ̈ by central differences of the plant's θ̇.
-    let samples: Vec<Sample> = (1..s.len() - 1)
+    (spec, model, rec, heavier)
+}
+
+/// Every tenth sample after the opening hold, θ̈ by central differences of the plant's θ̇,
+/// and the joint torques of `ram_force(sample, cylinder)` through the moment arms.
+fn samples(
+    model: &ReferenceModel,
+    rec: &excavator_sim::run::Recording,
+    ram_force: impl Fn(&excavator_sim::run::Sample, usize) -> f64,
+) -> Vec<Sample> {
+    let (s, dt) = (&rec.samples, rec.sample_time);
+    (1..s.len() - 1)
         .step_by(10)
         .filter(|&k| s[k].time > 1.5)
         .map(|k| {
@@ -49,25 +59,55 @@ fn an_excitation_run_identifies_a_heavier_plant() {
                 q,
                 qd: s[k].joint_velocities,
                 qdd: (s[k + 1].joint_velocities - s[k - 1].joint_velocities) / (2.0 * dt),
-                torque: Vector3::from_fn(|i, _| arms[i] * s[k].ram_forces[i]),
+                torque: Vector3::from_fn(|i, _| arms[i] * ram_force(&s[k], i)),
             }
         })
-        .collect();
-    let id = identify(&model, &samples).unwrap_or_else(|e| panic!("{e}"));
-    let plant = ReferenceModel::new(&heavier.apply(&spec));
+        .collect()
+}
+
+/// The worst relative errors over 100 poses of the identified D and G, and of the spec's D.
+fn errors(model: &ReferenceModel, plant: &ReferenceModel, base: &BaseParameters, pi_b: &[f64]) -> (f64, f64, f64) {
     let mut worst = (0.0f64, 0.0f64, 0.0f64);
-    for (q, _, _) in sample_states(&model, 100, 3) {
-        let (d, g) = dynamics(&model, &id.base, &id.estimate, &q);
+    for (q, _, _) in sample_states(model, 100, 3) {
+        let (d, g) = dynamics(model, base, pi_b, &q);
         let (d_plant, g_plant) = (plant.inertia_matrix(&q), plant.gravity_vector(&q));
         let d_error = (0..3).map(|j| (d[j] - d_plant.column(j)).norm_squared()).sum::<f64>().sqrt() / d_plant.norm();
         let g_error = (g - g_plant).norm() / g_plant.norm();
         let spec_error = (model.inertia_matrix(&q) - d_plant).norm() / d_plant.norm();
         worst = (worst.0.max(d_error), worst.1.max(g_error), worst.2.max(spec_error));
     }
-    eprintln!(
-        "condition number {:.1}; worst relative error of D {:.4}, of G {:.4}; the spec's D {:.4}",
-        id.condition_number, worst.0, worst.1, worst.2
-    );
-    assert!(worst.0 < 0.03 && worst.1 < 0.03, "D {} and G {} off", worst.0, worst.1);
-    assert!(worst.2 > 0.15, "the spec is not off: {}", worst.2);
+    worst
+}
+
+#[test]
+fn an_excitation_run_identifies_a_heavier_plant_from_rod_forces_and_from_pressures() {
+    let (spec, model, rec, heavier) = excitation_run();
+    let plant = ReferenceModel::new(&heavier.apply(&spec));
+    let from_rods = identify(&model, &samples(&model, &rec, |s, i| s.ram_forces[i])).unwrap_or_else(|e| panic!("{e}"));
+    let pressure_force = |s: &excavator_sim::run::Sample, i: usize| {
+        let c = &spec.cylinders[i];
+        let head = std::f64::consts::FRAC_PI_4 * c.bore * c.bore;
+        let annulus = head - std::f64::consts::FRAC_PI_4 * c.rod_diameter * c.rod_diameter;
+        head * s.head_pressures[i] - annulus * s.rod_pressures[i]
+    };
+    let from_pressures = identify(&model, &samples(&model, &rec, pressure_force)).unwrap_or_else(|e| panic!("{e}"));
+    for (what, id) in [("rod forces", &from_rods), ("pressures", &from_pressures)] {
+        let (d, g, spec_d) = errors(&model, &plant, &id.base, &id.estimate);
+        eprintln!(
+            "{what}: condition number {:.1}; worst relative error of D {d:.4}, of G {g:.4}; the spec's D {spec_d:.4}",
+            id.condition_number
+        );
+        assert!(d < 0.03 && g < 0.03, "{what}: D {d} and G {g} off");
+        assert!(spec_d > 0.15, "the spec is not off: {spec_d}");
+    }
+    let r = from_pressures.base.columns.len();
+    for (i, c) in spec.cylinders.iter().enumerate() {
+        let (coulomb, viscous) = (from_pressures.estimate[r + 2 * i], from_pressures.estimate[r + 2 * i + 1]);
+        eprintln!(
+            "cylinder {i}: Coulomb {coulomb:.1} N against {}, viscous {viscous:.0} N s/m against {}",
+            c.friction.coulomb, c.friction.viscous
+        );
+        assert!((coulomb / c.friction.coulomb - 1.0).abs() < 0.1, "cylinder {i}: Coulomb {coulomb} N");
+        assert!((viscous / c.friction.viscous - 1.0).abs() < 0.1, "cylinder {i}: viscous {viscous} N s/m");
+    }
 }

@@ -110,7 +110,9 @@ fn rows(model: &ReferenceModel, base: &BaseParameters, s: &Sample) -> SMatrix<f6
     }
     for i in 0..3 {
         let v = arms[i] * s.qd[i];
-        out[(i, r + 2 * i)] = arms[i] * v.signum() * f64::from(u8::from(v != 0.0));
+        // sgn(0) = 0: a piston at rest carries no Coulomb friction in this model.
+        let sign = if v == 0.0 { 0.0 } else { v.signum() };
+        out[(i, r + 2 * i)] = arms[i] * sign;
         out[(i, r + 2 * i + 1)] = arms[i] * v;
     }
     out

@@ -1,8 +1,8 @@
 //! The figures a datasheet prints, from the linkage and the joint limits: the working range
 //! (ISO 7135's terms) and the digging forces (ISO 6015's), issue 19.
 //!
-//! ISO 7135's definition text could not be read (`docs/conventions.md`, "Working range"
-//! has the readings used here and their status); every figure is the bucket tip's, in the
+//! ISO 7135's definition text could not be read (`docs/conventions.md`, "Working range and
+//! digging forces" has the readings used here and their status); every figure is the bucket tip's, in the
 //! base frame on the ground (x from the swing axis, z up).
 //!
 //! Each figure is a maximum over the joint box. The method: the box sampled on a grid of

@@ -5,17 +5,8 @@
 
 use excavator_control::Machine;
 use excavator_model::ReferenceModel;
+use excavator_model::regressor::sample_states;
 use nalgebra::Vector3;
-
-/// A small deterministic generator: the states are the same on every run.
-struct Lcg(u64);
-
-impl Lcg {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 fn model(path: &str) -> ReferenceModel {
     let full = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(path);
@@ -25,7 +16,6 @@ fn model(path: &str) -> ReferenceModel {
 
 #[test]
 fn the_regressor_times_the_parameters_is_the_dynamics() {
-    let mut rng = Lcg(7);
     let specs = [
         "machine-specs/pc05.yaml",
         "machine-specs/mini.yaml",
@@ -38,11 +28,7 @@ fn the_regressor_times_the_parameters_is_the_dynamics() {
     for path in specs {
         let m = model(path);
         let pi = m.inertial_parameters();
-        let l = *m.limits();
-        for _ in 0..200 {
-            let q = Vector3::from_fn(|i, _| l.lower[i] + (l.upper[i] - l.lower[i]) * rng.unit());
-            let qd = Vector3::from_fn(|_, _| 2.0 * rng.unit() - 1.0);
-            let qdd = Vector3::from_fn(|_, _| 4.0 * rng.unit() - 2.0);
+        for (q, qd, qdd) in sample_states(&m, 200, 7) {
             let dynamics = m.inertia_matrix(&q) * qdd + m.coriolis_matrix(&q, &qd) * qd + m.gravity_vector(&q);
             let linear = m.regressor(&q, &qd, &qdd) * pi;
             let scale = dynamics.norm().max(m.gravity_vector(&q).norm());
@@ -76,7 +62,7 @@ fn each_parameter_moves_the_torques_it_should() {
 /// states they were not found on, and what G leaves out (its null space) moves no torque.
 #[test]
 fn the_base_parameters_explain_every_torque_and_leave_out_only_what_moves_none() {
-    use excavator_model::regressor::{base_parameters, sample_states};
+    use excavator_model::regressor::base_parameters;
     for path in ["machine-specs/pc05.yaml", "machine-specs/large.yaml", "tests/zoo/specs/seed_09.yaml"] {
         let m = model(path);
         let base = base_parameters(&m);

@@ -4,8 +4,9 @@ use std::io::Write;
 use std::path::Path;
 
 use excavator_model::checks::{self, Margins};
-use excavator_model::working_range::{self, DiggingForces, Figure, WorkingRange};
+use excavator_model::working_range::{self, Figure};
 use excavator_spec::LoadedSpec;
+use excavator_spec::ir::DatasheetFigure;
 
 use crate::Failure;
 
@@ -73,9 +74,9 @@ pub fn check(spec: Option<&Path>, format: CheckFormat, diagram: Option<&Path>) -
         other => other?,
     };
     let model = excavator_model::ReferenceModel::new(&loaded.spec);
-    let figures = (working_range::working_range(&model), working_range::digging_forces(&model));
+    let figures = working_range::figures(&model);
     if let Some(path) = diagram {
-        write_diagram(path, &model, &loaded.spec.name, &figures.0)?;
+        write_diagram(path, &model, &loaded.spec.name)?;
     }
     let mut out = std::io::stdout().lock();
     if format == CheckFormat::Json {
@@ -113,29 +114,24 @@ fn margins_json(loaded: &LoadedSpec, margins: &Margins, figures: &Figures) -> se
             }),
         );
     }
-    let (range, forces) = figures;
-    // A figure the linkage cannot reach (no vertical arm inside the limits) is `null`.
-    let value = |f: Option<Figure>| f.map(|f| f.value).filter(|v| v.is_finite());
+    // By the datasheet keys, which a figure the linkage cannot reach (no vertical arm inside
+    // the limits) gives as `null`.
+    let section = |forces: bool| {
+        let values = figures.iter().filter(|(key, _)| key.is_force() == forces);
+        serde_json::Value::Object(
+            values.map(|(key, f)| (key.key().to_owned(), serde_json::json!(f.map(|f| f.value)))).collect(),
+        )
+    };
     serde_json::json!({
         "spec": loaded.source.display,
         "errors": [],
         "stability": { "cylinders": cylinders },
-        "working_range": {
-            "max_digging_reach": value(Some(range.max_digging_reach)),
-            "max_reach_at_ground": value(Some(range.max_reach_at_ground)),
-            "max_digging_depth": value(Some(range.max_digging_depth)),
-            "max_vertical_wall_depth": value(range.max_vertical_wall_depth),
-            "max_cutting_height": value(Some(range.max_cutting_height)),
-            "max_dumping_height": value(Some(range.max_dumping_height)),
-        },
-        "digging_forces": {
-            "bucket_digging_force": value(Some(forces.bucket_digging_force)),
-            "arm_digging_force": value(Some(forces.arm_digging_force)),
-        },
+        "working_range": section(false),
+        "digging_forces": section(true),
     })
 }
 
-type Figures = (WorkingRange, DiggingForces);
+type Figures = [(DatasheetFigure, Option<Figure>)];
 
 /// One diagnostic as `check --format json` reports it.
 fn error_json(d: &excavator_spec::Diagnostic) -> serde_json::Value {
@@ -152,14 +148,9 @@ fn error_json(d: &excavator_spec::Diagnostic) -> serde_json::Value {
 const DIAGRAM_SIZE: (u32, u32) = (1100, 900);
 
 /// Draws the diagram into `path`: PNG for a name ending in `.png`, SVG otherwise.
-fn write_diagram(
-    path: &Path,
-    model: &excavator_model::ReferenceModel,
-    name: &str,
-    range: &WorkingRange,
-) -> Result<(), Failure> {
+fn write_diagram(path: &Path, model: &excavator_model::ReferenceModel, name: &str) -> Result<(), Failure> {
     use excavator_sim::report::{diagram, plots};
-    let figure = diagram::diagram(model, name, range);
+    let figure = diagram::diagram_of(model, name);
     let drawn = plots::render_sized(&figure, DIAGRAM_SIZE).map_err(Failure::Run)?;
     let png = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
     let wanted = if png { ".png" } else { ".svg" };
@@ -170,35 +161,35 @@ fn write_diagram(
         .map_err(|e| Failure::Usage(format!("{}: cannot write the diagram: {e}", path.display())))
 }
 
-/// The datasheet figures, as `check` prints them.
-fn figures_text((range, forces): &Figures) -> String {
-    let deg = |q: &[f64; 3]| {
-        let [a, b, c] = q.map(working_range::degrees);
-        format!("(boom {a}, arm {b}, bucket {c} deg)")
-    };
-    let metres = |name: &str, f: Option<Figure>| match f {
-        Some(f) if f.value.is_finite() => format!("  {name:<24} {:>8.3} m at {}\n", f.value, deg(&f.pose)),
-        _ => format!("  {name:<24}      n/a (not reachable inside the joint limits)\n"),
-    };
-    // A force depends on its own joint and those outboard of it only.
-    let newtons = |name: &str, f: Figure, from: usize| {
-        let joints = ["boom", "arm", "bucket"];
-        let at: Vec<String> =
-            (from..3).map(|j| format!("{} {}", joints[j], working_range::degrees(f.pose[j]))).collect();
-        format!("  {name:<24} {:>8.2} kN at ({} deg)\n", f.value / 1e3, at.join(", "))
-    };
+/// The datasheet figures, as `check` prints them: each named by its key, at its pose (a
+/// force at the joints it depends on: its own and those outboard of it).
+fn figures_text(figures: &Figures) -> String {
+    let joints = ["boom", "arm", "bucket"];
     let mut s = String::from(
         "working range (ISO 7135's terms, the bucket tip; docs/conventions.md, \"working range and digging forces\")\n",
     );
-    s += &metres("max digging reach", Some(range.max_digging_reach));
-    s += &metres("max reach at ground", Some(range.max_reach_at_ground));
-    s += &metres("max digging depth", Some(range.max_digging_depth));
-    s += &metres("max vertical wall depth", range.max_vertical_wall_depth);
-    s += &metres("max cutting height", Some(range.max_cutting_height));
-    s += &metres("max dumping height", Some(range.max_dumping_height));
-    s += "digging forces (ISO 6015's terms, at the relief pressure, at the tip)\n";
-    s += &newtons("bucket digging force", forces.bucket_digging_force, 2);
-    s += &newtons("arm digging force", forces.arm_digging_force, 1);
+    let mut forces_begun = false;
+    for (key, f) in figures {
+        if key.is_force() && !forces_begun {
+            s += "digging forces (ISO 6015's terms, at the relief pressure, at the tip)\n";
+            forces_begun = true;
+        }
+        let name = key.key().replace('_', " ");
+        let Some(f) = f else {
+            s += &format!("  {name:<24}      n/a (not reachable inside the joint limits)\n");
+            continue;
+        };
+        let from = match key {
+            DatasheetFigure::BucketDiggingForce => 2,
+            DatasheetFigure::ArmDiggingForce => 1,
+            _ => 0,
+        };
+        let at: Vec<String> =
+            (from..3).map(|j| format!("{} {}", joints[j], working_range::degrees(f.pose[j]))).collect();
+        let (value, unit) =
+            if key.is_force() { (format!("{:>8.2}", f.value / 1e3), "kN") } else { (format!("{:>8.3}", f.value), "m") };
+        s += &format!("  {name:<24} {value} {unit} at ({} deg)\n", at.join(", "));
+    }
     s
 }
 

@@ -15,6 +15,7 @@
 #![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 
 pub mod diagnostics;
+pub mod edit;
 pub mod geometry;
 pub mod names;
 pub mod plausible;

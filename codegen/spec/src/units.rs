@@ -201,6 +201,16 @@ pub fn quantity_as(text: &str, expected: Dimension) -> Result<f64, String> {
     }
 }
 
+/// `"60 mm"` → (60, `"mm"`, 0.001): the number as written, its unit and the unit's factor
+/// to SI (1 for a bare number), for rewriting a value in the unit it was given in.
+pub fn split_quantity(text: &str) -> Result<(f64, &str, f64), String> {
+    let t = text.trim();
+    let (number, rest) = split_number(t).ok_or_else(|| "does not start with a number".to_owned())?;
+    let unit = rest.trim();
+    let factor = if unit.is_empty() { 1.0 } else { parse_unit(unit)?.0 };
+    Ok((number, unit, factor))
+}
+
 /// Splits a leading decimal number (`-1.5e-3`, `+2`, `.5`, `−10` with a Unicode minus) from
 /// the rest.
 fn split_number(t: &str) -> Option<(f64, &str)> {

@@ -273,6 +273,32 @@ fn describe(machine: &str, args: &RunArgs, s: &Scenario, rec: &Recording) -> Str
     )
 }
 
+/// The spec of the plant a perturbed run simulated, `plant.yaml`, and a copy of the URDF
+/// it reads (`plant.urdf`), so that the folder is self-contained.
+fn plant_files(args: &RunArgs, p: &Perturbation) -> Result<Vec<(&'static str, &'static str, String)>, Failure> {
+    let (loaded, urdf) = match (&args.machine.machine, &args.machine.spec) {
+        (_, Some(path)) => {
+            let (loaded, _) = crate::spec_arg::load(Some(path))?;
+            let urdf = match loaded.files.get(1) {
+                Some(f) => Some(std::fs::read_to_string(f).map_err(|e| {
+                    Failure::Run(format!("{}: cannot read the URDF again for plant.yaml: {e}", f.display()))
+                })?),
+                None => None,
+            };
+            (loaded, urdf)
+        }
+        (name, None) => {
+            let built_in = crate::machines::find(name.as_deref().unwrap_or("pc05"))?;
+            (crate::spec_arg::load_built_in(built_in)?.0, built_in.files.first().map(|f| f.1.to_owned()))
+        }
+    };
+    let yaml = excavator_sim::plant_spec::plant_yaml(&loaded, p, urdf.as_ref().map(|_| "plant.urdf"))
+        .map_err(|e| Failure::Run(format!("plant.yaml: {e}")))?;
+    let mut files = vec![("plant.yaml", "the plant's spec", yaml)];
+    files.extend(urdf.map(|u| ("plant.urdf", "the plant's URDF", u)));
+    Ok(files)
+}
+
 fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
     let s = scenario(args, kind)?;
     // Where the files go is checked before the run; they are written after it.
@@ -286,6 +312,11 @@ fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
     text.push_str(&tables::summary(&summary));
     write_recording(&rec, &mut outputs, "simulation", !args.no_plots)?;
     outputs.write("summary.txt", "summary", text.as_bytes())?;
+    if !s.perturbation.is_none() {
+        for (name, what, text) in plant_files(args, &s.perturbation)? {
+            outputs.write(name, what, text.as_bytes())?;
+        }
+    }
     let files = outputs.commit()?;
     let mut out = std::io::stdout().lock();
     let simulated = rec.samples.len() as f64 * rec.sample_time;

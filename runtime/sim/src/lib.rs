@@ -6,6 +6,7 @@
 #![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 
 pub mod plant;
+pub mod plant_spec;
 pub mod report;
 pub mod rng;
 pub mod run;

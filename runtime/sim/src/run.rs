@@ -3,7 +3,7 @@
 
 use excavator_control::cascade::Output;
 use excavator_control::{
-    Cascade, ControllerGains, HybridCascade, ImpedanceCascade, Machine, PositionCascade, TipReference, Vector3,
+    Cascade, ControllerGains, HybridCascade, ImpedanceCascade, Machine, PositionCascade, Sensors, TipReference, Vector3,
 };
 
 use crate::plant::{Contact, Plant, PlantError};
@@ -99,6 +99,9 @@ pub struct Sample {
     pub sliding: Vector3<f64>,
     pub head_pressures: [f64; 3],
     pub rod_pressures: [f64; 3],
+    /// What the sensors read this sample (quantised angles, noisy forces and pressures):
+    /// the controller's inputs, and what identification from a log has to work with.
+    pub readings: Sensors,
     pub contact: Contact,
     pub payload: f64,
     pub supply_energy: f64,
@@ -170,6 +173,7 @@ pub fn run<C: Machine, P: Machine>(
             sliding: controller.impedance_sliding(),
             head_pressures: plant.state.p1,
             rod_pressures: plant.state.p2,
+            readings,
             contact: plant.contact(),
             payload: plant.state.payload,
             supply_energy: plant.energy.supply - plant.energy.tank,

@@ -55,6 +55,10 @@ fn columns() -> Vec<Column> {
     per_cylinder(&mut c, "load_force_hat", "N", |s, i| s.load_force_estimates[i]);
     per_cylinder(&mut c, "p_head", "Pa", |s, i| s.head_pressures[i]);
     per_cylinder(&mut c, "p_rod", "Pa", |s, i| s.rod_pressures[i]);
+    per_cylinder(&mut c, "q_meas", "rad", |s, i| s.readings.joint_angles[i]);
+    per_cylinder(&mut c, "ram_force_meas", "N", |s, i| s.readings.ram_forces[i]);
+    per_cylinder(&mut c, "p_head_meas", "Pa", |s, i| s.readings.head_pressures[i]);
+    per_cylinder(&mut c, "p_rod_meas", "Pa", |s, i| s.readings.rod_pressures[i]);
     per_cylinder(&mut c, "u", "V", |s, i| s.valve_voltages[i]);
     per_cylinder(&mut c, "cylinder_surface", "m/s^2", |s, i| s.cylinder_surfaces[i]);
     c.extend([

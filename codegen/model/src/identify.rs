@@ -13,7 +13,9 @@ use excavator_control::Machine;
 use nalgebra::{SMatrix, SVector, Vector3};
 
 use crate::ReferenceModel;
-use crate::regressor::{BaseParameters, PER_LINK, base_parameters};
+use excavator_spec::ir::LinkInertia;
+
+use crate::regressor::{BaseParameters, InertialParameters, PER_LINK, base_parameters};
 
 /// Base inertial parameters (9 for the planar three-link chain) and two friction parameters
 /// per cylinder.
@@ -29,6 +31,16 @@ pub struct Sample {
     pub qd: Vector3<f64>,
     pub qdd: Vector3<f64>,
     pub torque: Vector3<f64>,
+    /// How much each joint's row counts (1 normally, 0 to leave it out: a piston too slow
+    /// for the Coulomb model, whose static friction is anything up to breakaway).
+    pub weight: [f64; 3],
+}
+
+impl Sample {
+    /// A sample whose three rows all count.
+    pub fn new(q: Vector3<f64>, qd: Vector3<f64>, qdd: Vector3<f64>, torque: Vector3<f64>) -> Sample {
+        Sample { q, qd, qdd, torque, weight: [1.0; 3] }
+    }
 }
 
 /// What was identified.
@@ -118,6 +130,12 @@ fn rows(model: &ReferenceModel, base: &BaseParameters, s: &Sample) -> SMatrix<f6
     out
 }
 
+/// τ predicted by identified unknowns `x` (as [`Identified::estimate`]) at a sample's state.
+pub fn predict(model: &ReferenceModel, base: &BaseParameters, x: &[f64], s: &Sample) -> Vector3<f64> {
+    let x = SVector::<f64, UNKNOWNS>::from_fn(|k, _| x.get(k).copied().unwrap_or(0.0));
+    rows(model, base, s) * x
+}
+
 /// Weighted least squares of `samples` on the model's structure.
 pub fn identify(model: &ReferenceModel, samples: &[Sample]) -> Result<Identified, IdentifyError> {
     let base = base_parameters(model);
@@ -134,8 +152,9 @@ pub fn identify(model: &ReferenceModel, samples: &[Sample]) -> Result<Identified
             let w = rows(model, &base, s);
             for i in 0..3 {
                 let row = w.row(i).transpose();
-                normal += row * row.transpose() * weights[i];
-                rhs += row * (s.torque[i] * weights[i]);
+                let w = weights[i] * s.weight[i];
+                normal += row * row.transpose() * w;
+                rhs += row * (s.torque[i] * w);
             }
         }
         (normal, rhs)
@@ -197,14 +216,15 @@ pub fn identify(model: &ReferenceModel, samples: &[Sample]) -> Result<Identified
         (SVector::<f64, UNKNOWNS>::from_fn(|k, _| x[k] / scale[k]), inverse)
     };
     let residuals = |x: &SVector<f64, UNKNOWNS>| {
-        let mut sum = [0.0; 3];
+        let (mut sum, mut count) = ([0.0; 3], [0.0; 3]);
         for s in samples {
             let e = s.torque - rows(model, &base, s) * x;
             for i in 0..3 {
-                sum[i] += e[i] * e[i];
+                sum[i] += s.weight[i] * e[i] * e[i];
+                count[i] += s.weight[i];
             }
         }
-        sum.map(|v| (v / samples.len() as f64).sqrt())
+        [0, 1, 2].map(|i| if count[i] > 0.0 { (sum[i] / count[i]).sqrt() } else { 0.0 })
     };
     let (first, _) = estimate_with([1.0; 3]);
     let rms = residuals(&first);
@@ -221,4 +241,101 @@ pub fn identify(model: &ReferenceModel, samples: &[Sample]) -> Result<Identified
         condition_number,
         residual_rms,
     })
+}
+
+/// The share of a link's inertia about its joint that [`physical`] keeps about its centre
+/// of mass at least, when it has to raise a mass: a rigid body has I_c > 0, and a link of
+/// finite size a good deal more.
+pub const MIN_CENTROIDAL_SHARE: f64 = 0.01;
+
+/// Mass properties recovered from base parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Physical {
+    pub links: [LinkInertia; 3],
+    /// The links whose mass had to be raised from the prior's for a rigid body to have the
+    /// identified first moment and inertia: (link, prior kg, new kg).
+    pub raised: Vec<(usize, f64, f64)>,
+}
+
+/// π of mass properties (as [`crate::regressor::parameters`] of a chain).
+fn parameters_of(links: &[LinkInertia; 3]) -> InertialParameters {
+    let mut pi = InertialParameters::zeros();
+    for (k, l) in links.iter().enumerate() {
+        let [x, z] = l.centre_of_mass;
+        pi[PER_LINK * k] = l.mass;
+        pi[PER_LINK * k + 1] = l.mass * x;
+        pi[PER_LINK * k + 2] = l.mass * z;
+        pi[PER_LINK * k + 3] = l.pitch_inertia + l.mass * (x * x + z * z);
+    }
+    pi
+}
+
+/// Mass properties with the base parameters `pi_b` (the first entries of
+/// [`Identified::estimate`]), physically consistent. What joint torques cannot determine
+/// (for a planar chain, every link's mass: it groups into the first moment and inertia of
+/// the link before it) comes from `prior`, the spec's; a mass is raised above the prior's
+/// only as far as a rigid body with the identified first moment h and inertia J_O about the
+/// joint needs, I_c = J_O − |h|²/m ≥ [`MIN_CENTROIDAL_SHARE`]·J_O. Fails, naming the link,
+/// where no mass can make the estimate a rigid body's (J_O ≤ 0, or an identified mass ≤ 0).
+pub fn physical(base: &BaseParameters, pi_b: &[f64], prior: &[LinkInertia; 3]) -> Result<Physical, String> {
+    let r = base.columns.len();
+    if pi_b.len() < r {
+        return Err(format!("{} base parameters given, {r} needed", pi_b.len()));
+    }
+    let dropped: Vec<usize> = (0..12).filter(|j| !base.columns.contains(j)).collect();
+    // G_kept·π_kept = π_B − G_dropped·π_dropped, for π_dropped as given.
+    // Padded to 12 × 12 with the identity beyond r.
+    let kept = SMatrix::<f64, 12, 12>::from_fn(|i, c| match (i < r, c < r) {
+        (true, true) => base.grouping[(i, base.columns[c])],
+        _ => f64::from(u8::from(i == c)),
+    });
+    let lu = kept.lu();
+    let complete = |pi: &mut InertialParameters| -> Result<(), String> {
+        let rhs = SVector::<f64, 12>::from_fn(|i, _| {
+            if i < r { pi_b[i] - dropped.iter().map(|&j| base.grouping[(i, j)] * pi[j]).sum::<f64>() } else { 0.0 }
+        });
+        let x = lu.solve(&rhs).ok_or("the base parameters' grouping is singular")?;
+        for (c, &j) in base.columns.iter().enumerate() {
+            pi[j] = x[c];
+        }
+        Ok(())
+    };
+    let mut pi = parameters_of(prior);
+    complete(&mut pi)?;
+    let mut raised = Vec::new();
+    // A link's own h and J_O group only the masses of the links after it: bucket first.
+    for k in (0..3).rev() {
+        let (h2, j_o) = (pi[PER_LINK * k + 1].powi(2) + pi[PER_LINK * k + 2].powi(2), pi[PER_LINK * k + 3]);
+        let name = LINKS[k];
+        if j_o <= 0.0 {
+            return Err(format!(
+                "the {name}'s inertia about its joint came out {j_o:.4} kg m^2, which no rigid body has: the log does not determine it"
+            ));
+        }
+        let m = pi[PER_LINK * k];
+        if m <= 0.0 {
+            return Err(format!("the {name}'s mass came out {m:.4} kg"));
+        }
+        let needed = h2 / ((1.0 - MIN_CENTROIDAL_SHARE) * j_o);
+        if needed > m {
+            if !dropped.contains(&(PER_LINK * k)) {
+                return Err(format!(
+                    "the {name}'s identified mass {m:.4} kg is too small for its identified first moment and inertia"
+                ));
+            }
+            pi[PER_LINK * k] = needed;
+            raised.push((k, m, needed));
+            complete(&mut pi)?;
+        }
+    }
+    let links = [0, 1, 2].map(|k| {
+        let m = pi[PER_LINK * k];
+        let c = [pi[PER_LINK * k + 1] / m, pi[PER_LINK * k + 2] / m];
+        LinkInertia {
+            mass: m,
+            centre_of_mass: c,
+            pitch_inertia: pi[PER_LINK * k + 3] - m * (c[0] * c[0] + c[1] * c[1]),
+        }
+    });
+    Ok(Physical { links, raised })
 }

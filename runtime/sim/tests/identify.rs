@@ -55,12 +55,12 @@ fn samples(
         .map(|k| {
             let q = s[k].joint_angles;
             let arms = model.moment_arms(&q);
-            Sample {
+            Sample::new(
                 q,
-                qd: s[k].joint_velocities,
-                qdd: (s[k + 1].joint_velocities - s[k - 1].joint_velocities) / (2.0 * dt),
-                torque: Vector3::from_fn(|i, _| arms[i] * ram_force(&s[k], i)),
-            }
+                s[k].joint_velocities,
+                (s[k + 1].joint_velocities - s[k - 1].joint_velocities) / (2.0 * dt),
+                Vector3::from_fn(|i, _| arms[i] * ram_force(&s[k], i)),
+            )
         })
         .collect()
 }

@@ -14,7 +14,7 @@ use crate::ir::LinkInertia;
 use crate::units::split_quantity;
 
 /// What to do to the number at a path.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Change {
     /// Multiply it, keeping its unit.
     Scale(f64),
@@ -22,7 +22,7 @@ pub enum Change {
     /// significant digits.
     Set { si: f64, digits: usize },
     /// Replace it by this text (a file name), as is.
-    Text(&'static str),
+    Text(String),
 }
 
 /// One number to change.
@@ -64,8 +64,8 @@ struct Node {
 /// edited and why. No edit is applied unless all can be.
 pub fn apply(text: &str, edits: &[Edit], insertions: &[Insertion]) -> Result<String, String> {
     let nodes = index(text)?;
-    // (start, end, replacement, note with the old value) per edit.
-    let mut spans: Vec<(usize, usize, String, String)> = Vec::new();
+    // (start, end, replacement, (note, the old value)) per edit.
+    let mut spans: Vec<(usize, usize, String, (String, String))> = Vec::new();
     for e in edits {
         let node = nodes.get(&e.path).ok_or_else(|| format!("{}: the spec has no value there", e.path))?;
         let old = node
@@ -75,18 +75,18 @@ pub fn apply(text: &str, edits: &[Edit], insertions: &[Insertion]) -> Result<Str
         let quantity =
             || split_quantity(old).map_err(|why| format!("{}: {old:?} is not a number with a unit ({why})", e.path));
         let with_unit = |value: String, unit: &str| if unit.is_empty() { value } else { format!("{value} {unit}") };
-        let new = match e.change {
-            Change::Text(text) => text.to_owned(),
-            Change::Scale(k) => {
+        let new = match &e.change {
+            Change::Text(text) => text.clone(),
+            &Change::Scale(k) => {
                 let (number, unit, _) = quantity()?;
                 with_unit(significant(number * k, 10), unit)
             }
-            Change::Set { si, digits } => {
+            &Change::Set { si, digits } => {
                 let (_, unit, factor) = quantity()?;
                 with_unit(significant(si / factor, digits), unit)
             }
         };
-        spans.push((node.start, node.start + old.len(), new, format!("{}, was {old}", e.note)));
+        spans.push((node.start, node.start + old.len(), new, (e.note.clone(), old.to_owned())));
     }
     spans.sort_by_key(|s| s.0);
     if let Some(w) = spans.windows(2).find(|w| w[0].0 == w[1].0) {
@@ -142,7 +142,7 @@ fn render_insertion(first_entry_line: &str, ins: &Insertion) -> String {
 }
 
 /// The line with its spans replaced and its comment saying what changed.
-fn rewrite_line(line: &str, at: usize, spans: &[&(usize, usize, String, String)]) -> String {
+fn rewrite_line(line: &str, at: usize, spans: &[&(usize, usize, String, (String, String))]) -> String {
     let (body, newline) = match line.strip_suffix('\n') {
         Some(b) => (b, "\n"),
         None => (line, ""),
@@ -165,7 +165,15 @@ fn rewrite_line(line: &str, at: usize, spans: &[&(usize, usize, String, String)]
     let column = comment_at.map_or(0, |i| body[..=i].chars().count());
     let width = new.chars().count();
     new.push_str(&" ".repeat(column.saturating_sub(width).max(2)));
-    let notes: Vec<&str> = spans.iter().map(|s| s.3.as_str()).collect();
+    // "note, was a, b" for the values of one note, "; " between notes.
+    let mut notes: Vec<(String, Vec<&str>)> = Vec::new();
+    for s in spans {
+        match notes.last_mut() {
+            Some((note, olds)) if *note == s.3.0 => olds.push(&s.3.1),
+            _ => notes.push((s.3.0.clone(), vec![&s.3.1])),
+        }
+    }
+    let notes: Vec<String> = notes.iter().map(|(n, olds)| format!("{n}, was {}", olds.join(", "))).collect();
     let mut marked = format!("{new}# {}", notes.join("; "));
     if let Some(c) = comment.filter(|c| !c.is_empty()) {
         marked.push_str(". ");
@@ -410,6 +418,17 @@ cylinders:
         });
         let out = apply(DOC, &edits, &[]).unwrap();
         assert!(out.contains("    centre_of_mass: [0.5 m, 1.5 m]  # x0, was 0.923 m; x1, was 0.346 m\n"), "{out}");
+    }
+
+    #[test]
+    fn values_of_one_note_share_it() {
+        let edits = [0, 1].map(|i| Edit {
+            path: format!("linkage.boom.centre_of_mass[{i}]"),
+            change: Change::Scale(2.0),
+            note: "fit".into(),
+        });
+        let out = apply(DOC, &edits, &[]).unwrap();
+        assert!(out.contains("    centre_of_mass: [1.846 m, 0.692 m]  # fit, was 0.923 m, 0.346 m\n"), "{out}");
     }
 
     #[test]

@@ -6,6 +6,7 @@
 mod can_commands;
 mod eval;
 mod expand;
+mod identify;
 mod machines;
 mod new_machine;
 mod output;
@@ -89,6 +90,12 @@ enum Command {
     },
     #[command(flatten)]
     Sim(simulate::SimCommand),
+    /// Fit the links' mass properties and the cylinders' friction to a logged run (a
+    /// `simulate` CSV, best of `--task excite`): weighted least squares on the dynamics'
+    /// regressor, each estimate with its standard error, the condition number and the
+    /// torque prediction error on a held-out part of the log. A log that does not excite
+    /// the parameters is refused, naming them.
+    Identify(identify::IdentifyArgs),
     #[command(flatten)]
     Can(can_commands::CanCommand),
 }
@@ -123,6 +130,7 @@ fn main() -> ExitCode {
         Some(Command::New { name, urdf }) => new_machine::new_machine(&name, urdf.as_deref()),
         Some(Command::Urdf { spec }) => spec_arg::urdf(&spec),
         Some(Command::Sim(command)) => simulate::run(command),
+        Some(Command::Identify(args)) => identify::identify(&args),
         Some(Command::Can(command)) => can_commands::run(command),
     };
     // What is still buffered for stdout goes now, so that a failure to write it is reported

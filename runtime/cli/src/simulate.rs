@@ -10,6 +10,7 @@ use excavator_sim::report::{self, metrics, plots, tables};
 use excavator_sim::run::{ControllerKind, Recording};
 use excavator_sim::scenario::{self, Perturbation, Scenario};
 use excavator_sim::soil;
+use excavator_spec::LoadedSpec;
 use excavator_spec::ir::MachineSpec;
 
 use crate::Failure;
@@ -273,25 +274,31 @@ fn describe(machine: &str, args: &RunArgs, s: &Scenario, rec: &Recording) -> Str
     )
 }
 
-/// The spec of the plant a perturbed run simulated, `plant.yaml`, and a copy of the URDF
-/// it reads (`plant.urdf`), so that the folder is self-contained.
-fn plant_files(args: &RunArgs, p: &Perturbation) -> Result<Vec<(&'static str, &'static str, String)>, Failure> {
-    let (loaded, urdf) = match (&args.machine.machine, &args.machine.spec) {
+/// The spec a command names, loaded and checked, with the text of the URDF it reads (to
+/// copy beside a spec written from it, so that the folder is self-contained).
+pub(crate) fn spec_with_urdf(machine: &MachineArg) -> Result<(LoadedSpec, Option<String>), Failure> {
+    match (&machine.machine, &machine.spec) {
         (_, Some(path)) => {
             let (loaded, _) = crate::spec_arg::load(Some(path))?;
             let urdf = match loaded.files.get(1) {
                 Some(f) => Some(std::fs::read_to_string(f).map_err(|e| {
-                    Failure::Run(format!("{}: cannot read the URDF again for plant.yaml: {e}", f.display()))
+                    Failure::Run(format!("{}: cannot read the URDF again to copy it: {e}", f.display()))
                 })?),
                 None => None,
             };
-            (loaded, urdf)
+            Ok((loaded, urdf))
         }
         (name, None) => {
             let built_in = crate::machines::find(name.as_deref().unwrap_or("pc05"))?;
-            (crate::spec_arg::load_built_in(built_in)?.0, built_in.files.first().map(|f| f.1.to_owned()))
+            Ok((crate::spec_arg::load_built_in(built_in)?.0, built_in.files.first().map(|f| f.1.to_owned())))
         }
-    };
+    }
+}
+
+/// The spec of the plant a perturbed run simulated, `plant.yaml`, and a copy of the URDF
+/// it reads (`plant.urdf`).
+fn plant_files(args: &RunArgs, p: &Perturbation) -> Result<Vec<(&'static str, &'static str, String)>, Failure> {
+    let (loaded, urdf) = spec_with_urdf(&args.machine)?;
     let yaml = excavator_sim::plant_spec::plant_yaml(&loaded, p, urdf.as_ref().map(|_| "plant.urdf"))
         .map_err(|e| Failure::Run(format!("plant.yaml: {e}")))?;
     let mut files = vec![("plant.yaml", "the plant's spec", yaml)];

@@ -140,3 +140,111 @@ fn bad_arguments_exit_2_with_a_message() {
         assert!(stderr(&o).contains(message), "{args:?}: expected {message:?} in\n{}", stderr(&o));
     }
 }
+
+/// A perturbed excitation run of `machine` in `dir`: its CSV and `plant.yaml`.
+fn excitation_run(dir: &Path, machine: &str) {
+    let args = [
+        "simulate",
+        "--machine",
+        machine,
+        "--task",
+        "excite",
+        "--soil",
+        "none",
+        "--no-plots",
+        "--perturb",
+        "mass=+20%,friction=+50%",
+        "--out",
+        "run",
+    ];
+    let o = excavator_in(dir, &args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("wrote run/plant.yaml"), "{}", stdout(&o));
+}
+
+#[test]
+fn an_excitation_run_is_identified_and_written_back_into_the_spec() {
+    let dir = scratch("identify-pc05");
+    excitation_run(&dir, "pc05");
+    let o = excavator_in(&dir, &["identify", "run/simulation.csv", "--machine", "pc05", "--out", "fit.yaml"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    for expected in [
+        "condition number 11",
+        "boom cylinder viscous friction",
+        "held-out torque prediction error (RMS): boom",
+        "wrote fit.yaml (it passes `excavator check`)",
+    ] {
+        assert!(out.contains(expected), "no {expected:?} in\n{out}");
+    }
+    let fit = std::fs::read_to_string(dir.join("fit.yaml")).unwrap_or_else(|e| panic!("{e}"));
+    // The spec's own comments stay; each changed value says where it came from.
+    assert!(fit.starts_with("# Komatsu PC05-7 (1.5 t)"), "{fit}");
+    assert!(fit.contains("# identified from simulation.csv (± "), "{fit}");
+    assert!(fit.contains(", was 200 N. EST: 50-60 mm bore mobile cylinders (§1.2)"), "{fit}");
+    // The plant's spec and the fitted one both pass `check`.
+    for spec in ["fit.yaml", "run/plant.yaml"] {
+        let c = excavator_in(&dir, &["check", spec]);
+        assert_eq!(c.status.code(), Some(0), "{spec}: {}", stderr(&c));
+    }
+}
+
+#[test]
+fn a_urdf_machine_is_identified_into_its_sidecar() {
+    let dir = scratch("identify-mini");
+    excitation_run(&dir, "mini");
+    assert!(dir.join("run/plant.urdf").is_file(), "the plant's URDF is copied beside plant.yaml");
+    let o = excavator_in(&dir, &["identify", "run/simulation.csv", "--spec", "run/plant.yaml", "--out", "fit.yaml"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("wrote fit.urdf"), "{}", stdout(&o));
+    let fit = std::fs::read_to_string(dir.join("fit.yaml")).unwrap_or_else(|e| panic!("{e}"));
+    assert!(fit.contains("  urdf: fit.urdf"), "{fit}");
+    assert!(fit.contains("boom: { mass: "), "the sidecar's inertias are rewritten in place:\n{fit}");
+    let c = excavator_in(&dir, &["check", "fit.yaml"]);
+    assert_eq!(c.status.code(), Some(0), "{}", stderr(&c));
+}
+
+#[test]
+fn a_log_that_does_not_excite_the_parameters_is_refused_naming_them() {
+    let dir = scratch("identify-still");
+    // The excite task holds the arm still for its first 1.5 s.
+    let o = excavator_in(
+        &dir,
+        &["simulate", "--task", "excite", "--soil", "none", "--no-plots", "--duration", "1.2", "--out", "run"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = excavator_in(&dir, &["identify", "run/simulation.csv"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("run/simulation.csv: the fitted part of the log does not move the boom's piston (never faster than 0.03 m/s) or the arm's"),
+        "{err}"
+    );
+    assert!(err.contains("log a run that moves every joint back and forth"), "{err}");
+}
+
+#[test]
+fn bad_logs_and_identify_arguments_are_errors_with_their_place() {
+    let dir = scratch("identify-bad");
+    excitation_run(&dir, "pc05");
+    let csv = std::fs::read_to_string(dir.join("run/simulation.csv")).unwrap_or_else(|e| panic!("{e}"));
+    let mut lines: Vec<&str> = csv.lines().collect();
+    lines[2] = "0.01,free,1,2";
+    std::fs::write(dir.join("truncated.csv"), lines.join("\n")).unwrap_or_else(|e| panic!("{e}"));
+    std::fs::write(dir.join("other.csv"), "a,b\n1,2\n").unwrap_or_else(|e| panic!("{e}"));
+    let cases: &[(&[&str], i32, &str)] = &[
+        (&["identify", "truncated.csv"], 1, "truncated.csv:3:1: 4 fields, the header has"),
+        (&["identify", "other.csv"], 1, "other.csv:1:1: no column \"time [s]\""),
+        (&["identify", "missing.csv"], 2, "missing.csv: cannot read the log"),
+        (&["identify", "run/simulation.csv", "--cutoff", "0"], 2, "--cutoff: must be a positive frequency"),
+        (&["identify", "run/simulation.csv", "--cutoff", "60"], 1, "a 60 Hz cutoff needs samples faster than"),
+        (&["identify", "run/simulation.csv", "--held-out", "1"], 2, "--held-out: must be a share from 0 to 0.9"),
+        (&["identify", "run/simulation.csv", "--torque", "strain"], 2, "invalid value 'strain' for '--torque"),
+        (&["identify", "run/simulation.csv", "--out", "no-dir/fit.yaml"], 1, "no-dir/fit.yaml: cannot write"),
+    ];
+    for (args, code, expected) in cases {
+        let o = excavator_in(&dir, args);
+        assert_eq!(o.status.code(), Some(*code), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(expected), "{args:?}: no {expected:?} in\n{}", stderr(&o));
+    }
+}

@@ -5,6 +5,7 @@
 
 #![cfg_attr(not(test), warn(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
 
+pub mod identification;
 pub mod plant;
 pub mod plant_spec;
 pub mod report;

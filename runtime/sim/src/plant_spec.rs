@@ -10,7 +10,7 @@ use crate::scenario::Perturbation;
 
 /// The spec text of `loaded` perturbed by `p`. `urdf` renames the URDF the linkage is read
 /// from (the caller writes a copy of it beside the result).
-pub fn plant_yaml(loaded: &LoadedSpec, p: &Perturbation, urdf: Option<&'static str>) -> Result<String, String> {
+pub fn plant_yaml(loaded: &LoadedSpec, p: &Perturbation, urdf: Option<&str>) -> Result<String, String> {
     let note = |changes: &[(&str, f64)]| {
         let parts: Vec<String> =
             changes.iter().filter(|c| c.1 != 0.0).map(|(n, v)| format!("{n} {:+}%", v * 100.0)).collect();
@@ -38,7 +38,7 @@ pub fn plant_yaml(loaded: &LoadedSpec, p: &Perturbation, urdf: Option<&'static s
     }
     scale("hydraulics.bulk_modulus".into(), p.bulk_modulus, "bulk modulus");
     if let Some(name) = urdf.filter(|_| loaded.index.contains("linkage.urdf")) {
-        edits.push(Edit { path: "linkage.urdf".into(), change: Change::Text(name), note: "a copy".into() });
+        edits.push(Edit { path: "linkage.urdf".into(), change: Change::Text(name.to_owned()), note: "a copy".into() });
     }
     edit::apply(&loaded.source.text, &edits, &insertions)
 }

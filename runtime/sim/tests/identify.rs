@@ -111,3 +111,60 @@ fn an_excitation_run_identifies_a_heavier_plant_from_rod_forces_and_from_pressur
         assert!((viscous / c.friction.viscous - 1.0).abs() < 0.1, "cylinder {i}: viscous {viscous} N s/m");
     }
 }
+
+/// The target, from the CSV a `simulate` run writes and its sensors' readings
+/// (12-bit encoders, 0.2 bar of pressure noise), over three noise seeds: a plant 20 %
+/// heavier with 50 % more friction than the spec, identified to within 3 % (D, G) and 10 %
+/// (friction), its held-out torques predicted to within a few per cent.
+#[test]
+fn the_csv_of_a_noisy_excitation_run_identifies_the_plant() {
+    use excavator_sim::identification::{Settings, identify_log, log::read_csv};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../machine-specs/pc05.yaml");
+    let spec = excavator_spec::load(&path, "pc05.yaml").unwrap_or_else(|d| panic!("{d}")).spec;
+    let model = ReferenceModel::new(&spec);
+    let p = Perturbation { mass: 0.2, inertia: 0.2, friction: 0.5, ..Perturbation::default() };
+    let plant_spec = p.apply(&spec);
+    let plant = ReferenceModel::new(&plant_spec);
+    for seed in [1, 2, 3] {
+        let scenario = Scenario { task: "excite".into(), soil: None, perturbation: p, seed, ..Scenario::default() };
+        let rec = simulate(&model, &spec, &scenario, |_| {}).unwrap_or_else(|e| panic!("{e}"));
+        let mut csv = Vec::new();
+        excavator_sim::report::csv::write(&rec, &mut csv).unwrap();
+        let log = read_csv(std::str::from_utf8(&csv).unwrap(), "run.csv").unwrap_or_else(|e| panic!("{e}"));
+        let report = identify_log(&model, &spec, &log, &Settings::default()).unwrap_or_else(|e| panic!("{e}"));
+        let id = &report.identified;
+        let (d, g, _) = errors(&model, &plant, &id.base, &id.estimate);
+        eprintln!("seed {seed}: condition number {:.1}, D {d:.4}, G {g:.4}", id.condition_number);
+        eprint!("{}", report.describe("run.csv"));
+        assert!(d < 0.03 && g < 0.03, "seed {seed}: D {d} and G {g} off");
+        for (i, c) in plant_spec.cylinders.iter().enumerate() {
+            let (coulomb, viscous) = report.friction[i];
+            assert!((coulomb / c.friction.coulomb - 1.0).abs() < 0.1, "seed {seed}, cylinder {i}: Coulomb {coulomb} N");
+            assert!(
+                (viscous / c.friction.viscous - 1.0).abs() < 0.1,
+                "seed {seed}, cylinder {i}: viscous {viscous} N s/m"
+            );
+        }
+        for i in 0..3 {
+            let share = report.held_out_error[i] / report.held_out_torque[i];
+            assert!(share < 0.05, "seed {seed}, joint {i}: held-out error {share}");
+        }
+    }
+}
+
+/// A log in which the bucket does not move is refused, naming the bucket and only it.
+#[test]
+fn a_log_without_bucket_motion_is_refused_naming_the_bucket() {
+    use excavator_sim::identification::{Settings, identify_log, log::read_csv};
+    let (spec, model, rec, _) = excitation_run();
+    let mut csv = Vec::new();
+    excavator_sim::report::csv::write(&rec, &mut csv).unwrap();
+    let mut log = read_csv(std::str::from_utf8(&csv).unwrap(), "run.csv").unwrap_or_else(|e| panic!("{e}"));
+    let held = log.joint_angles[0][2];
+    for q in &mut log.joint_angles {
+        q[2] = held;
+    }
+    let e = identify_log(&model, &spec, &log, &Settings::default()).unwrap_err().to_string();
+    assert!(e.starts_with("the fitted part of the log does not move the bucket's piston"), "{e}");
+    assert!(!e.contains("boom") && !e.contains("arm's"), "{e}");
+}

@@ -1,0 +1,109 @@
+//! `excavator identify LOG`: fits the spec's link mass properties and cylinder friction to
+//! a logged run and prints them; `--out` writes the spec with them in place. The work is
+//! `excavator_sim::identification`'s; this reads the files and writes the result.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use excavator_model::ReferenceModel;
+use excavator_sim::identification::{Settings, TorqueSource, identify_log, log::read_csv};
+
+use crate::Failure;
+use crate::simulate::{MachineArg, spec_with_urdf};
+
+#[derive(Args, Debug, Clone)]
+pub struct IdentifyArgs {
+    /// The log: a CSV written by `excavator simulate` (its `_meas` columns, what the
+    /// sensors read), best from `--task excite`.
+    pub log: PathBuf,
+    #[command(flatten)]
+    pub machine: MachineArg,
+    /// Where the joint torques come from: `pressures` (A₁P₁ − A₂P₂, which carry the
+    /// cylinders' friction, identified too) or `pins` (the load pins, after friction).
+    #[arg(long, default_value = "pressures", value_parser = ["pressures", "pins"])]
+    pub torque: String,
+    /// The zero-phase low-pass filter's cutoff, Hz.
+    #[arg(long, default_value_t = Settings::default().cutoff)]
+    pub cutoff: f64,
+    /// The share of the log, at its end, left out of the fit to score the prediction.
+    #[arg(long, default_value_t = Settings::default().held_out)]
+    pub held_out: f64,
+    /// Write the spec with the identified values in place (comments and layout kept, each
+    /// changed line marked); a URDF linkage gets `linkage.inertias` and a copy of its URDF
+    /// beside the new file.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+pub fn identify(args: &IdentifyArgs) -> Result<(), Failure> {
+    let display = args.log.to_string_lossy().into_owned();
+    let text = std::fs::read(&args.log).map_err(|e| Failure::Usage(format!("{display}: cannot read the log: {e}")))?;
+    let text = String::from_utf8(text).map_err(|e| {
+        Failure::Run(format!(
+            "{display}: byte {} is not UTF-8: not a CSV written by `excavator simulate`",
+            e.utf8_error().valid_up_to()
+        ))
+    })?;
+    if !(args.cutoff.is_finite() && args.cutoff > 0.0) {
+        return Err(Failure::Usage(format!("--cutoff: must be a positive frequency in Hz (got {})", args.cutoff)));
+    }
+    if !(0.0..0.9).contains(&args.held_out) {
+        return Err(Failure::Usage(format!("--held-out: must be a share from 0 to 0.9 (got {})", args.held_out)));
+    }
+    let (loaded, urdf) = spec_with_urdf(&args.machine)?;
+    let log = read_csv(&text, &display).map_err(Failure::Run)?;
+    let model = ReferenceModel::new(&loaded.spec);
+    let settings = Settings {
+        cutoff: args.cutoff,
+        held_out: args.held_out,
+        torque: if args.torque == "pins" { TorqueSource::LoadPins } else { TorqueSource::Pressures },
+        ..Settings::default()
+    };
+    let report =
+        identify_log(&model, &loaded.spec, &log, &settings).map_err(|e| Failure::Run(format!("{display}: {e}")))?;
+    let mut out = std::io::stdout().lock();
+    write!(out, "{}", report.describe(&display)).map_err(Failure::Output)?;
+    if let Some(path) = &args.out {
+        let name = log_name(&args.log);
+        let copy = urdf.as_ref().map(|_| urdf_beside(path));
+        let mut text = report.write_into(&loaded, &name).map_err(|e| Failure::Run(format!("--out: {e}")))?;
+        if let Some((urdf_path, urdf_name)) = &copy {
+            text = excavator_spec::edit::apply(
+                &text,
+                &[excavator_spec::edit::Edit {
+                    path: "linkage.urdf".into(),
+                    change: excavator_spec::edit::Change::Text(urdf_name.clone()),
+                    note: "a copy".into(),
+                }],
+                &[],
+            )
+            .map_err(|e| Failure::Run(format!("--out: {e}")))?;
+            write_file(urdf_path, urdf.as_deref().unwrap_or_default())?;
+        }
+        write_file(path, &text)?;
+        // What was written must be a spec `check` accepts.
+        crate::spec_arg::load(Some(path))?;
+        writeln!(out, "wrote {} (it passes `excavator check`)", path.display()).map_err(Failure::Output)?;
+        if let Some((p, _)) = copy {
+            writeln!(out, "wrote {}", p.display()).map_err(Failure::Output)?;
+        }
+    }
+    Ok(())
+}
+
+/// The log's file name, for the comments of the spec written from it.
+fn log_name(log: &Path) -> String {
+    log.file_name().map_or_else(|| log.to_string_lossy().into_owned(), |n| n.to_string_lossy().into_owned())
+}
+
+/// `fit.yaml` → (`fit.urdf` beside it, "fit.urdf").
+fn urdf_beside(spec: &Path) -> (PathBuf, String) {
+    let path = spec.with_extension("urdf");
+    let name = path.file_name().map_or_else(|| "identified.urdf".into(), |n| n.to_string_lossy().into_owned());
+    (path, name)
+}
+
+fn write_file(path: &Path, text: &str) -> Result<(), Failure> {
+    std::fs::write(path, text).map_err(|e| Failure::Run(format!("{}: cannot write: {e}", path.display())))
+}

@@ -60,6 +60,11 @@ pub struct RunArgs {
     /// steps no longer than this).
     #[arg(long, allow_negative_numbers = true)]
     pub plant_step: Option<f64>,
+    /// The plant's own spec, when it is not the controller's (e.g. the plant.yaml of a
+    /// perturbed run, to run a controller from an identified spec against it); --perturb
+    /// then applies to it.
+    #[arg(long)]
+    pub plant: Option<PathBuf>,
     /// Where the CSV, the figures and the summary go.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
@@ -98,6 +103,7 @@ impl Default for RunArgs {
             seed: 1,
             perturb: String::new(),
             plant_step: None,
+            plant: None,
             out: PathBuf::from("out"),
             no_plots: false,
         }
@@ -163,6 +169,10 @@ fn scenario(args: &RunArgs, controller: ControllerKind) -> Result<Scenario, Fail
         seed: args.seed,
         perturbation,
         plant_step: args.plant_step,
+        plant: match &args.plant {
+            Some(path) => Some(Box::new(crate::spec_arg::load(Some(path))?.0.spec)),
+            None => None,
+        },
         ..Scenario::default()
     })
 }
@@ -259,13 +269,21 @@ fn write_recording(rec: &Recording, outputs: &mut Outputs, stem: &str, with_plot
     Ok(())
 }
 
+/// What the plant is, for the summaries.
+fn plant_words(args: &RunArgs, s: &Scenario) -> String {
+    match &args.plant {
+        Some(p) => format!("plant {} with perturbation {}", p.display(), s.perturbation),
+        None => format!("plant perturbation {}", s.perturbation),
+    }
+}
+
 fn describe(machine: &str, args: &RunArgs, s: &Scenario, rec: &Recording) -> String {
     format!(
-        "{machine}: {} task, {} control, soil {}, plant perturbation {}, seed {}; {:.1} s simulated, axis sample {} ms, outer law {} ms, plant step {:.3} ms\n",
+        "{machine}: {} task, {} control, soil {}, {}, seed {}; {:.1} s simulated, axis sample {} ms, outer law {} ms, plant step {:.3} ms\n",
         rec.task,
         rec.controller.name(),
         args.soil,
-        s.perturbation,
+        plant_words(args, s),
         s.seed,
         rec.samples.len() as f64 * rec.sample_time,
         rec.sample_time * 1e3,
@@ -298,7 +316,8 @@ pub(crate) fn spec_with_urdf(machine: &MachineArg) -> Result<(LoadedSpec, Option
 /// The spec of the plant a perturbed run simulated, `plant.yaml`, and a copy of the URDF
 /// it reads (`plant.urdf`).
 fn plant_files(args: &RunArgs, p: &Perturbation) -> Result<Vec<(&'static str, &'static str, String)>, Failure> {
-    let (loaded, urdf) = spec_with_urdf(&args.machine)?;
+    let plant = args.plant.as_ref().map(|p| MachineArg { machine: None, spec: Some(p.clone()) });
+    let (loaded, urdf) = spec_with_urdf(plant.as_ref().unwrap_or(&args.machine))?;
     let yaml = excavator_sim::plant_spec::plant_yaml(&loaded, p, urdf.as_ref().map(|_| "plant.urdf"))
         .map_err(|e| Failure::Run(format!("plant.yaml: {e}")))?;
     let mut files = vec![("plant.yaml", "the plant's spec", yaml)];
@@ -345,8 +364,11 @@ fn compare(args: &RunArgs) -> Result<(), Failure> {
         recordings.iter().map(|r| (r.controller.name().to_string(), metrics::summarize(r))).collect();
     let first = &scenarios[0];
     let mut text = format!(
-        "{machine}: {} task, soil {}, plant perturbation {}, seed {}\n",
-        args.task, args.soil, first.perturbation, first.seed
+        "{machine}: {} task, soil {}, {}, seed {}\n",
+        args.task,
+        args.soil,
+        plant_words(args, first),
+        first.seed
     );
     text.push_str(&tables::comparison(&summaries));
     for rec in &recordings {

@@ -123,7 +123,7 @@ fn bad_arguments_exit_2_with_a_message() {
         (&["simulate", "--duration", "-1"], "--duration: must be a positive number of seconds (got -1)"),
         (&["simulate", "--duration", "soon"], "invalid value 'soon' for '--duration"),
         (&["simulate", "--duration", "1e9"], "the duration of 1e9 s would record 1e12 samples"),
-        (&["compare", "--duration", "8000", "--no-plots"], "a run records at most 7354 s (4 GiB)"),
+        (&["compare", "--duration", "8000", "--no-plots"], "a run records at most 6316 s (4 GiB)"),
         (&["simulate", "--duration", "1e-9"], "the run would take no axis sample"),
         (&["simulate", "--plant-step", "0.5"], "--plant-step: must be a time from 1e-6 to 0.01 s (got 0.5)"),
         (&["simulate", "--plant-step", "1e-9"], "--plant-step: must be a time from 1e-6 to 0.01 s (got 0.000000001)"),
@@ -131,6 +131,7 @@ fn bad_arguments_exit_2_with_a_message() {
         (&["simulate", "--machine", "pc06"], "no built-in machine is called \"pc06\""),
         (&["simulate", "--machine", "pc05", "--spec", "x.yaml"], "cannot be used with"),
         (&["simulate", "--spec", "no-such.yaml"], "no-such.yaml: cannot read the spec"),
+        (&["simulate", "--plant", "no-such.yaml"], "no-such.yaml: cannot read the spec"),
         (&["simulate", "--duration", "1", "--out", "a-file"], "a-file: cannot create the output directory"),
         (&["compare", "--soil", "mud"], "no soil is called \"mud\""),
     ];
@@ -182,11 +183,27 @@ fn an_excitation_run_is_identified_and_written_back_into_the_spec() {
     assert!(fit.starts_with("# Komatsu PC05-7 (1.5 t)"), "{fit}");
     assert!(fit.contains("# identified from simulation.csv (± "), "{fit}");
     assert!(fit.contains(", was 200 N. EST: 50-60 mm bore mobile cylinders (§1.2)"), "{fit}");
-    // The plant's spec and the fitted one both pass `check`.
+    // The plant's spec and the fitted one both pass `check`, and a controller from the
+    // fitted one runs against the plant.
     for spec in ["fit.yaml", "run/plant.yaml"] {
         let c = excavator_in(&dir, &["check", spec]);
         assert_eq!(c.status.code(), Some(0), "{spec}: {}", stderr(&c));
     }
+    let args = [
+        "simulate",
+        "--spec",
+        "fit.yaml",
+        "--plant",
+        "run/plant.yaml",
+        "--duration",
+        "1",
+        "--no-plots",
+        "--out",
+        "dig",
+    ];
+    let o = excavator_in(&dir, &args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("plant run/plant.yaml with perturbation none"), "{}", stdout(&o));
 }
 
 #[test]

@@ -132,6 +132,9 @@ pub struct Scenario {
     pub perturbation: Perturbation,
     /// The plant's integration step, s; `None` is [`Plant::stable_step`] over the joint box.
     pub plant_step: Option<f64>,
+    /// The plant's own spec when it is not the controller's (a `plant.yaml`, or the real
+    /// machine's best description), perturbed in turn by `perturbation`.
+    pub plant: Option<Box<MachineSpec>>,
 }
 
 impl Default for Scenario {
@@ -146,6 +149,7 @@ impl Default for Scenario {
             sensors: SensorModel::default(),
             perturbation: Perturbation::default(),
             plant_step: None,
+            plant: None,
         }
     }
 }
@@ -245,11 +249,16 @@ pub fn prepare<C: Machine>(
     spec: &MachineSpec,
     scenario: &Scenario,
 ) -> Result<Prepared, ScenarioError> {
-    prepare_with(controller_machine, ReferenceModel::new(&scenario.perturbation.apply(spec)), spec, scenario)
+    prepare_with(controller_machine, ReferenceModel::new(&plant_spec(spec, scenario)), spec, scenario)
+}
+
+/// The spec the plant is made from: the scenario's plant, or the controller's, perturbed.
+pub fn plant_spec(spec: &MachineSpec, scenario: &Scenario) -> MachineSpec {
+    scenario.perturbation.apply(scenario.plant.as_deref().unwrap_or(spec))
 }
 
 /// As [`prepare`], with the plant's rigid-body terms from `plant_model`, which must be a
-/// model of `spec` as perturbed by the scenario.
+/// model of [`plant_spec`].
 pub fn prepare_with<C: Machine, P: Machine>(
     controller_machine: &C,
     plant_model: P,
@@ -289,9 +298,10 @@ pub fn prepare_with<C: Machine, P: Machine>(
         .map_err(|e| ScenarioError::Task(TaskError { task: task.name, message: format!("the start pose: {e}") }))?;
     let mut plant = Plant::at_rest(plant_model, config, start).map_err(ScenarioError::Plant)?;
     plant.soil = scenario.soil;
-    plant.bucket = spec.linkage.bucket.as_ref().map(|b| {
-        let com = spec.linkage.links[2].centre_of_mass;
-        let tip = spec.linkage.tip;
+    let plant_linkage = &scenario.plant.as_deref().unwrap_or(spec).linkage;
+    plant.bucket = plant_linkage.bucket.as_ref().map(|b| {
+        let com = plant_linkage.links[2].centre_of_mass;
+        let tip = plant_linkage.tip;
         BucketGeometry {
             width: b.width,
             capacity: b.capacity,
@@ -310,17 +320,17 @@ pub fn prepare_with<C: Machine, P: Machine>(
 
 /// Prepares and runs a scenario; `progress` is called now and then with the fraction done.
 ///
-/// Without a perturbation the plant's rigid-body terms come from `controller_machine`
-/// itself — for a built-in machine its generated code, which its generated tests hold to
-/// the reference model within 1e-10 and which is an order of magnitude faster; with one,
-/// from the reference model of the perturbed spec.
+/// Without a perturbation or a plant spec of its own the plant's rigid-body terms come
+/// from `controller_machine` itself — for a built-in machine its generated code, which its
+/// generated tests hold to the reference model within 1e-10 and which is an order of
+/// magnitude faster; otherwise from the reference model of [`plant_spec`].
 pub fn simulate<C: Machine + Clone>(
     controller_machine: &C,
     spec: &MachineSpec,
     scenario: &Scenario,
     progress: impl FnMut(f64),
 ) -> Result<Recording, ScenarioError> {
-    if scenario.perturbation.is_none() {
+    if scenario.perturbation.is_none() && scenario.plant.is_none() {
         let p = prepare_with(controller_machine, controller_machine.clone(), spec, scenario)?;
         run_prepared(controller_machine, p, scenario, progress)
     } else {

@@ -77,3 +77,27 @@ fn no_perturbation_leaves_the_spec_as_it_was() {
     let loaded = excavator_spec::load(&specs().join("pc05.yaml"), "pc05.yaml").unwrap_or_else(|d| panic!("{d}"));
     assert_eq!(plant_yaml(&loaded, &Perturbation::default(), None).unwrap(), loaded.source.text);
 }
+
+/// A scenario's own plant spec is the plant: the run against `--perturb`'s spec given as
+/// the plant is the perturbed run, sample for sample.
+#[test]
+fn a_plant_spec_of_its_own_is_what_the_controller_drives() {
+    use excavator_model::ReferenceModel;
+    use excavator_sim::scenario::{Scenario, simulate};
+    let loaded = excavator_spec::load(&specs().join("pc05.yaml"), "pc05.yaml").unwrap_or_else(|d| panic!("{d}"));
+    let model = ReferenceModel::new(&loaded.spec);
+    let p = Perturbation { mass: 0.2, friction: 0.5, ..Perturbation::default() };
+    let perturbed = Scenario { duration: Some(1.0), perturbation: p, ..Scenario::default() };
+    let own_plant =
+        Scenario { duration: Some(1.0), plant: Some(Box::new(p.apply(&loaded.spec))), ..Scenario::default() };
+    let a = simulate(&model, &loaded.spec, &perturbed, |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    let b = simulate(&model, &loaded.spec, &own_plant, |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(a.samples.len(), b.samples.len());
+    for (x, y) in a.samples.iter().zip(&b.samples) {
+        assert_eq!((x.joint_angles, x.head_pressures), (y.joint_angles, y.head_pressures), "at {} s", x.time);
+    }
+    let nominal = simulate(&model, &loaded.spec, &Scenario { duration: Some(1.0), ..Scenario::default() }, |_| {})
+        .unwrap_or_else(|e| panic!("{e}"));
+    let last = |r: &excavator_sim::run::Recording| r.samples.last().map(|s| s.head_pressures[0]);
+    assert_ne!(last(&nominal), last(&b), "the plant spec changed nothing");
+}

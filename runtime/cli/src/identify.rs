@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use excavator_model::ReferenceModel;
-use excavator_sim::identification::{Settings, TorqueSource, identify_log, log::read_csv};
+use excavator_sim::identification::{Settings, TorqueSource, identify_log, log::read_csv, score};
 
 use crate::Failure;
 use crate::simulate::{MachineArg, spec_with_urdf};
@@ -29,6 +29,10 @@ pub struct IdentifyArgs {
     /// The share of the log, at its end, left out of the fit to score the prediction.
     #[arg(long, default_value_t = Settings::default().held_out)]
     pub held_out: f64,
+    /// The plant's own spec (a perturbed run's plant.yaml), to score the identification
+    /// against: D and G over 100 poses, and the friction.
+    #[arg(long)]
+    pub truth: Option<PathBuf>,
     /// Write the spec with the identified values in place (comments and layout kept, each
     /// changed line marked); a URDF linkage gets `linkage.inertias` and a copy of its URDF
     /// beside the new file.
@@ -52,6 +56,10 @@ pub fn identify(args: &IdentifyArgs) -> Result<(), Failure> {
         return Err(Failure::Usage(format!("--held-out: must be a share from 0 to 0.9 (got {})", args.held_out)));
     }
     let (loaded, urdf) = spec_with_urdf(&args.machine)?;
+    let truth = match &args.truth {
+        Some(path) => Some(crate::spec_arg::load(Some(path))?.0.spec),
+        None => None,
+    };
     let log = read_csv(&text, &display).map_err(Failure::Run)?;
     let model = ReferenceModel::new(&loaded.spec);
     let settings = Settings {
@@ -64,6 +72,10 @@ pub fn identify(args: &IdentifyArgs) -> Result<(), Failure> {
         identify_log(&model, &loaded.spec, &log, &settings).map_err(|e| Failure::Run(format!("{display}: {e}")))?;
     let mut out = std::io::stdout().lock();
     write!(out, "{}", report.describe(&display)).map_err(Failure::Output)?;
+    if let (Some(truth), Some(path)) = (&truth, &args.truth) {
+        let s = score(&loaded.spec, &report, truth);
+        write!(out, "{}", s.describe(&path.to_string_lossy())).map_err(Failure::Output)?;
+    }
     if let Some(path) = &args.out {
         let name = log_name(&args.log);
         let copy = urdf.as_ref().map(|_| urdf_beside(path));

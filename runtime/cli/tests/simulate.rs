@@ -167,10 +167,14 @@ fn excitation_run(dir: &Path, machine: &str) {
 fn an_excitation_run_is_identified_and_written_back_into_the_spec() {
     let dir = scratch("identify-pc05");
     excitation_run(&dir, "pc05");
-    let o = excavator_in(&dir, &["identify", "run/simulation.csv", "--machine", "pc05", "--out", "fit.yaml"]);
+    let args =
+        ["identify", "run/simulation.csv", "--machine", "pc05", "--truth", "run/plant.yaml", "--out", "fit.yaml"];
+    let o = excavator_in(&dir, &args);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
     for expected in [
+        "against run/plant.yaml (100 poses inside the limits, worst relative error): D 0.",
+        "(the spec's own: D 15.77 %, G 16.67 %)",
         "condition number 11",
         "boom cylinder viscous friction",
         "held-out torque prediction error (RMS): boom",

@@ -118,13 +118,12 @@ fn an_excitation_run_identifies_a_heavier_plant_from_rod_forces_and_from_pressur
 /// (friction), its held-out torques predicted to within a few per cent.
 #[test]
 fn the_csv_of_a_noisy_excitation_run_identifies_the_plant() {
-    use excavator_sim::identification::{Settings, identify_log, log::read_csv};
+    use excavator_sim::identification::{Settings, identify_log, log::read_csv, score};
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../machine-specs/pc05.yaml");
     let spec = excavator_spec::load(&path, "pc05.yaml").unwrap_or_else(|d| panic!("{d}")).spec;
     let model = ReferenceModel::new(&spec);
     let p = Perturbation { mass: 0.2, inertia: 0.2, friction: 0.5, ..Perturbation::default() };
     let plant_spec = p.apply(&spec);
-    let plant = ReferenceModel::new(&plant_spec);
     for seed in [1, 2, 3] {
         let scenario = Scenario { task: "excite".into(), soil: None, perturbation: p, seed, ..Scenario::default() };
         let rec = simulate(&model, &spec, &scenario, |_| {}).unwrap_or_else(|e| panic!("{e}"));
@@ -132,18 +131,12 @@ fn the_csv_of_a_noisy_excitation_run_identifies_the_plant() {
         excavator_sim::report::csv::write(&rec, &mut csv).unwrap();
         let log = read_csv(std::str::from_utf8(&csv).unwrap(), "run.csv").unwrap_or_else(|e| panic!("{e}"));
         let report = identify_log(&model, &spec, &log, &Settings::default()).unwrap_or_else(|e| panic!("{e}"));
-        let id = &report.identified;
-        let (d, g, _) = errors(&model, &plant, &id.base, &id.estimate);
-        eprintln!("seed {seed}: condition number {:.1}, D {d:.4}, G {g:.4}", id.condition_number);
-        eprint!("{}", report.describe("run.csv"));
-        assert!(d < 0.03 && g < 0.03, "seed {seed}: D {d} and G {g} off");
-        for (i, c) in plant_spec.cylinders.iter().enumerate() {
-            let (coulomb, viscous) = report.friction[i];
-            assert!((coulomb / c.friction.coulomb - 1.0).abs() < 0.1, "seed {seed}, cylinder {i}: Coulomb {coulomb} N");
-            assert!(
-                (viscous / c.friction.viscous - 1.0).abs() < 0.1,
-                "seed {seed}, cylinder {i}: viscous {viscous} N s/m"
-            );
+        let score = score(&spec, &report, &plant_spec);
+        eprint!("seed {seed}: {}{}", report.describe("run.csv"), score.describe("the plant"));
+        assert!(score.inertia < 0.03 && score.gravity < 0.03, "seed {seed}: {score:?}");
+        assert!(score.spec_inertia > 0.15, "the spec is not off: {score:?}");
+        for (i, (coulomb, viscous)) in score.friction.iter().enumerate() {
+            assert!(coulomb.abs() < 0.1 && viscous.abs() < 0.1, "seed {seed}, cylinder {i}: {score:?}");
         }
         for i in 0..3 {
             let share = report.held_out_error[i] / report.held_out_torque[i];

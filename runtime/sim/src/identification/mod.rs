@@ -339,3 +339,82 @@ impl Report {
         edit::apply(&loaded.source.text, &edits, &insertions)
     }
 }
+
+/// The spec with the identified mass properties and friction in place (the breakaway
+/// friction scaled with the Coulomb friction), as `--out` writes it.
+pub fn fitted_spec(spec: &MachineSpec, report: &Report) -> MachineSpec {
+    let mut fitted = spec.clone();
+    fitted.linkage.links = report.physical.links.clone();
+    for (c, &(coulomb, viscous)) in fitted.cylinders.iter_mut().zip(&report.friction) {
+        if c.friction.coulomb > 0.0 {
+            c.friction.breakaway *= coulomb / c.friction.coulomb;
+        }
+        c.friction.coulomb = coulomb;
+        c.friction.viscous = viscous;
+    }
+    fitted
+}
+
+/// Poses [`score`] compares D and G at, inside the joint limits.
+pub const SCORE_POSES: usize = 100;
+
+/// How an identification compares with the plant the log came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Score {
+    /// The worst relative error over [`SCORE_POSES`] poses of D (Frobenius norm) and G,
+    /// identified and the spec's own.
+    pub inertia: f64,
+    pub gravity: f64,
+    pub spec_inertia: f64,
+    pub spec_gravity: f64,
+    /// Identified over true, less one, per cylinder: (Coulomb, viscous).
+    pub friction: [(f64, f64); 3],
+}
+
+/// Scores `report` (identified with `spec`'s structure) against the plant's spec `truth`.
+pub fn score(spec: &MachineSpec, report: &Report, truth: &MachineSpec) -> Score {
+    let (nominal, fitted, plant) =
+        (ReferenceModel::new(spec), ReferenceModel::new(&fitted_spec(spec, report)), ReferenceModel::new(truth));
+    let mut s = Score { inertia: 0.0, gravity: 0.0, spec_inertia: 0.0, spec_gravity: 0.0, friction: [(0.0, 0.0); 3] };
+    for (q, _, _) in excavator_model::regressor::sample_states(&plant, SCORE_POSES, 3) {
+        let (d, g) = (plant.inertia_matrix(&q), plant.gravity_vector(&q));
+        let errors = |m: &ReferenceModel| {
+            ((m.inertia_matrix(&q) - d).norm() / d.norm(), (m.gravity_vector(&q) - g).norm() / g.norm())
+        };
+        let ((di, gi), (ds, gs)) = (errors(&fitted), errors(&nominal));
+        s.inertia = s.inertia.max(di);
+        s.gravity = s.gravity.max(gi);
+        s.spec_inertia = s.spec_inertia.max(ds);
+        s.spec_gravity = s.spec_gravity.max(gs);
+    }
+    for (i, c) in truth.cylinders.iter().enumerate() {
+        let (coulomb, viscous) = report.friction[i];
+        s.friction[i] = (coulomb / c.friction.coulomb - 1.0, viscous / c.friction.viscous - 1.0);
+    }
+    s
+}
+
+impl Score {
+    /// As `identify --truth` prints it; `truth` names the plant's spec.
+    pub fn describe(&self, truth: &str) -> String {
+        let pct = |x: f64| format!("{:.2} %", 100.0 * x);
+        let mut s = format!(
+            "against {truth} ({SCORE_POSES} poses inside the limits, worst relative error): D {}, G {} (the spec's own: D {}, G {})\nfriction against {truth}:",
+            pct(self.inertia),
+            pct(self.gravity),
+            pct(self.spec_inertia),
+            pct(self.spec_gravity)
+        );
+        for (i, (c, v)) in self.friction.iter().enumerate() {
+            let _ = write!(
+                s,
+                " {} Coulomb {:+.1} %, viscous {:+.1} %{}",
+                BODIES[i],
+                100.0 * c,
+                100.0 * v,
+                if i < 2 { ";" } else { "\n" }
+            );
+        }
+        s
+    }
+}

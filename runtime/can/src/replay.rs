@@ -7,7 +7,7 @@
 
 use std::fmt::Write as _;
 
-use excavator_ir::ir::CanLayout;
+use excavator_ir::ir::{CanLayout, SignalKind};
 
 use crate::bus::CanBus;
 use crate::candump::{Log, LogError, LogReplay, OutOfOrder, read_log};
@@ -167,6 +167,63 @@ pub fn decode<C: Codec>(text: &str, codec: &C, layout: &CanLayout) -> Replay {
     r
 }
 
+/// Signals picked by kind from a decoded log and sampled on a uniform grid, for analyses
+/// that need a time series (identification): the grid's step is the longest cycle time of
+/// the messages that carry them, so that every signal is fresh at every point, and each
+/// point is half a step after the frames of its cycle, which hold the values the sender
+/// sampled together.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Resampled {
+    /// s since the log's first frame.
+    pub time: Vec<f64>,
+    /// Per kind asked for, its value at each time.
+    pub values: Vec<Vec<f64>>,
+}
+
+/// [`Resampled`] from the rows of [`decode_log`] (or [`Replay::rows`]); an error names the
+/// kind the layout or the log does not have.
+pub fn resample(
+    rows: &[(u64, Vec<Option<f64>>)],
+    columns: &[(usize, usize)],
+    layout: &CanLayout,
+    kinds: &[SignalKind],
+) -> Result<Resampled, String> {
+    let mut picked = Vec::with_capacity(kinds.len());
+    let mut step = 0.0f64;
+    for kind in kinds {
+        let k = columns
+            .iter()
+            .position(|&(m, s)| layout.messages[m].signals[s].kind == *kind)
+            .ok_or_else(|| format!("the CAN layout has no signal that carries {}", kind.spec_name()))?;
+        step = step.max(layout.messages[columns[k].0].cycle_time);
+        picked.push(k);
+    }
+    let first = rows.iter().position(|(_, v)| picked.iter().all(|&k| v[k].is_some()));
+    let Some(first) = first else {
+        let missing = picked.iter().zip(kinds).find(|(k, _)| rows.iter().all(|(_, v)| v[**k].is_none()));
+        return Err(match missing {
+            Some((_, kind)) => format!("the log has no frame that carries {}", kind.spec_name()),
+            None => "the log has no rows".into(),
+        });
+    };
+    let step_us = (step * 1e6).round().max(1.0) as u64;
+    let last = rows.last().map_or(0, |r| r.0);
+    let mut out = Resampled { time: Vec::new(), values: vec![Vec::new(); kinds.len()] };
+    let mut at = first;
+    let mut t = rows[first].0 + step_us / 2;
+    while t <= last {
+        while at + 1 < rows.len() && rows[at + 1].0 <= t {
+            at += 1;
+        }
+        out.time.push(t as f64 / 1e6);
+        for (series, &k) in out.values.iter_mut().zip(&picked) {
+            series.push(rows[at].1[k].unwrap_or(f64::NAN));
+        }
+        t += step_us;
+    }
+    Ok(out)
+}
+
 /// The CSV header: `time [s]` then one `name [unit]` column per signal (`1` for a plain
 /// number), with its newline.
 pub fn csv_header(layout: &CanLayout, columns: &[(usize, usize)]) -> String {
@@ -258,5 +315,23 @@ mod tests {
         let mut rows = 0;
         let r = decode_log(log, &codec, &layout, |_, _| rows += 1);
         assert_eq!((r.frames, r.row_count, rows), (1, 1, 1));
+    }
+
+    #[test]
+    fn signals_are_resampled_half_a_cycle_after_their_frames() {
+        use excavator_ir::ir::Joint;
+        let layout = pc05();
+        let codec = LayoutCodec::new(&layout);
+        // The boom status (0x181) at 0, 10 and 20 ms: angles 0.1, 0.2, 0.3 rad (1000 counts of 0.0001).
+        let log = "(1.000000) can0 181#E803000000000000\n(1.010000) can0 181#D007000000000000\n(1.020000) can0 181#B80B000000000000\n(1.025000) can0 200#01\n";
+        let r = decode(log, &codec, &layout);
+        let s = resample(&r.rows, &r.columns, &layout, &[SignalKind::JointAngle(Joint::Boom)]).unwrap();
+        assert_eq!(s.time, vec![0.005, 0.015, 0.025]);
+        let angles: Vec<f64> = s.values[0].iter().map(|v| (v * 1e4).round() / 1e4).collect();
+        assert_eq!(angles, vec![0.1, 0.2, 0.3]);
+        let e = resample(&r.rows, &r.columns, &layout, &[SignalKind::RodPressure(Joint::Arm)]).unwrap_err();
+        assert_eq!(e, "the log has no frame that carries rod_pressure.arm");
+        let e = resample(&r.rows, &r.columns, &layout, &[SignalKind::SpoolPosition(Joint::Arm)]).unwrap_err();
+        assert!(e.starts_with("the CAN layout has no signal that carries"), "{e}");
     }
 }

@@ -85,6 +85,10 @@ pub enum CanCommand {
         machine: MachineArg,
         #[command(flatten)]
         scenario: ScenarioArgs,
+        /// Change the virtual machine's plant against the controller's spec, as `simulate
+        /// --perturb` does (`mass=+20%,friction=+50%`).
+        #[arg(long, default_value = "")]
+        perturb: String,
         /// The candump log to write.
         #[arg(long, value_name = "FILE")]
         log: PathBuf,
@@ -126,7 +130,7 @@ pub enum CanCommand {
 pub fn run(command: CanCommand) -> Result<(), Failure> {
     match command {
         CanCommand::Dbc { spec } => dbc(spec.as_deref()),
-        CanCommand::Sil { machine, scenario, log } => run_sil(&machine, &scenario, &log),
+        CanCommand::Sil { machine, scenario, perturb, log } => run_sil(&machine, &scenario, &perturb, &log),
         CanCommand::Run(args) => run_realtime(args, Side::Pc),
         CanCommand::SimMachine(args) => run_realtime(args, Side::Machine),
         CanCommand::Replay { log, machine, out, no_plots, interface } => {
@@ -188,8 +192,10 @@ fn finish_events(events: Option<&EventSink>, files: &LogFiles) -> Result<(), Fai
     }
 }
 
-fn run_sil(arg: &MachineArg, scenario_args: &ScenarioArgs, log: &Path) -> Result<(), Failure> {
-    let s = scenario_of(scenario_args)?;
+fn run_sil(arg: &MachineArg, scenario_args: &ScenarioArgs, perturb: &str, log: &Path) -> Result<(), Failure> {
+    let perturbation =
+        excavator_sim::scenario::Perturbation::parse(perturb).map_err(|e| Failure::Usage(format!("--perturb: {e}")))?;
+    let s = Scenario { perturbation, ..scenario_of(scenario_args)? };
     let (name, loaded) = load_machine(arg)?;
     let spec = &loaded.spec;
     timeout_arg(scenario_args.timeout_samples, spec)?;
@@ -369,7 +375,7 @@ fn run_realtime(a: RealtimeArgs, side: Side) -> Result<(), Failure> {
 }
 
 /// A built-in machine's generated codec, or the layout codec of a spec.
-fn codec_of(name: Option<&str>, layout: &excavator_spec::ir::CanLayout) -> Result<AnyCodec, Failure> {
+pub(crate) fn codec_of(name: Option<&str>, layout: &excavator_spec::ir::CanLayout) -> Result<AnyCodec, Failure> {
     fn generated<M: excavator_control::can::CanMachine>(
         _: &M,
         name: &str,

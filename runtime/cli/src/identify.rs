@@ -7,7 +7,9 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use excavator_model::ReferenceModel;
-use excavator_sim::identification::{Settings, TorqueSource, identify_log, log::read_csv, score};
+use excavator_sim::identification::log::{JointLog, read_csv};
+use excavator_sim::identification::{Settings, TorqueSource, identify_log, score};
+use excavator_spec::MachineSpec;
 
 use crate::Failure;
 use crate::simulate::{MachineArg, spec_with_urdf};
@@ -15,7 +17,8 @@ use crate::simulate::{MachineArg, spec_with_urdf};
 #[derive(Args, Debug, Clone)]
 pub struct IdentifyArgs {
     /// The log: a CSV written by `excavator simulate` (its `_meas` columns, what the
-    /// sensors read), best from `--task excite`.
+    /// sensors read) or a candump log of the machine's status frames (`excavator sil`,
+    /// `run`, or the machine's own bus), best of `--task excite`.
     pub log: PathBuf,
     #[command(flatten)]
     pub machine: MachineArg,
@@ -60,7 +63,15 @@ pub fn identify(args: &IdentifyArgs) -> Result<(), Failure> {
         Some(path) => Some(crate::spec_arg::load(Some(path))?.0.spec),
         None => None,
     };
-    let log = read_csv(&text, &display).map_err(Failure::Run)?;
+    let log = if is_candump(&text) {
+        let name = match &args.machine.spec {
+            Some(_) => None,
+            None => Some(args.machine.machine.as_deref().unwrap_or("pc05")),
+        };
+        candump_log(&text, &display, name, &loaded.spec)?
+    } else {
+        read_csv(&text, &display).map_err(Failure::Run)?
+    };
     let model = ReferenceModel::new(&loaded.spec);
     let settings = Settings {
         cutoff: args.cutoff,
@@ -102,6 +113,59 @@ pub fn identify(args: &IdentifyArgs) -> Result<(), Failure> {
         }
     }
     Ok(())
+}
+
+/// A candump `-l` log's lines start with the frame's time in parentheses.
+fn is_candump(text: &str) -> bool {
+    text.lines().find(|l| !l.trim().is_empty()).is_some_and(|l| l.trim_start().starts_with('('))
+}
+
+/// The status frames of a candump log (from `sil`, `run` or a machine) as the signals
+/// identification reads: each joint's angle, chamber pressures and ram force, on the grid of
+/// their messages' cycle.
+fn candump_log(text: &str, display: &str, machine: Option<&str>, spec: &MachineSpec) -> Result<JointLog, Failure> {
+    use excavator_can::replay;
+    use excavator_spec::ir::{Joint, SignalKind};
+    let codec = crate::can_commands::codec_of(machine, &spec.can)?;
+    let mut parsed = excavator_can::candump::read_log(text.as_bytes())
+        .map_err(|e| Failure::Usage(format!("{display}: cannot read the log: {e}")))?;
+    replay::prepare(&mut parsed, None).map_err(|e| Failure::Run(format!("{display}: {e}")))?;
+    let layout = excavator_can::codec::Codec::layout(&codec);
+    let mut rows = Vec::new();
+    let decoded = replay::decode_log(parsed, &codec, layout, |t, v| rows.push((t, v.to_vec())));
+    if let Some(first) = decoded.malformed.first().or(decoded.unused.first()) {
+        eprintln!(
+            "warning: {display}: {} lines not used ({} malformed, {} not decodable), the first at line {}: {}",
+            decoded.malformed.len() + decoded.unused.len(),
+            decoded.malformed.len(),
+            decoded.unused.len(),
+            first.line,
+            first.message
+        );
+    }
+    let kinds: Vec<SignalKind> = Joint::ALL
+        .iter()
+        .flat_map(|&j| {
+            [
+                SignalKind::JointAngle(j),
+                SignalKind::HeadPressure(j),
+                SignalKind::RodPressure(j),
+                SignalKind::RamForce(j),
+            ]
+        })
+        .collect();
+    let s = replay::resample(&rows, &decoded.columns, layout, &kinds)
+        .map_err(|e| Failure::Run(format!("{display}: {e}")))?;
+    let per_joint = |signal: usize| -> Vec<[f64; 3]> {
+        (0..s.time.len()).map(|k| [0, 1, 2].map(|j| s.values[4 * j + signal][k])).collect()
+    };
+    Ok(JointLog {
+        time: s.time.clone(),
+        joint_angles: per_joint(0),
+        head_pressures: per_joint(1),
+        rod_pressures: per_joint(2),
+        ram_forces: per_joint(3),
+    })
 }
 
 /// The log's file name, for the comments of the spec written from it.

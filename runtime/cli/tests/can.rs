@@ -194,3 +194,41 @@ fn sigint_puts_the_machine_in_the_safe_state_and_is_logged() {
     let frames = std::fs::read_to_string(&log).unwrap();
     assert!(frames.lines().rev().take(5).any(|l| l.ends_with(" 200#00")), "{frames}");
 }
+
+/// Issue 22's "the same from a `sil` candump log": the excitation run over the virtual bus
+/// against a plant 20 % heavier with 50 % more friction, identified from the status frames
+/// alone and scored against the plant's spec.
+#[test]
+fn a_sil_candump_log_identifies_the_plant() {
+    let dir = scratch("identify-sil");
+    let p = |f: &str| dir.join(f).display().to_string();
+    let perturb = "mass=+20%,friction=+50%";
+    let sil = excavator(&["sil", "--task", "excite", "--soil", "none", "--perturb", perturb, "--log", &p("ex.log")]);
+    assert_eq!(sil.status.code(), Some(0), "{}", text(&sil.stderr));
+    // The plant's spec, from a run of the same perturbation.
+    let plant =
+        excavator(&["simulate", "--duration", "0.01", "--no-plots", "--perturb", perturb, "--out", &p("plant")]);
+    assert_eq!(plant.status.code(), Some(0), "{}", text(&plant.stderr));
+    let o = excavator(&["identify", &p("ex.log"), "--truth", &p("plant/plant.yaml")]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    assert!(out.contains("samples at 10 ms"), "{out}");
+    let line = out.lines().find(|l| l.starts_with("against")).unwrap_or_else(|| panic!("no score in\n{out}"));
+    // "… worst relative error): D 0.17 %, G 0.21 % (the spec's own …"
+    let percent = |what: &str| -> f64 {
+        let at = line.find(what).unwrap_or_else(|| panic!("no {what} in {line}")) + what.len();
+        line[at..].split(' ').next().and_then(|v| v.parse().ok()).unwrap_or_else(|| panic!("{line}"))
+    };
+    assert!(percent("): D ") < 3.0 && percent(", G ") < 3.0, "{line}");
+    let friction = out.lines().find(|l| l.starts_with("friction against")).unwrap_or_default();
+    let parts: Vec<&str> = friction.split([',', ';']).filter(|p| p.contains('%')).collect();
+    assert_eq!(parts.len(), 6, "{friction}");
+    for part in parts {
+        let v: f64 =
+            part.trim().trim_end_matches('%').rsplit(' ').nth(1).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN);
+        assert!(v.abs() < 10.0, "{part} in {friction}");
+    }
+    let bad = excavator(&["sil", "--perturb", "mass=20", "--log", &p("x.log")]);
+    assert_eq!(bad.status.code(), Some(2), "{}", text(&bad.stderr));
+    assert!(text(&bad.stderr).contains("--perturb: \"mass=20\": the change must be a percentage"));
+}

@@ -253,10 +253,13 @@ fn bad_logs_and_identify_arguments_are_errors_with_their_place() {
     lines[2] = "0.01,free,1,2";
     std::fs::write(dir.join("truncated.csv"), lines.join("\n")).unwrap_or_else(|e| panic!("{e}"));
     std::fs::write(dir.join("other.csv"), "a,b\n1,2\n").unwrap_or_else(|e| panic!("{e}"));
+    std::fs::write(dir.join("enable.log"), "(0.000000) can0 200#01\n(0.010000) can0 200#01\n")
+        .unwrap_or_else(|e| panic!("{e}"));
     let cases: &[(&[&str], i32, &str)] = &[
         (&["identify", "truncated.csv"], 1, "truncated.csv:3:1: 4 fields, the header has"),
         (&["identify", "other.csv"], 1, "other.csv:1:1: no column \"time [s]\""),
         (&["identify", "missing.csv"], 2, "missing.csv: cannot read the log"),
+        (&["identify", "enable.log"], 1, "enable.log: the log has no frame that carries joint_angle.boom"),
         (&["identify", "run/simulation.csv", "--cutoff", "0"], 2, "--cutoff: must be a positive frequency"),
         (&["identify", "run/simulation.csv", "--cutoff", "60"], 1, "a 60 Hz cutoff needs samples faster than"),
         (&["identify", "run/simulation.csv", "--held-out", "1"], 2, "--held-out: must be a share from 0 to 0.9"),

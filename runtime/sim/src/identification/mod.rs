@@ -248,7 +248,7 @@ impl Report {
             s,
             "identified from {log}: {} samples at {} ms ({} fitted, the last {} held out); torques from {source}; θ and the torques low-passed at {} Hz forwards and backwards (zero phase), θ̇ and θ̈ by central differences",
             self.fitted_samples + self.held_out_samples,
-            self.sample_time * 1e3,
+            edit::significant(self.sample_time * 1e3, 6),
             self.fitted_samples,
             self.held_out_samples,
             self.settings.cutoff

@@ -123,7 +123,7 @@ fn bad_arguments_exit_2_with_a_message() {
         (&["simulate", "--duration", "-1"], "--duration: must be a positive number of seconds (got -1)"),
         (&["simulate", "--duration", "soon"], "invalid value 'soon' for '--duration"),
         (&["simulate", "--duration", "1e9"], "the duration of 1e9 s would record 1e12 samples"),
-        (&["compare", "--duration", "8000", "--no-plots"], "a run records at most 6316 s (4 GiB)"),
+        (&["compare", "--duration", "8000", "--no-plots"], "at the 0.001 s axis sample time; a run records at most"),
         (&["simulate", "--duration", "1e-9"], "the run would take no axis sample"),
         (&["simulate", "--plant-step", "0.5"], "--plant-step: must be a time from 1e-6 to 0.01 s (got 0.5)"),
         (&["simulate", "--plant-step", "1e-9"], "--plant-step: must be a time from 1e-6 to 0.01 s (got 0.000000001)"),

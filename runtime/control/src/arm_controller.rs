@@ -10,6 +10,7 @@ use crate::axis::Setpoint;
 use crate::contact_observer::ContactObserver;
 use crate::gains::ControllerGains;
 use crate::machine::Machine;
+use crate::payload::PayloadEstimator;
 use crate::weight_tare::WeightTare;
 
 /// Moment arms smaller than this (m/rad) are not divided by.
@@ -48,6 +49,8 @@ pub struct ArmDecision {
     pub joint_velocities: Vector3<f64>,
     /// F̂_e.
     pub tip_force: Vector3<f64>,
+    /// m̂_p, kg.
+    pub payload: f64,
     pub flags: Flags,
 }
 
@@ -58,6 +61,8 @@ pub struct ArmController<L> {
     pub contact: ContactObserver,
     /// Which part of the observed load is the arm's own weight.
     pub weight: WeightTare,
+    /// The bucket's payload, from what of F̂_e is weight.
+    pub payload: PayloadEstimator,
 }
 
 /// An arm-level control law: from the tip reference and the arm's state, the joint torque
@@ -84,6 +89,7 @@ impl<L: OuterLaw> ArmController<L> {
             // velocity lag as load and feeds the ram forces back on themselves.
             contact: ContactObserver::new(crate::math::sqrt(gains.hydraulic.c1.abs()), gains.sample_time),
             weight: WeightTare::new(gains.weight_tare, gains.sample_time),
+            payload: PayloadEstimator::new(gains.sample_time),
         }
     }
 
@@ -91,6 +97,7 @@ impl<L: OuterLaw> ArmController<L> {
         self.law.reset();
         self.contact.reset();
         self.weight.reset();
+        self.payload.reset();
     }
 
     /// θ̇ = v̂/(dy/dθ), with small moment arms flagged and bounded.
@@ -135,6 +142,7 @@ impl<L: OuterLaw> ArmController<L> {
         terms.gravity = weight;
         flags.singular_pose |= terms.singular;
         let tip_force = terms.jacobian_inverse.transpose() * load_torque;
+        let payload = self.payload.update(&tip_force, p.gravity);
         let state = ArmState { joint_angles: q, joint_velocities: qd, tip_force, terms };
         let command = self.law.command(m, &state, reference, &mut flags);
 
@@ -160,6 +168,6 @@ impl<L: OuterLaw> ArmController<L> {
                 force,
             }
         });
-        ArmDecision { setpoints, command, tip: state.terms.tip, joint_velocities: qd, tip_force, flags }
+        ArmDecision { setpoints, command, tip: state.terms.tip, joint_velocities: qd, tip_force, payload, flags }
     }
 }

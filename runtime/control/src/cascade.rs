@@ -69,6 +69,8 @@ pub struct Diagnostics {
     pub tip: Vector3<f64>,
     /// F̂_e.
     pub tip_force: Vector3<f64>,
+    /// m̂_p, kg (meaningful with the bucket out of the soil).
+    pub payload: f64,
     /// θ̇ as estimated.
     pub joint_velocities: Vector3<f64>,
     /// What the outer law asked of the joints.
@@ -208,6 +210,7 @@ impl<L: OuterLaw> Cascade<L> {
         self.arm.law.saturation_feedback(saturated);
         d.tip = decision.tip;
         d.tip_force = decision.tip_force;
+        d.payload = decision.payload;
         d.joint_velocities = decision.joint_velocities;
         d.joint_command = decision.command;
         d.flags = flags;

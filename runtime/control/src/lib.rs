@@ -28,6 +28,7 @@ pub mod machine;
 pub mod math;
 pub mod observer;
 pub mod parameters;
+pub mod payload;
 pub mod position;
 pub mod weight_tare;
 

@@ -175,6 +175,7 @@ fn stale_output() -> excavator_control::Output {
         diagnostics: excavator_control::cascade::Diagnostics {
             tip: v,
             tip_force: v,
+            payload: x,
             joint_velocities: v,
             joint_command: excavator_control::JointCommand { torque: v, position: v, velocity: v, acceleration: v },
             axes: excavator_control::axis::AxisOutput {

@@ -104,6 +104,8 @@ pub struct Sample {
     pub readings: Sensors,
     pub contact: Contact,
     pub payload: f64,
+    /// The controller's m̂_p, kg.
+    pub payload_estimate: f64,
     pub supply_energy: f64,
 }
 
@@ -176,6 +178,7 @@ pub fn run<C: Machine, P: Machine>(
             readings,
             contact: plant.contact(),
             payload: plant.state.payload,
+            payload_estimate: d.payload,
             supply_energy: plant.energy.supply - plant.energy.tank,
         });
         plant.advance(&output.valve_voltages, sample_time)?;

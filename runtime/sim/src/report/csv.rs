@@ -72,6 +72,7 @@ fn columns() -> Vec<Column> {
         column("soil_normal", "N", |s| s.contact.normal),
         column("depth", "m", |s| s.contact.depth),
         column("payload", "kg", |s| s.payload),
+        column("payload_hat", "kg", |s| s.payload_estimate),
         column("hydraulic_energy", "J", |s| s.supply_energy),
     ]);
     c

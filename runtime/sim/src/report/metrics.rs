@@ -63,6 +63,8 @@ pub struct Summary {
     pub peak_digging_force: f64,
     /// Soil in the bucket at the end, kg.
     pub payload: f64,
+    /// The controller's on-line estimate of it at the end, m̂_p, kg.
+    pub payload_estimate: f64,
     /// Net hydraulic energy drawn from the supply (supply − tank), J.
     pub hydraulic_energy: f64,
     /// Time with at least one valve saturated, s.
@@ -171,6 +173,7 @@ pub fn summarize(rec: &Recording) -> Summary {
     summary.transient = s.iter().position(in_soil).map(|k| transient(rec, k));
     let last = &s[s.len() - 1];
     summary.payload = last.payload;
+    summary.payload_estimate = last.payload_estimate;
     summary.hydraulic_energy = last.supply_energy;
     for x in s {
         summary.peak_digging_force = summary.peak_digging_force.max(x.contact.tangential.abs());

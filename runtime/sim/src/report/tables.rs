@@ -77,6 +77,11 @@ fn rows(runs: &[&Summary]) -> Vec<(String, &'static str, Vec<String>)> {
     ));
     rows.push(("peak soil force F_t".into(), "kN", each(&|s| kn(s.peak_digging_force))));
     rows.push(("payload at the end".into(), "kg", each(&|s| format!("{:.1}", s.payload))));
+    rows.push((
+        "payload at the end as the controller estimates it".into(),
+        "kg",
+        each(&|s| format!("{:.1}", s.payload_estimate)),
+    ));
     rows.push(("peak ram force over the run".into(), "kN", each(&|s| triple(s.peak_ram_force, kn))));
     rows.push(("hydraulic energy (supply − tank)".into(), "kJ", each(&|s| format!("{:.1}", s.hydraulic_energy / 1e3))));
     rows.push(("time with a valve saturated".into(), "s", each(&|s| format!("{:.2}", s.valve_saturation_time))));

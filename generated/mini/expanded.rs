@@ -350,6 +350,52 @@ pub mod machine {
                     + distance_to_range(q4, -2.7157, 0.7224),
             )
         }
+        /// The chain's base parameters, the combinations of the links' inertial parameters
+        /// (mass, first moment, inertia about the joint) that joint torques determine, in
+        /// the order of [`Self::regressor`]'s columns (docs/conventions.md).
+        pub const BASE_PARAMETER_NAMES: [&'static str; 9] = [
+            "boom inertia about the joint (grouped)",
+            "boom first moment x (grouped)",
+            "boom first moment z (grouped)",
+            "arm inertia about the joint (grouped)",
+            "arm first moment x (grouped)",
+            "arm first moment z (grouped)",
+            "bucket inertia about the joint (grouped)",
+            "bucket first moment x (grouped)",
+            "bucket first moment z (grouped)",
+        ];
+        /// π_B of the spec (kg, kg·m or kg·m², as each name's parameter):
+        ///- boom inertia about the joint (grouped): `1109.717736282998` kg m^2
+        ///- boom first moment x (grouped): `608.4287249999998` kg m
+        ///- boom first moment z (grouped): `87.29971199999993` kg m
+        ///- arm inertia about the joint (grouped): `101.9830849419999` kg m^2
+        ///- arm first moment x (grouped): `84.92767500000012` kg m
+        ///- arm first moment z (grouped): `29.53792100000038` kg m
+        ///- bucket inertia about the joint (grouped): `8.90808100000019` kg m^2
+        ///- bucket first moment x (grouped): `15.317000000000009` kg m
+        ///- bucket first moment z (grouped): `8.798000000000174` kg m
+        pub const BASE_PARAMETERS: [f64; 9] = [
+            1109.717736282998,
+            608.4287249999998,
+            87.29971199999993,
+            101.9830849419999,
+            84.92767500000012,
+            29.53792100000038,
+            8.90808100000019,
+            15.317000000000009,
+            8.798000000000174,
+        ];
+        /// Y_B(θ, θ̇, θ̈), N·m per unit of each base parameter: τ = Y_B·π_B = Dθ̈ + Cθ̇ + G
+        /// (eq. 1), linear in the parameters, for identifying them from a machine's logs.
+        #[inline]
+        pub fn regressor(
+            q: &Vector3<f64>,
+            qd: &Vector3<f64>,
+            qdd: &Vector3<f64>,
+        ) -> [[f64; 9]; 3] {
+            let r = Self::relative_angles(q);
+            Self::regressor_of(&r, &Self::absolute_angles(q, &r), qd, qdd)
+        }
         /// sin and cos of the relative angles, what D and C depend on:
         /// - α₃ = θ₃, the arm frame's angle to the boom frame.
         /// - α₄ = θ₄, the bucket frame's angle to the arm frame.
@@ -586,6 +632,79 @@ pub mod machine {
                 - 86.30838000000001 * s234;
             let g4 = 150.25977 * c234 - 86.30838000000001 * s234;
             Vector3::new(g2, g3, g4)
+        }
+        /// Y_B from the sines and cosines: column p is D⁽ᵖ⁾θ̈ + C⁽ᵖ⁾θ̇ + G⁽ᵖ⁾, the terms base parameter p
+        /// multiplies (`trig::parameter_terms`); its numbers are the linkage's geometry alone.
+        #[inline(always)]
+        fn regressor_of(
+            r: &Relative,
+            a: &Absolute,
+            qd: &Vector3<f64>,
+            qdd: &Vector3<f64>,
+        ) -> [[f64; 9]; 3] {
+            let Relative { s3, c3, s4, c4, s34, c34 } = *r;
+            let Absolute { s2, c2, s23, c23, s234, c234 } = *a;
+            [
+                [
+                    qdd[0],
+                    9.81 * c2,
+                    -9.81 * s2,
+                    qdd[0] + qdd[1],
+                    4.1 * c3 * qdd[0] - 4.1 * s3 * (qd[0] * qd[1]) + 2.05 * c3 * qdd[1]
+                        - 2.05 * s3 * (qd[1] * qd[1]) + 9.81 * c23,
+                    -4.1 * s3 * qdd[0] - 4.1 * c3 * (qd[0] * qd[1]) - 2.05 * s3 * qdd[1]
+                        - 2.05 * c3 * (qd[1] * qd[1]) - 9.81 * s23,
+                    qdd[0] + qdd[1] + qdd[2],
+                    2.1 * c4 * qdd[0] + 4.1 * c34 * qdd[0] - 4.1 * s34 * (qd[0] * qd[1])
+                        - 2.1 * s4 * (qd[0] * qd[2]) - 4.1 * s34 * (qd[0] * qd[2])
+                        + 2.1 * c4 * qdd[1] + 2.05 * c34 * qdd[1]
+                        - 2.05 * s34 * (qd[1] * qd[1]) - 2.1 * s4 * (qd[1] * qd[2])
+                        - 4.1 * s34 * (qd[1] * qd[2]) + 1.05 * c4 * qdd[2]
+                        + 2.05 * c34 * qdd[2] - 1.05 * s4 * (qd[2] * qd[2])
+                        - 2.05 * s34 * (qd[2] * qd[2]) + 9.81 * c234,
+                    -2.1 * s4 * qdd[0] - 4.1 * s34 * qdd[0] - 4.1 * c34 * (qd[0] * qd[1])
+                        - 2.1 * c4 * (qd[0] * qd[2]) - 4.1 * c34 * (qd[0] * qd[2])
+                        - 2.1 * s4 * qdd[1] - 2.05 * s34 * qdd[1]
+                        - 2.05 * c34 * (qd[1] * qd[1]) - 2.1 * c4 * (qd[1] * qd[2])
+                        - 4.1 * c34 * (qd[1] * qd[2]) - 1.05 * s4 * qdd[2]
+                        - 2.05 * s34 * qdd[2] - 1.05 * c4 * (qd[2] * qd[2])
+                        - 2.05 * c34 * (qd[2] * qd[2]) - 9.81 * s234,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    qdd[0] + qdd[1],
+                    2.05 * c3 * qdd[0] + 2.05 * s3 * (qd[0] * qd[0]) + 9.81 * c23,
+                    -2.05 * s3 * qdd[0] + 2.05 * c3 * (qd[0] * qd[0]) - 9.81 * s23,
+                    qdd[0] + qdd[1] + qdd[2],
+                    2.1 * c4 * qdd[0] + 2.05 * c34 * qdd[0]
+                        + 2.05 * s34 * (qd[0] * qd[0]) - 2.1 * s4 * (qd[0] * qd[2])
+                        + 2.1 * c4 * qdd[1] - 2.1 * s4 * (qd[1] * qd[2])
+                        + 1.05 * c4 * qdd[2] - 1.05 * s4 * (qd[2] * qd[2]) + 9.81 * c234,
+                    -2.1 * s4 * qdd[0] - 2.05 * s34 * qdd[0]
+                        + 2.05 * c34 * (qd[0] * qd[0]) - 2.1 * c4 * (qd[0] * qd[2])
+                        - 2.1 * s4 * qdd[1] - 2.1 * c4 * (qd[1] * qd[2])
+                        - 1.05 * s4 * qdd[2] - 1.05 * c4 * (qd[2] * qd[2]) - 9.81 * s234,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    qdd[0] + qdd[1] + qdd[2],
+                    1.05 * c4 * qdd[0] + 2.05 * c34 * qdd[0]
+                        + 1.05 * s4 * (qd[0] * qd[0]) + 2.05 * s34 * (qd[0] * qd[0])
+                        + 2.1 * s4 * (qd[0] * qd[1]) + 1.05 * c4 * qdd[1]
+                        + 1.05 * s4 * (qd[1] * qd[1]) + 9.81 * c234,
+                    -1.05 * s4 * qdd[0] - 2.05 * s34 * qdd[0]
+                        + 1.05 * c4 * (qd[0] * qd[0]) + 2.05 * c34 * (qd[0] * qd[0])
+                        + 2.1 * c4 * (qd[0] * qd[1]) - 1.05 * s4 * qdd[1]
+                        + 1.05 * c4 * (qd[1] * qd[1]) - 9.81 * s234,
+                ],
+            ]
         }
         /// y = f(θ) and dy/dθ from the chain's own sines and cosines of α₂, α₃, α₄.
         #[inline(always)]
@@ -1593,6 +1712,14 @@ mod generated_tests {
     #[test]
     fn bad_input_gets_the_reference_models_error() {
         checks().bad_input_gets_the_reference_models_error()
+    }
+    #[test]
+    fn the_regressor_is_the_dynamics_linear_in_the_base_parameters() {
+        checks()
+            .regressor_is_the_dynamics_linear_in_the_base_parameters(
+                Mini::regressor,
+                &Mini::BASE_PARAMETERS,
+            )
     }
     #[test]
     fn constants_and_hydraulics_are_the_specs() {

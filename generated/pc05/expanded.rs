@@ -350,6 +350,52 @@ pub mod machine {
                     + distance_to_range(q4, -2.762856205907024, 0.7155849933176751),
             )
         }
+        /// The chain's base parameters, the combinations of the links' inertial parameters
+        /// (mass, first moment, inertia about the joint) that joint torques determine, in
+        /// the order of [`Self::regressor`]'s columns (docs/conventions.md).
+        pub const BASE_PARAMETER_NAMES: [&'static str; 9] = [
+            "boom inertia about the joint (grouped)",
+            "boom first moment x (grouped)",
+            "boom first moment z (grouped)",
+            "arm inertia about the joint (grouped)",
+            "arm first moment x (grouped)",
+            "arm first moment z (grouped)",
+            "bucket inertia about the joint (grouped)",
+            "bucket first moment x (grouped)",
+            "bucket first moment z (grouped)",
+        ];
+        /// π_B of the spec (kg, kg·m or kg·m², as each name's parameter):
+        ///- boom inertia about the joint (grouped): `655.4389139999995` kg m^2
+        ///- boom first moment x (grouped): `399.2486000000002` kg m
+        ///- boom first moment z (grouped): `57.33220000000006` kg m
+        ///- arm inertia about the joint (grouped): `60.230857499999644` kg m^2
+        ///- arm first moment x (grouped): `55.74170000000004` kg m
+        ///- arm first moment z (grouped): `19.35960000000004` kg m
+        ///- bucket inertia about the joint (grouped): `5.246318600000184` kg m^2
+        ///- bucket first moment x (grouped): `10.036000000000108` kg m
+        ///- bucket first moment z (grouped): `5.751399999999883` kg m
+        pub const BASE_PARAMETERS: [f64; 9] = [
+            655.4389139999995,
+            399.2486000000002,
+            57.33220000000006,
+            60.230857499999644,
+            55.74170000000004,
+            19.35960000000004,
+            5.246318600000184,
+            10.036000000000108,
+            5.751399999999883,
+        ];
+        /// Y_B(θ, θ̇, θ̈), N·m per unit of each base parameter: τ = Y_B·π_B = Dθ̈ + Cθ̇ + G
+        /// (eq. 1), linear in the parameters, for identifying them from a machine's logs.
+        #[inline]
+        pub fn regressor(
+            q: &Vector3<f64>,
+            qd: &Vector3<f64>,
+            qdd: &Vector3<f64>,
+        ) -> [[f64; 9]; 3] {
+            let r = Self::relative_angles(q);
+            Self::regressor_of(&r, &Self::absolute_angles(q, &r), qd, qdd)
+        }
         /// sin and cos of the relative angles, what D and C depend on:
         /// - α₃ = θ₃, the arm frame's angle to the boom frame.
         /// - α₄ = θ₄, the bucket frame's angle to the arm frame.
@@ -586,6 +632,85 @@ pub mod machine {
                 + 98.45316000000001 * c234 - 56.421234 * s234;
             let g4 = 98.45316000000001 * c234 - 56.421234 * s234;
             Vector3::new(g2, g3, g4)
+        }
+        /// Y_B from the sines and cosines: column p is D⁽ᵖ⁾θ̈ + C⁽ᵖ⁾θ̇ + G⁽ᵖ⁾, the terms base parameter p
+        /// multiplies (`trig::parameter_terms`); its numbers are the linkage's geometry alone.
+        #[inline(always)]
+        fn regressor_of(
+            r: &Relative,
+            a: &Absolute,
+            qd: &Vector3<f64>,
+            qdd: &Vector3<f64>,
+        ) -> [[f64; 9]; 3] {
+            let Relative { s3, c3, s4, c4, s34, c34 } = *r;
+            let Absolute { s2, c2, s23, c23, s234, c234 } = *a;
+            [
+                [
+                    qdd[0],
+                    9.81 * c2,
+                    -9.81 * s2,
+                    qdd[0] + qdd[1],
+                    3.69 * c3 * qdd[0] - 3.69 * s3 * (qd[0] * qd[1])
+                        + 1.845 * c3 * qdd[1] - 1.845 * s3 * (qd[1] * qd[1])
+                        + 9.81 * c23,
+                    -3.69 * s3 * qdd[0] - 3.69 * c3 * (qd[0] * qd[1])
+                        - 1.845 * s3 * qdd[1] - 1.845 * c3 * (qd[1] * qd[1])
+                        - 9.81 * s23,
+                    qdd[0] + qdd[1] + qdd[2],
+                    1.89 * c4 * qdd[0] + 3.69 * c34 * qdd[0]
+                        - 3.69 * s34 * (qd[0] * qd[1]) - 1.89 * s4 * (qd[0] * qd[2])
+                        - 3.69 * s34 * (qd[0] * qd[2]) + 1.89 * c4 * qdd[1]
+                        + 1.845 * c34 * qdd[1] - 1.845 * s34 * (qd[1] * qd[1])
+                        - 1.89 * s4 * (qd[1] * qd[2]) - 3.69 * s34 * (qd[1] * qd[2])
+                        + 0.945 * c4 * qdd[2] + 1.845 * c34 * qdd[2]
+                        - 0.945 * s4 * (qd[2] * qd[2]) - 1.845 * s34 * (qd[2] * qd[2])
+                        + 9.81 * c234,
+                    -1.89 * s4 * qdd[0] - 3.69 * s34 * qdd[0]
+                        - 3.69 * c34 * (qd[0] * qd[1]) - 1.89 * c4 * (qd[0] * qd[2])
+                        - 3.69 * c34 * (qd[0] * qd[2]) - 1.89 * s4 * qdd[1]
+                        - 1.845 * s34 * qdd[1] - 1.845 * c34 * (qd[1] * qd[1])
+                        - 1.89 * c4 * (qd[1] * qd[2]) - 3.69 * c34 * (qd[1] * qd[2])
+                        - 0.945 * s4 * qdd[2] - 1.845 * s34 * qdd[2]
+                        - 0.945 * c4 * (qd[2] * qd[2]) - 1.845 * c34 * (qd[2] * qd[2])
+                        - 9.81 * s234,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    qdd[0] + qdd[1],
+                    1.845 * c3 * qdd[0] + 1.845 * s3 * (qd[0] * qd[0]) + 9.81 * c23,
+                    -1.845 * s3 * qdd[0] + 1.845 * c3 * (qd[0] * qd[0]) - 9.81 * s23,
+                    qdd[0] + qdd[1] + qdd[2],
+                    1.89 * c4 * qdd[0] + 1.845 * c34 * qdd[0]
+                        + 1.845 * s34 * (qd[0] * qd[0]) - 1.89 * s4 * (qd[0] * qd[2])
+                        + 1.89 * c4 * qdd[1] - 1.89 * s4 * (qd[1] * qd[2])
+                        + 0.945 * c4 * qdd[2] - 0.945 * s4 * (qd[2] * qd[2])
+                        + 9.81 * c234,
+                    -1.89 * s4 * qdd[0] - 1.845 * s34 * qdd[0]
+                        + 1.845 * c34 * (qd[0] * qd[0]) - 1.89 * c4 * (qd[0] * qd[2])
+                        - 1.89 * s4 * qdd[1] - 1.89 * c4 * (qd[1] * qd[2])
+                        - 0.945 * s4 * qdd[2] - 0.945 * c4 * (qd[2] * qd[2])
+                        - 9.81 * s234,
+                ],
+                [
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    0.0,
+                    qdd[0] + qdd[1] + qdd[2],
+                    0.945 * c4 * qdd[0] + 1.845 * c34 * qdd[0]
+                        + 0.945 * s4 * (qd[0] * qd[0]) + 1.845 * s34 * (qd[0] * qd[0])
+                        + 1.89 * s4 * (qd[0] * qd[1]) + 0.945 * c4 * qdd[1]
+                        + 0.945 * s4 * (qd[1] * qd[1]) + 9.81 * c234,
+                    -0.945 * s4 * qdd[0] - 1.845 * s34 * qdd[0]
+                        + 0.945 * c4 * (qd[0] * qd[0]) + 1.845 * c34 * (qd[0] * qd[0])
+                        + 1.89 * c4 * (qd[0] * qd[1]) - 0.945 * s4 * qdd[1]
+                        + 0.945 * c4 * (qd[1] * qd[1]) - 9.81 * s234,
+                ],
+            ]
         }
         /// y = f(θ) and dy/dθ from the chain's own sines and cosines of α₂, α₃, α₄.
         #[inline(always)]
@@ -1593,6 +1718,14 @@ mod generated_tests {
     #[test]
     fn bad_input_gets_the_reference_models_error() {
         checks().bad_input_gets_the_reference_models_error()
+    }
+    #[test]
+    fn the_regressor_is_the_dynamics_linear_in_the_base_parameters() {
+        checks()
+            .regressor_is_the_dynamics_linear_in_the_base_parameters(
+                Pc05::regressor,
+                &Pc05::BASE_PARAMETERS,
+            )
     }
     #[test]
     fn constants_and_hydraulics_are_the_specs() {

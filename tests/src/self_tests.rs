@@ -23,6 +23,9 @@ use excavator_spec::ir::Signal;
 
 /// Poses per property.
 const SAMPLES: u64 = 300;
+
+/// A generated machine's `regressor`: Y_B(θ, θ̇, θ̈) with N base parameters.
+pub type RegressorFn<const N: usize> = fn(&Vector3<f64>, &Vector3<f64>, &Vector3<f64>) -> [[f64; N]; 3];
 /// Relative agreement with the reference model.
 const RELATIVE: f64 = 1e-10;
 /// Central-difference step, rad.
@@ -224,6 +227,42 @@ impl<M: Machine> SelfTests<M> {
             let x = r.tip_pose(&q);
             let (a, b) = (m.inverse_kinematics(&x), r.inverse_kinematics(&x));
             assert!(matches!((a, b), (Ok(a), Ok(b)) if close(&a, &b, RELATIVE)), "{}: {a:?} vs {b:?}", at("L⁻¹"));
+        }
+    }
+
+    /// The generated regressor: Y_B·π_B is Dθ̈ + Cθ̇ + G at every sample to 1e-12 of the sum
+    /// of its terms' magnitudes, π_B is the reference model's grouping of the spec's
+    /// parameters, and each column is the reference model's Newton–Euler regressor's column
+    /// of the same parameter, to 1e-9 of Y's largest entry.
+    pub fn regressor_is_the_dynamics_linear_in_the_base_parameters<const N: usize>(
+        &self,
+        regressor: RegressorFn<N>,
+        base_parameters: &[f64; N],
+    ) {
+        let r = self.reference();
+        let base = excavator_model::regressor::base_parameters(&r);
+        assert_eq!(base.columns.len(), N, "the base parameters were chosen differently");
+        let pi_b = base.grouping * r.inertial_parameters();
+        for k in 0..N {
+            assert!((base_parameters[k] - pi_b[k]).abs() <= 1e-12 * pi_b[k].abs().max(1e-9), "π_B[{k}]");
+        }
+        for (q, qd, qdd) in self.samples() {
+            let y = regressor(&q, &qd, &qdd);
+            let tau = self.machine.inverse_dynamics(&q, &qd, &qdd);
+            let reference = r.regressor(&q, &qd, &qdd);
+            for i in 0..3 {
+                let terms = (0..N).map(|k| y[i][k] * base_parameters[k]);
+                let (value, magnitude) = terms.fold((0.0, 0.0), |(v, m), t| (v + t, m + t.abs()));
+                assert!(
+                    (value - tau[i]).abs() <= 1e-12 * magnitude,
+                    "(Y_B π_B)[{i}] {value} against τ {} at {q:?}",
+                    tau[i]
+                );
+                for k in 0..N {
+                    let expected = reference[(i, base.columns[k])];
+                    assert!((y[i][k] - expected).abs() <= 1e-9 * reference.amax(), "Y_B[{i}][{k}] at {q:?}");
+                }
+            }
         }
     }
 

@@ -21,6 +21,7 @@ pub mod expr;
 mod ik;
 mod machine;
 pub mod names;
+mod regressor;
 mod selftest;
 pub mod trig;
 

@@ -10,6 +10,7 @@ use crate::constants::{self, LinkageConstants};
 use crate::cylinders::{CYLINDERS, cylinder_functions};
 use crate::expr::{Expr, Scope, ident, idents, int};
 use crate::ik::inverse_kinematics;
+use crate::regressor::RegressorCode;
 
 /// The fields of the bundles in `excavator::__private` that the helpers pass each other.
 const RELATIVE: &[&str] = &["s3", "c3", "s4", "c4", "s34", "c34"];
@@ -87,7 +88,7 @@ fn fields(names: &[&str]) -> TokenStream {
 }
 
 /// The chain's inline helpers: each block of quantities computed once, in one place.
-fn helpers(cs: &ChainScope, r: &Results) -> TokenStream {
+fn helpers(cs: &ChainScope, r: &Results, y: &RegressorCode) -> TokenStream {
     use Param::{Array, Bundle, Vector};
     let rel = Bundle("r", "Relative", RELATIVE);
     let abs = Bundle("a", "Absolute", ABSOLUTE);
@@ -98,6 +99,7 @@ fn helpers(cs: &ChainScope, r: &Results) -> TokenStream {
     let (links_fields, rates_fields) = (fields(LINKS), fields(RATES));
     let names = cs.symbol_names.iter().map(|n| ident(n));
     let n = int(cs.symbol_names.len());
+    let base_count = int(y.names.len());
     let mut inertia_doc = vec![
         "D(θ) of eq. 1, kg·m²: D = Σ mᵢ J_vᵢᵀ J_vᵢ + Iᵢ J_ωᵢᵀ J_ωᵢ expanded in the relative angles, the upper"
             .to_owned(),
@@ -207,6 +209,17 @@ fn helpers(cs: &ChainScope, r: &Results) -> TokenStream {
         ),
         helper("gravity_of", &gravity_doc, &[abs], quote!(Vector3<f64>), cs.gravity.body(r.gravity.tokens())),
         helper(
+            "regressor_of",
+            &[
+                "Y_B from the sines and cosines: column p is D⁽ᵖ⁾θ̈ + C⁽ᵖ⁾θ̇ + G⁽ᵖ⁾, the terms base parameter p"
+                    .to_owned(),
+                "multiplies (`trig::parameter_terms`); its numbers are the linkage's geometry alone.".to_owned(),
+            ],
+            &[rel, abs, Vector("qd"), Vector("qdd")],
+            quote!([[f64; #base_count]; 3]),
+            y.body.clone(),
+        ),
+        helper(
             "cylinders_of",
             &["y = f(θ) and dy/dθ from the chain's own sines and cosines of α₂, α₃, α₄.".to_owned()],
             &[rel, abs],
@@ -231,7 +244,13 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
     let consts = constants::items(cx, &linkage);
     let cs = ChainScope::new(cx, &linkage);
     let r = results(cx, &cs);
-    let helpers = helpers(&cs, &r);
+    let y = crate::regressor::regressor(cx);
+    let helpers = helpers(&cs, &r, &y);
+    let base_count = int(y.names.len());
+    let base_names = &y.names;
+    let base_values = y.values.iter().map(|v| crate::expr::lit(*v));
+    let base_doc: Vec<String> =
+        y.names.iter().zip(&y.values).zip(&y.units).map(|((n, v), u)| format!("- {n}: `{v:?}` {u}")).collect();
     let (ik, elbow) = inverse_kinematics(cx, &linkage);
     // Grouped by function, the three cylinders' side by side.
     let [boom, arm, bucket] = [0, 1, 2].map(|i| cylinder_functions(cx, i));
@@ -308,6 +327,23 @@ pub fn module(cx: &Context, name: &Ident) -> TokenStream {
                 }
 
                 #elbow
+
+                /// The chain's base parameters, the combinations of the links' inertial parameters
+                /// (mass, first moment, inertia about the joint) that joint torques determine, in
+                /// the order of [`Self::regressor`]'s columns (docs/conventions.md).
+                pub const BASE_PARAMETER_NAMES: [&'static str; #base_count] = [#(#base_names),*];
+
+                /// π_B of the spec (kg, kg·m or kg·m², as each name's parameter):
+                #(#[doc = #base_doc])*
+                pub const BASE_PARAMETERS: [f64; #base_count] = [#(#base_values),*];
+
+                /// Y_B(θ, θ̇, θ̈), N·m per unit of each base parameter: τ = Y_B·π_B = Dθ̈ + Cθ̇ + G
+                /// (eq. 1), linear in the parameters, for identifying them from a machine's logs.
+                #[inline]
+                pub fn regressor(q: &Vector3<f64>, qd: &Vector3<f64>, qdd: &Vector3<f64>) -> [[f64; #base_count]; 3] {
+                    let r = Self::relative_angles(q);
+                    Self::regressor_of(&r, &Self::absolute_angles(q, &r), qd, qdd)
+                }
 
                 #helpers
             }

@@ -59,6 +59,11 @@ pub fn module(cx: &Context, name: &Ident, spec_path: &str) -> TokenStream {
             )*
 
             #[test]
+            fn the_regressor_is_the_dynamics_linear_in_the_base_parameters() {
+                checks().regressor_is_the_dynamics_linear_in_the_base_parameters(#name::regressor, &#name::BASE_PARAMETERS)
+            }
+
+            #[test]
             fn constants_and_hydraulics_are_the_specs() {
                 let hydraulics = HydraulicsFunctions {
                     force_model: #name::force_model,

@@ -356,6 +356,59 @@ pub fn gravity_vector<C: Coefficient>(g: &ChainGeometry) -> [TrigPoly<C>; 3] {
     [0, 1, 2].map(|k| v.derivative(k, g.sign))
 }
 
+/// The terms of eq. 1 that one inertial parameter multiplies: τ = Σ_p π_p (D⁽ᵖ⁾θ̈ + C⁽ᵖ⁾θ̇ + G⁽ᵖ⁾),
+/// the columns of the regressor Y (docs/conventions.md, "Inertial parameters and the
+/// regressor").
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParameterTerms {
+    pub inertia: [[TrigPoly; 3]; 3],
+    pub christoffel: [[[TrigPoly; 3]; 3]; 3],
+    pub gravity: [TrigPoly; 3],
+}
+
+/// Per inertial parameter of π (per link, boom first: m, h_x, h_z, J_O), the polynomials it
+/// multiplies. D and V are linear in (mᵢ, hᵢ = mᵢcᵢ, J_O,i = Iᵢ + mᵢ|cᵢ|²): a chain with only
+/// link i, of mass 1 at its joint, gives the mass's terms; of mass 1 at the unit vector e
+/// with Iᵢ = −1 (so that J_O,i = 0), the mass's terms plus the first moment's along e; of
+/// mass 0 and Iᵢ = 1, J_O's. Each is exact: the same sums of the same products of the
+/// geometry as [`inertia_matrix`] and [`gravity_vector`].
+pub fn parameter_terms(g: &ChainGeometry) -> [ParameterTerms; 12] {
+    let alone = |i: usize, mass: f64, centre_of_mass: Vec2, pitch_inertia: f64| {
+        let mut one = g.clone();
+        one.mass = [0.0; 3];
+        one.centre_of_mass = [[0.0; 2]; 3];
+        one.pitch_inertia = [0.0; 3];
+        one.mass[i] = mass;
+        one.centre_of_mass[i] = centre_of_mass;
+        one.pitch_inertia[i] = pitch_inertia;
+        let inertia: [[TrigPoly; 3]; 3] = inertia_matrix(&one);
+        let gravity: [TrigPoly; 3] = gravity_vector(&one);
+        (inertia, gravity)
+    };
+    let less = |a: ([[TrigPoly; 3]; 3], [TrigPoly; 3]), b: &([[TrigPoly; 3]; 3], [TrigPoly; 3])| {
+        let mut a = a;
+        for k in 0..3 {
+            for l in 0..3 {
+                a.0[k][l].add_scaled(&b.0[k][l], -1.0);
+            }
+            a.1[k].add_scaled(&b.1[k], -1.0);
+        }
+        a
+    };
+    std::array::from_fn(|p| {
+        let (i, kind) = (p / 4, p % 4);
+        let mass = alone(i, 1.0, [0.0, 0.0], 0.0);
+        let (inertia, gravity) = match kind {
+            0 => mass,
+            1 => less(alone(i, 1.0, [1.0, 0.0], -1.0), &mass),
+            2 => less(alone(i, 1.0, [0.0, 1.0], -1.0), &mass),
+            _ => alone(i, 0.0, [0.0, 0.0], 1.0),
+        };
+        let christoffel = christoffel_symbols(g, &inertia);
+        ParameterTerms { inertia, christoffel, gravity }
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -408,6 +461,47 @@ mod tests {
                         let ckj: f64 = (0..3).map(|m| c[k][j][m].eval(rc, rs) * qd[m]).sum();
                         assert!((ckj - cm[(k, j)]).abs() < 1e-12 * dm.amax(), "C[{k}][{j}] {ckj} {}", cm[(k, j)]);
                     }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_parameters_terms_sum_to_the_chains_and_are_the_reference_regressor() {
+        for spec in [pc05(), skewed()] {
+            let g = ChainGeometry::new(&spec);
+            let model = ReferenceModel::new(&spec);
+            let pi = model.inertial_parameters();
+            let terms = parameter_terms(&g);
+            let d: [[TrigPoly; 3]; 3] = inertia_matrix(&g);
+            let gv: [TrigPoly; 3] = gravity_vector(&g);
+            let (q, qd, qdd) =
+                (Vector3::new(0.4, -1.1, -0.9), Vector3::new(0.3, -0.5, 0.8), Vector3::new(-1.0, 0.7, 2.0));
+            let (rc, rs) = trig(&g, &q, Family::Relative);
+            let (ac, asn) = trig(&g, &q, Family::Absolute);
+            let y = model.regressor(&q, &qd, &qdd);
+            for k in 0..3 {
+                let g_sum: f64 = (0..12).map(|p| pi[p] * terms[p].gravity[k].eval(ac, asn)).sum();
+                assert!((g_sum - gv[k].eval(ac, asn)).abs() < 1e-10 * gv[k].eval(ac, asn).abs().max(1.0), "G[{k}]");
+                for l in 0..3 {
+                    let d_sum: f64 = (0..12).map(|p| pi[p] * terms[p].inertia[k][l].eval(rc, rs)).sum();
+                    assert!((d_sum - d[k][l].eval(rc, rs)).abs() < 1e-12 * d[0][0].eval(rc, rs), "D[{k}][{l}]");
+                }
+                // Each column is the reference model's Newton–Euler regressor's.
+                for p in 0..12 {
+                    let t = &terms[p];
+                    let mut column = t.gravity[k].eval(ac, asn);
+                    for j in 0..3 {
+                        column += t.inertia[k][j].eval(rc, rs) * qdd[j];
+                        for m in 0..3 {
+                            column += t.christoffel[k][j][m].eval(rc, rs) * qd[j] * qd[m];
+                        }
+                    }
+                    assert!(
+                        (column - y[(k, p)]).abs() < 1e-9 * y.amax(),
+                        "Y[{k}][{p}]: {column} against {}",
+                        y[(k, p)]
+                    );
                 }
             }
         }

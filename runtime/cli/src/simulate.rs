@@ -269,6 +269,22 @@ fn write_recording(rec: &Recording, outputs: &mut Outputs, stem: &str, with_plot
     Ok(())
 }
 
+/// How well an excitation run determines the parameters: the condition number `identify`
+/// would find in its readings, or why it would refuse them.
+fn excitation_quality(args: &RunArgs, rec: &Recording) -> Result<String, Failure> {
+    use excavator_sim::identification::{Settings, identify_log, log::JointLog};
+    let (loaded, _) = spec_with_urdf(&args.machine)?;
+    let model = excavator_model::ReferenceModel::new(&loaded.spec);
+    Ok(match identify_log(&model, &loaded.spec, &JointLog::from_recording(rec), &Settings::default()) {
+        Ok(r) => format!(
+            "excitation: the regressor stacked over the run's sensor readings has condition number {:.1} (identify refuses above {:.0e})\n",
+            r.identified.condition_number,
+            excavator_model::identify::MAX_CONDITION
+        ),
+        Err(e) => format!("excitation: identify would refuse this run: {e}\n"),
+    })
+}
+
 /// What the plant is, for the summaries.
 fn plant_words(args: &RunArgs, s: &Scenario) -> String {
     match &args.plant {
@@ -336,6 +352,9 @@ fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
     let summary = metrics::summarize(&rec);
     let mut text = describe(&machine, args, &s, &rec);
     text.push_str(&tables::summary(&summary));
+    if rec.task == "excite" {
+        text.push_str(&excitation_quality(args, &rec)?);
+    }
     write_recording(&rec, &mut outputs, "simulation", !args.no_plots)?;
     outputs.write("summary.txt", "summary", text.as_bytes())?;
     if !s.perturbation.is_none() {

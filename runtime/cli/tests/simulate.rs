@@ -161,6 +161,12 @@ fn excitation_run(dir: &Path, machine: &str) {
     let o = excavator_in(dir, &args);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(stdout(&o).contains("wrote run/plant.yaml"), "{}", stdout(&o));
+    assert!(
+        stdout(&o)
+            .contains("excitation: the regressor stacked over the run's sensor readings has condition number 11."),
+        "{}",
+        stdout(&o)
+    );
 }
 
 #[test]

@@ -22,13 +22,7 @@ fn identify_60_s_at_1_khz(b: Bencher) {
     let perturbation = Perturbation { mass: 0.2, inertia: 0.2, friction: 0.5, ..Perturbation::default() };
     let s = Scenario { task: "excite".into(), soil: None, duration: Some(60.0), perturbation, ..Scenario::default() };
     let rec = simulate(&model, &spec, &s, |_| {}).unwrap_or_else(|e| panic!("{e}"));
-    let log = JointLog {
-        time: rec.samples.iter().map(|s| s.time).collect(),
-        joint_angles: rec.samples.iter().map(|s| s.readings.joint_angles).collect(),
-        head_pressures: rec.samples.iter().map(|s| s.readings.head_pressures).collect(),
-        rod_pressures: rec.samples.iter().map(|s| s.readings.rod_pressures).collect(),
-        ram_forces: rec.samples.iter().map(|s| s.readings.ram_forces).collect(),
-    };
+    let log = JointLog::from_recording(&rec);
     assert_eq!(log.time.len(), 60_000);
     let settings = Settings::default();
     b.bench_local(|| identify_log(&model, &spec, black_box(&log), &settings).map(|r| r.identified.condition_number));

@@ -20,6 +20,19 @@ pub struct JointLog {
 }
 
 impl JointLog {
+    /// Every sample's sensor readings of a simulated run (at the axis rate, as a machine
+    /// that logged every axis sample would have them).
+    pub fn from_recording(rec: &crate::run::Recording) -> JointLog {
+        let s = &rec.samples;
+        JointLog {
+            time: s.iter().map(|x| x.time).collect(),
+            joint_angles: s.iter().map(|x| x.readings.joint_angles).collect(),
+            head_pressures: s.iter().map(|x| x.readings.head_pressures).collect(),
+            rod_pressures: s.iter().map(|x| x.readings.rod_pressures).collect(),
+            ram_forces: s.iter().map(|x| x.readings.ram_forces).collect(),
+        }
+    }
+
     /// The sample time, s.
     pub fn sample_time(&self) -> f64 {
         match self.time.as_slice() {

@@ -285,6 +285,14 @@ fn excitation_quality(args: &RunArgs, rec: &Recording) -> Result<String, Failure
     })
 }
 
+/// The run's `view.html`, drawn with the plant's geometry.
+fn view_page(args: &RunArgs, s: &Scenario, rec: &Recording, machine: &str) -> Result<String, Failure> {
+    let (loaded, _) = spec_with_urdf(&args.machine)?;
+    let model = excavator_model::ReferenceModel::new(&scenario::plant_spec(&loaded.spec, s));
+    let title = format!("{machine}: {} task, {} control", rec.task, rec.controller.name());
+    Ok(report::view::html(&model, rec, &title))
+}
+
 /// What the plant is, for the summaries.
 fn plant_words(args: &RunArgs, s: &Scenario) -> String {
     match &args.plant {
@@ -347,6 +355,7 @@ fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
     let mut outputs = Outputs::in_dir(&args.out)?;
     outputs.check("simulation.csv", "CSV")?;
     outputs.check("summary.txt", "summary")?;
+    outputs.check("view.html", "view")?;
     let (machine, mut recordings, wall) = run_all(args, std::slice::from_ref(&s))?;
     let rec = recordings.pop().ok_or_else(|| Failure::Internal("no recording".into()))?;
     let summary = metrics::summarize(&rec);
@@ -357,6 +366,7 @@ fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
     }
     write_recording(&rec, &mut outputs, "simulation", !args.no_plots)?;
     outputs.write("summary.txt", "summary", text.as_bytes())?;
+    outputs.write("view.html", "view", view_page(args, &s, &rec, &machine)?.as_bytes())?;
     if !s.perturbation.is_none() {
         for (name, what, text) in plant_files(args, &s.perturbation)? {
             outputs.write(name, what, text.as_bytes())?;

@@ -311,8 +311,9 @@ fn manifests() -> Vec<Case> {
             .exit(0)
             .must_create("out/simulation.csv")
             .must_create("out/summary.txt")
+            .must_create("out/view.html")
             .must_create("out/manifest.json")
-            .check(|r| lists(r, "out/manifest.json", &["simulation.csv", "summary.txt"])),
+            .check(|r| lists(r, "out/manifest.json", &["simulation.csv", "summary.txt", "view.html"])),
         Case::new("sil-writes-its-manifest-last", &["sil", "--duration", "0.5", "--log", "{dir}/x.log"])
             .exit(0)
             .must_create("x.log")
@@ -333,7 +334,7 @@ fn manifests() -> Vec<Case> {
                 if r.dir.join("out/fig06_digging_trajectory.png").exists() {
                     return Err("the stale figure is still there".into());
                 }
-                lists(r, "out/manifest.json", &["simulation.csv", "summary.txt"])
+                lists(r, "out/manifest.json", &["simulation.csv", "summary.txt", "view.html"])
             }),
         // A manifest that names files outside the directory, hidden ones and a directory.
         Case::new("simulate-a-hostile-manifest-removes-nothing-else", &simulate)
@@ -353,7 +354,7 @@ fn manifests() -> Vec<Case> {
             .file("out/manifest.json", vec![0xFFu8; 4096])
             .exit(0)
             .may_create("out/*")
-            .check(|r| lists(r, "out/manifest.json", &["simulation.csv", "summary.txt"])),
+            .check(|r| lists(r, "out/manifest.json", &["simulation.csv", "summary.txt", "view.html"])),
         Case::new("replay-writes-its-manifest-last", &["replay", "{dir}/x.log", "--no-plots", "--out", "{dir}/r"])
             .file("x.log", OLD)
             .exit(0)

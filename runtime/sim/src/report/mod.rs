@@ -6,3 +6,4 @@ pub mod diagram;
 pub mod metrics;
 pub mod plots;
 pub mod tables;
+pub mod view;

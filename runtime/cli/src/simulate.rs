@@ -285,12 +285,13 @@ fn excitation_quality(args: &RunArgs, rec: &Recording) -> Result<String, Failure
     })
 }
 
-/// The run's `view.html`, drawn with the plant's geometry.
-fn view_page(args: &RunArgs, s: &Scenario, rec: &Recording, machine: &str) -> Result<String, Failure> {
+/// The `view.html` of one run or of the controllers compared, drawn with the plant's
+/// geometry.
+fn view_page(args: &RunArgs, s: &Scenario, recs: &[&Recording], title: &str) -> Result<String, Failure> {
     let (loaded, _) = spec_with_urdf(&args.machine)?;
     let model = excavator_model::ReferenceModel::new(&scenario::plant_spec(&loaded.spec, s));
-    let title = format!("{machine}: {} task, {} control", rec.task, rec.controller.name());
-    Ok(report::view::html(&model, rec, &title))
+    let runs: Vec<(&str, &Recording)> = recs.iter().map(|r| (r.controller.name(), *r)).collect();
+    Ok(report::view::html(&model, &runs, title))
 }
 
 /// What the plant is, for the summaries.
@@ -366,7 +367,8 @@ fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
     }
     write_recording(&rec, &mut outputs, "simulation", !args.no_plots)?;
     outputs.write("summary.txt", "summary", text.as_bytes())?;
-    outputs.write("view.html", "view", view_page(args, &s, &rec, &machine)?.as_bytes())?;
+    let title = format!("{machine}: {} task, {} control", rec.task, rec.controller.name());
+    outputs.write("view.html", "view", view_page(args, &s, &[&rec], &title)?.as_bytes())?;
     if !s.perturbation.is_none() {
         for (name, what, text) in plant_files(args, &s.perturbation)? {
             outputs.write(name, what, text.as_bytes())?;
@@ -388,6 +390,7 @@ fn compare(args: &RunArgs) -> Result<(), Failure> {
     let scenarios = ControllerKind::ALL.map(|k| scenario(args, k)).into_iter().collect::<Result<Vec<_>, _>>()?;
     let mut outputs = Outputs::in_subdir(&args.out, &format!("compare-{}", args.task))?;
     outputs.check("comparison.txt", "comparison")?;
+    outputs.check("view.html", "view")?;
     let (machine, recordings, _) = run_all(args, &scenarios)?;
     let summaries: Vec<(String, metrics::Summary)> =
         recordings.iter().map(|r| (r.controller.name().to_string(), metrics::summarize(r))).collect();
@@ -407,6 +410,9 @@ fn compare(args: &RunArgs) -> Result<(), Failure> {
         write_figures(&mut outputs, &plots::comparison_figures(&recordings))?;
     }
     outputs.write("comparison.txt", "comparison", text.as_bytes())?;
+    let runs: Vec<&Recording> = recordings.iter().collect();
+    let title = format!("{machine}: {} task, the three controllers", args.task);
+    outputs.write("view.html", "view", view_page(args, first, &runs, &title)?.as_bytes())?;
     let files = outputs.commit()?;
     let mut out = std::io::stdout().lock();
     write!(out, "{text}").map_err(Failure::Output)?;

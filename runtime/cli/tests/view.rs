@@ -148,3 +148,24 @@ fn the_default_runs_page_draws_the_machine_where_the_recording_puts_it() {
         eprintln!("at {time} s: tip drawn {miss:.2} px from the recording's; cursor at x = {:.1} px", green.0);
     }
 }
+
+#[test]
+fn the_comparisons_page_overlays_the_three_controllers() {
+    let Some(chromium) = chromium() else { return };
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("view-compare");
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = Command::new(env!("CARGO_BIN_EXE_excavator"))
+        .args(["compare", "--duration", "4", "--no-plots", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let page = dir.join("compare-dig/view.html");
+    let (dom, log) = headless(&chromium, &["--dump-dom"], &format!("file://{}#t=3", page.display()));
+    assert_eq!(body_data(&dom, "ready"), "1", "the page did not finish drawing");
+    assert_eq!(body_data(&dom, "errors"), "0", "errors on the page: {dom}");
+    assert!(!log.contains("CONSOLE"), "console messages: {log}");
+    for name in ["impedance", "position", "hybrid"] {
+        assert!(dom.contains(&format!(">{name}</option>")), "no {name} to choose in {dom}");
+    }
+}

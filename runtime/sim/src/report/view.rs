@@ -101,23 +101,16 @@ fn string(text: &str) -> String {
     s
 }
 
-/// The page's data: the transform, the frames and the signals, as JSON.
-pub fn data(model: &ReferenceModel, rec: &Recording, title: &str) -> (Transform, String) {
-    let frames: Vec<&Sample> = decimated(rec).collect();
-    let points: Vec<Vec<Point>> = frames.iter().map(|s| frame_points(model, s)).collect();
-    let (mut min, mut max) = ((f64::INFINITY, 0.0f64), (f64::NEG_INFINITY, 0.0f64));
-    for p in points.iter().flatten() {
-        min = (min.0.min(p[0]), min.1.min(p[1]));
-        max = (max.0.max(p[0]), max.1.max(p[1]));
-    }
-    if frames.is_empty() {
-        (min, max) = ((-1.0, -1.0), (1.0, 1.0));
-    }
-    let t = Transform::fitting(min, max);
+/// One run's part of the page's data: its frames' points and signals.
+fn run_data(
+    model: &ReferenceModel,
+    name: &str,
+    frames: &[&Sample],
+    points: &[Vec<Point>],
+    events: &[String],
+) -> String {
     let mut json = String::from("{");
-    let _ = write!(json, "\"title\":{},", string(title));
-    let _ = write!(json, "\"scale\":{},\"origin\":[{},{}],", t.scale, t.origin.0, t.origin.1);
-    let _ = write!(json, "\"time\":{},", array(frames.iter().map(|s| s.time), 3));
+    let _ = write!(json, "\"name\":{},", string(name));
     let count = points.first().map_or(0, Vec::len);
     let mut xs = Vec::new();
     for k in 0..count {
@@ -139,19 +132,14 @@ pub fn data(model: &ReferenceModel, rec: &Recording, title: &str) -> (Transform,
         )
     };
     let tip_error = |s: &Sample, i: usize| s.tip[i] - s.reference.pose[i];
+    let cylinders = ["boom", "arm", "bucket"];
     let plots = [
         (
             "tip error",
             vec![signal("x", "mm", &|s| 1e3 * tip_error(s, 0), 1), signal("z", "mm", &|s| 1e3 * tip_error(s, 1), 1)],
         ),
-        (
-            "ram forces",
-            (0..3).map(|i| signal(["boom", "arm", "bucket"][i], "kN", &move |s| s.ram_forces[i] / 1e3, 2)).collect(),
-        ),
-        (
-            "valve voltages",
-            (0..3).map(|i| signal(["boom", "arm", "bucket"][i], "V", &move |s| s.valve_voltages[i], 2)).collect(),
-        ),
+        ("ram forces", (0..3).map(|i| signal(cylinders[i], "kN", &move |s| s.ram_forces[i] / 1e3, 2)).collect()),
+        ("valve voltages", (0..3).map(|i| signal(cylinders[i], "V", &move |s| s.valve_voltages[i], 2)).collect()),
         (
             "soil and estimate",
             vec![
@@ -167,7 +155,37 @@ pub fn data(model: &ReferenceModel, rec: &Recording, title: &str) -> (Transform,
         .collect();
     let _ = write!(json, "\"plots\":[{}],", plots.join(","));
     let _ = write!(json, "\"payload\":{},", array(frames.iter().map(|s| s.payload), 1));
-    let _ = write!(json, "\"events\":[{}]}}", events(rec, &frames).join(","));
+    let _ = write!(json, "\"events\":[{}]}}", events.join(","));
+    json
+}
+
+/// The page's data for `runs` (name, recording) of one task: the transform that fits every
+/// run's machine, the first run's times, and each run's frames and signals, as JSON.
+pub fn data(model: &ReferenceModel, runs: &[(&str, &Recording)], title: &str) -> (Transform, String) {
+    let frames: Vec<Vec<&Sample>> = runs.iter().map(|(_, rec)| decimated(rec).collect()).collect();
+    let points: Vec<Vec<Vec<Point>>> =
+        frames.iter().map(|f| f.iter().map(|s| frame_points(model, s)).collect()).collect();
+    let (mut min, mut max) = ((f64::INFINITY, 0.0f64), (f64::NEG_INFINITY, 0.0f64));
+    for p in points.iter().flatten().flatten() {
+        min = (min.0.min(p[0]), min.1.min(p[1]));
+        max = (max.0.max(p[0]), max.1.max(p[1]));
+    }
+    if !min.0.is_finite() {
+        (min, max) = ((-1.0, -1.0), (1.0, 1.0));
+    }
+    let t = Transform::fitting(min, max);
+    let mut json = String::from("{");
+    let _ = write!(json, "\"title\":{},", string(title));
+    let _ = write!(json, "\"scale\":{},\"origin\":[{},{}],", t.scale, t.origin.0, t.origin.1);
+    let first: &[&Sample] = frames.first().map_or(&[], Vec::as_slice);
+    let _ = write!(json, "\"time\":{},", array(first.iter().map(|s| s.time), 3));
+    let parts: Vec<String> = runs
+        .iter()
+        .zip(&frames)
+        .zip(&points)
+        .map(|(((name, rec), f), p)| run_data(model, name, f, p, &events(rec, f)))
+        .collect();
+    let _ = write!(json, "\"runs\":[{}]}}", parts.join(","));
     (t, json)
 }
 
@@ -202,9 +220,10 @@ fn events(rec: &Recording, frames: &[&Sample]) -> Vec<String> {
     found.into_iter().map(|(time, text)| format!("{{\"time\":{time:.3},\"text\":{}}}", string(text))).collect()
 }
 
-/// The page: the template with the data in place.
-pub fn html(model: &ReferenceModel, rec: &Recording, title: &str) -> String {
-    let (_, json) = data(model, rec, title);
+/// The page of one run or several (`compare`'s controllers, overlaid): the template with
+/// the data in place.
+pub fn html(model: &ReferenceModel, runs: &[(&str, &Recording)], title: &str) -> String {
+    let (_, json) = data(model, runs, title);
     TEMPLATE.replace("/*DATA*/null", &json).replace("<!--TITLE-->", &title.replace('<', "&lt;"))
 }
 
@@ -214,7 +233,7 @@ const TEMPLATE: &str = include_str!("view.html");
 /// cursor (px from a plot's left edge): the first frame at or after `time`, as the page
 /// picks it.
 pub fn drawn_at(model: &ReferenceModel, rec: &Recording, time: f64) -> Option<((f64, f64), f64)> {
-    let (t, _) = data(model, rec, "");
+    let (t, _) = data(model, &[("", rec)], "");
     let frames: Vec<&Sample> = decimated(rec).collect();
     let n = frames.len();
     // The page compares the times as it has them, to the millisecond.

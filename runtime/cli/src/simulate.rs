@@ -71,6 +71,10 @@ pub struct RunArgs {
     /// Skip the figures (faster; the CSV and the summary are still written).
     #[arg(long)]
     pub no_plots: bool,
+    /// Also write view.gif: the side view from 1 s before the first contact to 3 s after it,
+    /// for a README or an issue tracker.
+    #[arg(long)]
+    pub gif: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -106,6 +110,7 @@ impl Default for RunArgs {
             plant: None,
             out: PathBuf::from("out"),
             no_plots: false,
+            gif: false,
         }
     }
 }
@@ -369,6 +374,12 @@ fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
     outputs.write("summary.txt", "summary", text.as_bytes())?;
     let title = format!("{machine}: {} task, {} control", rec.task, rec.controller.name());
     outputs.write("view.html", "view", view_page(args, &s, &[&rec], &title)?.as_bytes())?;
+    if args.gif {
+        let (loaded, _) = spec_with_urdf(&args.machine)?;
+        let model = excavator_model::ReferenceModel::new(&scenario::plant_spec(&loaded.spec, &s));
+        let bytes = report::animation::gif(&model, &rec).map_err(Failure::Run)?;
+        outputs.write("view.gif", "GIF", &bytes)?;
+    }
     if !s.perturbation.is_none() {
         for (name, what, text) in plant_files(args, &s.perturbation)? {
             outputs.write(name, what, text.as_bytes())?;

@@ -169,3 +169,29 @@ fn the_comparisons_page_overlays_the_three_controllers() {
         assert!(dom.contains(&format!(">{name}</option>")), "no {name} to choose in {dom}");
     }
 }
+
+#[test]
+fn gif_writes_the_seconds_around_first_contact() {
+    use image::AnimationDecoder;
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("view-gif");
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = Command::new(env!("CARGO_BIN_EXE_excavator"))
+        .args(["simulate", "--duration", "6", "--no-plots", "--gif", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(dir.join("view.gif")).unwrap_or_else(|e| panic!("{e}"));
+    let decoder = image::codecs::gif::GifDecoder::new(std::io::Cursor::new(bytes)).unwrap_or_else(|e| panic!("{e}"));
+    let frames = decoder.into_frames().collect_frames().unwrap_or_else(|e| panic!("{e}"));
+    // From 1 s before the first contact (2.57 s) to 3 s after it, at 10 frames a second.
+    assert!((38..=42).contains(&frames.len()), "{} frames", frames.len());
+    for f in &frames {
+        let img = f.buffer();
+        assert_eq!(img.dimensions(), excavator_sim::report::animation::SIZE);
+        // The tip is magenta; the palette of a GIF frame keeps its hue, not its exact value.
+        let tip = |p: &image::Rgba<u8>| p.0[0] > 180 && p.0[2] > 180 && p.0[1] + 50 < p.0[0];
+        assert!(img.pixels().any(tip), "a frame without the tip");
+    }
+    assert_ne!(frames[0].buffer(), frames[frames.len() - 1].buffer(), "the machine does not move");
+}

@@ -33,7 +33,11 @@ impl Transform {
     /// The transform that fits the box `(x_min, z_min)`–`(x_max, z_max)` into the side view,
     /// centred, at [`FILL`] of it, with equal scales on both axes.
     pub fn fitting(min: (f64, f64), max: (f64, f64)) -> Transform {
-        let (w, h) = SIDE_VIEW;
+        Transform::fitting_into(min, max, SIDE_VIEW)
+    }
+
+    /// As [`Transform::fitting`], into a view of `(w, h)` px.
+    pub fn fitting_into(min: (f64, f64), max: (f64, f64), (w, h): (f64, f64)) -> Transform {
         let span = ((max.0 - min.0).max(1e-3), (max.1 - min.1).max(1e-3));
         let scale = FILL * (w / span.0).min(h / span.1);
         let centre = ((min.0 + max.0) / 2.0, (min.1 + max.1) / 2.0);
@@ -48,7 +52,7 @@ impl Transform {
 
 /// Positions of one frame, m: boom foot, arm pin, bucket pin, tip, the cylinders' ends, the
 /// four-bar's H and K (the bucket pin when there is none).
-fn frame_points(model: &ReferenceModel, s: &Sample) -> Vec<Point> {
+pub(crate) fn frame_points(model: &ReferenceModel, s: &Sample) -> Vec<Point> {
     let p = model.pin_positions(&s.joint_angles);
     let (h, k) = p.four_bar.unwrap_or((p.joints[2], p.joints[2]));
     let mut v = vec![p.joints[0], p.joints[1], p.joints[2], p.tip];

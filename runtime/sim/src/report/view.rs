@@ -145,6 +145,18 @@ fn run_data(
         ("ram forces", (0..3).map(|i| signal(cylinders[i], "kN", &move |s| s.ram_forces[i] / 1e3, 2)).collect()),
         ("valve voltages", (0..3).map(|i| signal(cylinders[i], "V", &move |s| s.valve_voltages[i], 2)).collect()),
         (
+            "head pressures",
+            (0..3).map(|i| signal(cylinders[i], "bar", &move |s| s.head_pressures[i] / 1e5, 1)).collect(),
+        ),
+        (
+            "sliding functions s",
+            vec![
+                signal("s_x", "m/s", &|s| s.sliding[0], 3),
+                signal("s_z", "m/s", &|s| s.sliding[1], 3),
+                signal("s_θ", "rad/s", &|s| s.sliding[2], 3),
+            ],
+        ),
+        (
             "soil and estimate",
             vec![
                 signal("F_t", "kN", &|s| s.contact.tangential / 1e3, 2),

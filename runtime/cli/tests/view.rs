@@ -190,7 +190,7 @@ fn gif_writes_the_seconds_around_first_contact() {
         let img = f.buffer();
         assert_eq!(img.dimensions(), excavator_sim::report::animation::SIZE);
         // The tip is magenta; the palette of a GIF frame keeps its hue, not its exact value.
-        let tip = |p: &image::Rgba<u8>| p.0[0] > 180 && p.0[2] > 180 && p.0[1] + 50 < p.0[0];
+        let tip = |p: &image::Rgba<u8>| p.0[0] > 180 && p.0[2] > 180 && u16::from(p.0[1]) + 50 < u16::from(p.0[0]);
         assert!(img.pixels().any(tip), "a frame without the tip");
     }
     assert_ne!(frames[0].buffer(), frames[frames.len() - 1].buffer(), "the machine does not move");

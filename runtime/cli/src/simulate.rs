@@ -290,13 +290,17 @@ fn excitation_quality(args: &RunArgs, rec: &Recording) -> Result<String, Failure
     })
 }
 
-/// The `view.html` of one run or of the controllers compared, drawn with the plant's
-/// geometry.
-fn view_page(args: &RunArgs, s: &Scenario, recs: &[&Recording], title: &str) -> Result<String, Failure> {
+/// The reference model of the plant a scenario ran, whose geometry the view and the GIF
+/// draw.
+fn plant_model(args: &RunArgs, s: &Scenario) -> Result<excavator_model::ReferenceModel, Failure> {
     let (loaded, _) = spec_with_urdf(&args.machine)?;
-    let model = excavator_model::ReferenceModel::new(&scenario::plant_spec(&loaded.spec, s));
+    Ok(excavator_model::ReferenceModel::new(&scenario::plant_spec(&loaded.spec, s)))
+}
+
+/// The `view.html` of one run or of the controllers compared.
+fn view_page(model: &excavator_model::ReferenceModel, recs: &[&Recording], title: &str) -> String {
     let runs: Vec<(&str, &Recording)> = recs.iter().map(|r| (r.controller.name(), *r)).collect();
-    Ok(report::view::html(&model, &runs, title))
+    report::view::html(model, &runs, title)
 }
 
 /// What the plant is, for the summaries.
@@ -373,10 +377,9 @@ fn simulate(args: &RunArgs, kind: ControllerKind) -> Result<(), Failure> {
     write_recording(&rec, &mut outputs, "simulation", !args.no_plots)?;
     outputs.write("summary.txt", "summary", text.as_bytes())?;
     let title = format!("{machine}: {} task, {} control", rec.task, rec.controller.name());
-    outputs.write("view.html", "view", view_page(args, &s, &[&rec], &title)?.as_bytes())?;
+    let model = plant_model(args, &s)?;
+    outputs.write("view.html", "view", view_page(&model, &[&rec], &title).as_bytes())?;
     if args.gif {
-        let (loaded, _) = spec_with_urdf(&args.machine)?;
-        let model = excavator_model::ReferenceModel::new(&scenario::plant_spec(&loaded.spec, &s));
         let bytes = report::animation::gif(&model, &rec).map_err(Failure::Run)?;
         outputs.write("view.gif", "GIF", &bytes)?;
     }
@@ -423,7 +426,7 @@ fn compare(args: &RunArgs) -> Result<(), Failure> {
     outputs.write("comparison.txt", "comparison", text.as_bytes())?;
     let runs: Vec<&Recording> = recordings.iter().collect();
     let title = format!("{machine}: {} task, the three controllers", args.task);
-    outputs.write("view.html", "view", view_page(args, first, &runs, &title)?.as_bytes())?;
+    outputs.write("view.html", "view", view_page(&plant_model(args, first)?, &runs, &title).as_bytes())?;
     let files = outputs.commit()?;
     let mut out = std::io::stdout().lock();
     write!(out, "{text}").map_err(Failure::Output)?;

@@ -85,10 +85,8 @@ fn an_excitation_run_identifies_a_heavier_plant_from_rod_forces_and_from_pressur
     let plant = ReferenceModel::new(&heavier.apply(&spec));
     let from_rods = identify(&model, &samples(&model, &rec, |s, i| s.ram_forces[i])).unwrap_or_else(|e| panic!("{e}"));
     let pressure_force = |s: &excavator_sim::run::Sample, i: usize| {
-        let c = &spec.cylinders[i];
-        let head = std::f64::consts::FRAC_PI_4 * c.bore * c.bore;
-        let annulus = head - std::f64::consts::FRAC_PI_4 * c.rod_diameter * c.rod_diameter;
-        head * s.head_pressures[i] - annulus * s.rod_pressures[i]
+        let c = &model.parameters().cylinders[i];
+        c.head_area * s.head_pressures[i] - c.annulus_area * s.rod_pressures[i]
     };
     let from_pressures = identify(&model, &samples(&model, &rec, pressure_force)).unwrap_or_else(|e| panic!("{e}"));
     for (what, id) in [("rod forces", &from_rods), ("pressures", &from_pressures)] {

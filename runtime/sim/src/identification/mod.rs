@@ -117,10 +117,7 @@ pub fn samples(
             (2 * edge) as f64 * dt
         )));
     }
-    let areas = spec.cylinders.each_ref().map(|c| {
-        let head = std::f64::consts::FRAC_PI_4 * c.bore * c.bore;
-        (head, head - std::f64::consts::FRAC_PI_4 * c.rod_diameter * c.rod_diameter)
-    });
+    let areas = model.parameters().cylinders.each_ref().map(|c| (c.head_area, c.annulus_area));
     let slow = spec.cylinders.each_ref().map(|c| settings.slow_piston * c.friction.breakaway_velocity);
     let filtered = |signal: &dyn Fn(usize) -> f64| {
         let mut x: Vec<f64> = (0..n).map(signal).collect();

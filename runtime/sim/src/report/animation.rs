@@ -26,12 +26,7 @@ const EVERY: usize = 10;
 pub fn gif(model: &ReferenceModel, rec: &Recording) -> Result<Vec<u8>, String> {
     let frames: Vec<&Sample> = decimated(rec).collect();
     let points: Vec<_> = frames.iter().map(|s| frame_points(model, s)).collect();
-    let (mut min, mut max) = ((f64::INFINITY, 0.0f64), (f64::NEG_INFINITY, 0.0f64));
-    for p in points.iter().flatten() {
-        min = (min.0.min(p[0]), min.1.min(p[1]));
-        max = (max.0.max(p[0]), max.1.max(p[1]));
-    }
-    let t = Transform::fitting_into(min, max, (f64::from(SIZE.0), f64::from(SIZE.1)));
+    let t = Transform::fitting_points(points.iter().flatten(), (f64::from(SIZE.0), f64::from(SIZE.1)));
     let stroke = model.parameters().cylinders.each_ref().map(|c| c.stroke);
     let fractions = |s: &Sample| [0, 1, 2].map(|i| s.cylinder_positions[i] / stroke[i]);
     let centre = summarize(rec).transient.map_or(WINDOW.0, |c| c.time);

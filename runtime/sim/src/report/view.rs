@@ -30,13 +30,22 @@ pub struct Transform {
 }
 
 impl Transform {
-    /// The transform that fits the box `(x_min, z_min)`–`(x_max, z_max)` into the side view,
-    /// centred, at [`FILL`] of it, with equal scales on both axes.
-    pub fn fitting(min: (f64, f64), max: (f64, f64)) -> Transform {
-        Transform::fitting_into(min, max, SIDE_VIEW)
+    /// The transform that fits every point of `points` into a view of `size` px (a unit
+    /// box about the origin when there are none).
+    pub fn fitting_points<'a>(points: impl Iterator<Item = &'a Point>, size: (f64, f64)) -> Transform {
+        let (mut min, mut max) = ((f64::INFINITY, f64::INFINITY), (f64::NEG_INFINITY, f64::NEG_INFINITY));
+        for p in points {
+            min = (min.0.min(p[0]), min.1.min(p[1]));
+            max = (max.0.max(p[0]), max.1.max(p[1]));
+        }
+        if !min.0.is_finite() {
+            (min, max) = ((-1.0, -1.0), (1.0, 1.0));
+        }
+        Transform::fitting_into(min, max, size)
     }
 
-    /// As [`Transform::fitting`], into a view of `(w, h)` px.
+    /// The transform that fits the box `(x_min, z_min)`–`(x_max, z_max)` into a view of
+    /// `(w, h)` px, centred, at [`FILL`] of it, with equal scales on both axes.
     pub fn fitting_into(min: (f64, f64), max: (f64, f64), (w, h): (f64, f64)) -> Transform {
         let span = ((max.0 - min.0).max(1e-3), (max.1 - min.1).max(1e-3));
         let scale = FILL * (w / span.0).min(h / span.1);
@@ -181,15 +190,7 @@ pub fn data(model: &ReferenceModel, runs: &[(&str, &Recording)], title: &str) ->
     let frames: Vec<Vec<&Sample>> = runs.iter().map(|(_, rec)| decimated(rec).collect()).collect();
     let points: Vec<Vec<Vec<Point>>> =
         frames.iter().map(|f| f.iter().map(|s| frame_points(model, s)).collect()).collect();
-    let (mut min, mut max) = ((f64::INFINITY, 0.0f64), (f64::NEG_INFINITY, 0.0f64));
-    for p in points.iter().flatten().flatten() {
-        min = (min.0.min(p[0]), min.1.min(p[1]));
-        max = (max.0.max(p[0]), max.1.max(p[1]));
-    }
-    if !min.0.is_finite() {
-        (min, max) = ((-1.0, -1.0), (1.0, 1.0));
-    }
-    let t = Transform::fitting(min, max);
+    let t = Transform::fitting_points(points.iter().flatten().flatten(), SIDE_VIEW);
     let mut json = String::from("{");
     let _ = write!(json, "\"title\":{},", string(title));
     let _ = write!(json, "\"scale\":{},\"origin\":[{},{}],", t.scale, t.origin.0, t.origin.1);
@@ -268,7 +269,7 @@ mod tests {
 
     #[test]
     fn the_transform_fits_the_box_with_z_up_and_equal_scales() {
-        let t = Transform::fitting((-1.0, -2.0), (3.0, 2.0));
+        let t = Transform::fitting_into((-1.0, -2.0), (3.0, 2.0), SIDE_VIEW);
         let (w, h) = SIDE_VIEW;
         let (a, b) = (t.pixel(-1.0, -2.0), t.pixel(3.0, 2.0));
         for p in [a, b] {
